@@ -1,0 +1,91 @@
+/// @file area_grid.h
+/// @brief Area division by projection distance (PAPER.md step 1, Fig. 2): concentric zones over the
+/// range r = hypot(x, y), each split into rings and sectors, finer near the sensor where points are
+/// dense and coarser far away where they are sparse.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace plane_ground {
+
+/// One zone of the layout: `rings` rings of equal width from the previous zone's outer radius (or
+/// the layout's min_range_m) to `outer_radius_m`, each cut into `sectors` equal angular sectors.
+struct Zone {
+  float outer_radius_m = 80.f;  ///< outer edge of the zone (metres of projection distance)
+  std::uint32_t rings = 1;      ///< rings in the zone (>= 1)
+  std::uint32_t sectors = 1;    ///< sectors per ring (>= 1)
+};
+
+/// The area layout. The default is Patchwork's concentric zone model (4 zones, 2/4/4/4 rings,
+/// 16/32/54/32 sectors over 2.7-80 m), which keeps a few dozen points in most areas of a 64-beam scan.
+struct AreaLayout {
+  float min_range_m = 2.7f;  ///< inner edge of the first zone (metres); nearer points are ego-vehicle
+                             ///< returns or classified against the first ring's plane
+  std::vector<Zone> zones = {{12.3625f, 2, 16}, {22.025f, 4, 32}, {41.35f, 4, 54}, {80.f, 4, 32}};
+
+  /// Outer radius of the last zone (metres).
+  float max_range_m() const { return zones.empty() ? min_range_m : zones.back().outer_radius_m; }
+  /// Throws std::invalid_argument naming the field when the layout cannot be used.
+  void validate(const std::string& prefix = "layout") const;
+};
+
+/// The layout resolved into rings: ring k covers [inner_radius, outer_radius) and holds `sectors`
+/// areas with consecutive ids starting at `first_area`. Rings are ordered from the sensor outwards.
+struct Ring {
+  float inner_radius_m = 0.f;
+  float outer_radius_m = 0.f;
+  std::uint32_t sectors = 1;
+  std::uint32_t first_area = 0;
+};
+
+/// Area ids for points. Built once per layout; looking up an area is O(log zones) and allocation-free.
+class AreaGrid {
+ public:
+  /// Marks points that fall in no area (non-finite coordinates).
+  static constexpr std::uint32_t kNoArea = 0xFFFFFFFFu;
+
+  AreaGrid() = default;
+  /// @throws std::invalid_argument if the layout is invalid
+  explicit AreaGrid(const AreaLayout& layout);
+
+  const std::vector<Ring>& rings() const { return rings_; }
+  std::uint32_t area_count() const { return area_count_; }
+  float min_range_m() const { return rings_.empty() ? 0.f : rings_.front().inner_radius_m; }
+  float max_range_m() const { return rings_.empty() ? 0.f : rings_.back().outer_radius_m; }
+
+  /// Ring index of a projection distance r (metres), clamped to the first / last ring.
+  std::uint32_t ring_of(float r) const;
+  /// Sector index of a point's azimuth within a ring of `sectors` sectors.
+  static std::uint32_t sector_of(float x, float y, std::uint32_t sectors);
+  /// Area id of (x, y): ring clamped, so points nearer than min_range or beyond max_range get the
+  /// first or last ring's area of their sector. kNoArea for non-finite input.
+  std::uint32_t area_of(float x, float y) const;
+  /// Ring of an area id.
+  std::uint32_t ring_of_area(std::uint32_t area) const { return ring_of_area_[area]; }
+  /// Centre azimuth (radians, in [0, 2 pi)) of an area.
+  float area_azimuth(std::uint32_t area) const;
+  /// The area of ring `ring` whose angular span holds `azimuth` (radians, in [0, 2 pi)).
+  std::uint32_t area_at(std::uint32_t ring, float azimuth) const;
+
+ private:
+  std::vector<Ring> rings_;
+  std::vector<std::uint32_t> ring_of_area_;
+  std::uint32_t area_count_ = 0;
+};
+
+/// Grouping of point entries by area with a counting sort: `entries` lists entry numbers area by area
+/// (ascending within an area, so the order is deterministic), `offsets[a]..offsets[a+1]` is area a.
+/// Buffers are reused, so regrouping a scan of the same size allocates nothing.
+struct AreaGroups {
+  std::vector<std::uint32_t> offsets;  ///< area_count + 1 offsets into entries
+  std::vector<std::uint32_t> entries;  ///< entry numbers grouped by area
+
+  /// Groups entries 0..area_ids.size()-1 by their area id; ids equal to AreaGrid::kNoArea are left out.
+  void build(const std::vector<std::uint32_t>& area_ids, std::uint32_t area_count);
+  std::uint32_t begin(std::uint32_t area) const { return offsets[area]; }
+  std::uint32_t end(std::uint32_t area) const { return offsets[area + 1]; }
+};
+
+}  // namespace plane_ground

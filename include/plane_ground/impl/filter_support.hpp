@@ -1,0 +1,47 @@
+/// @file impl/filter_support.hpp
+/// @brief What every ground filter's applyFilter shares: the core's view of a PCL cloud, and the
+/// split of per-entry ground labels into kept and removed indices under PCL's negative flag.
+#pragma once
+
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+#include <pcl/point_cloud.h>
+#include <pcl/types.h>
+
+#include <plane_ground/point_view.h>
+
+namespace plane_ground::detail {
+
+/// The cloud's x, y, z as a strided view (no copy).
+template <typename PointT>
+PointView view_of(const pcl::PointCloud<PointT>& cloud) {
+  if (cloud.empty()) return {};
+  return PointView(&cloud[0].x, cloud.size(), sizeof(PointT));
+}
+
+/// PCL's indices as the core's IndexSpan (no copy).
+inline IndexSpan span_of(const pcl::Indices& indices) {
+  static_assert(std::is_same_v<pcl::index_t, std::int32_t>,
+                "plane_ground expects PCL built with 32-bit signed indices (the default)");
+  return IndexSpan{indices.empty() ? nullptr : indices.data(), indices.size()};
+}
+
+/// Ground entries are kept (non-ground with `negative`); the others go to `removed` when asked.
+/// Order follows `entries`, so the output is the same for any thread count.
+inline void split_indices(const pcl::Indices& entries, const std::vector<std::uint8_t>& ground,
+                          bool negative, bool extract_removed, pcl::Indices& kept,
+                          pcl::Indices& removed) {
+  kept.clear();
+  removed.clear();
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    if ((ground[e] != 0) != negative) {
+      kept.push_back(entries[e]);
+    } else if (extract_removed) {
+      removed.push_back(entries[e]);
+    }
+  }
+}
+
+}  // namespace plane_ground::detail

@@ -1,0 +1,81 @@
+/// @file metrics.h
+/// @brief Ground-segmentation scores under the field's evaluation rules (shared/data/README.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <plane_ground/io.h>
+#include <plane_ground/point_view.h>
+
+namespace plane_ground {
+
+/// The datasets whose class ids the evaluator knows.
+enum class LabelPreset { kSemanticKitti, kNuScenes, kRellis3d };
+
+/// Which points count, and as what.
+enum class EvaluationRule {
+  kPatchworkPlusPlus,  ///< vegetation, unlabeled and outliers are left out of the counts (default)
+  kPatchwork,          ///< vegetation below -0.75 x sensor height counts as ground, above as non-ground
+};
+
+/// Ground truth of one labelled point under a rule.
+enum class Truth : std::uint8_t { kNonGround = 0, kGround = 1, kIgnored = 2 };
+
+/// Parses "semantickitti", "nuscenes", "rellis3d". @throws std::invalid_argument otherwise.
+LabelPreset parse_label_preset(const std::string& name);
+const char* to_string(LabelPreset preset);
+/// Parses "patchwork++" and "patchwork". @throws std::invalid_argument otherwise.
+EvaluationRule parse_rule(const std::string& name);
+const char* to_string(EvaluationRule rule);
+/// The label file format of a preset.
+LabelFormat label_format(LabelPreset preset);
+/// Default sensor height (metres) of a preset's sensor: 1.73, 1.84, 1.3.
+float default_sensor_height(LabelPreset preset);
+
+/// Ground truth of a point with semantic class `label` and height `z` (metres, sensor frame; only the
+/// Patchwork rule reads it, for vegetation).
+Truth ground_truth(std::uint32_t label, LabelPreset preset, EvaluationRule rule, float z,
+                   float sensor_height_m);
+
+/// Confusion counts of ground (positive) against non-ground.
+struct Confusion {
+  std::uint64_t true_positive = 0, false_positive = 0, true_negative = 0, false_negative = 0;
+
+  /// TP / (TP + FP); 1 when nothing was predicted ground (no false claim was made).
+  double precision() const;
+  /// TP / (TP + FN); 1 when there is no ground to find.
+  double recall() const;
+  /// Harmonic mean of precision and recall; 0 when both are 0.
+  double f1() const;
+  /// (TP + TN) / all counted; 1 when nothing was counted.
+  double accuracy() const;
+  std::uint64_t counted() const {
+    return true_positive + false_positive + true_negative + false_negative;
+  }
+  Confusion& operator+=(const Confusion& other);
+};
+
+/// Scores one frame. `predicted_ground[i]` (non-zero = ground) and `labels[i]` belong to point i.
+/// Points at exactly (0, 0, 0) are padding (RELLIS-3D) and are not counted.
+/// @throws std::invalid_argument if the three sizes differ.
+Confusion score_frame(const PointView& points, const std::vector<std::uint8_t>& predicted_ground,
+                      const std::vector<std::uint32_t>& labels, LabelPreset preset,
+                      EvaluationRule rule, float sensor_height_m);
+
+/// Per-frame metrics averaged over frames, the way a sequence's figures are reported. Keeps sums, so
+/// that means over shards of a sequence merge exactly.
+struct MeanMetrics {
+  double precision_sum = 0, recall_sum = 0, f1_sum = 0, accuracy_sum = 0;
+  std::size_t frames = 0;
+
+  void add(const Confusion& frame);
+  MeanMetrics& operator+=(const MeanMetrics& other);
+  double precision() const { return frames ? precision_sum / static_cast<double>(frames) : 0.0; }
+  double recall() const { return frames ? recall_sum / static_cast<double>(frames) : 0.0; }
+  double f1() const { return frames ? f1_sum / static_cast<double>(frames) : 0.0; }
+  double accuracy() const { return frames ? accuracy_sum / static_cast<double>(frames) : 0.0; }
+};
+
+}  // namespace plane_ground

@@ -1,0 +1,289 @@
+#include <plane_ground/ground_segmenter.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <omp.h>
+
+namespace plane_ground {
+
+namespace {
+
+constexpr float kDegToRad = static_cast<float>(M_PI / 180.0);
+
+int resolve_thread_count(int requested) { return requested > 0 ? requested : omp_get_num_procs(); }
+
+// Which point an entry refers to.
+struct EntryMap {
+  IndexSpan indices;
+  std::size_t entry_count;
+  std::size_t point(std::size_t entry) const {
+    return indices.data ? static_cast<std::size_t>(indices.data[entry]) : entry;
+  }
+};
+
+// Everything one area's fit needs to know, read-only.
+struct AreaContext {
+  const PointView& points;
+  const EntryMap& map;
+  const PlaneFitParams& params;
+  const Eigen::Vector3f& reference_normal;
+  float min_range_m;
+  float max_range_m;
+};
+
+bool in_fitting_range(const float* p, const AreaContext& ctx) {
+  const float r2 = p[0] * p[0] + p[1] * p[1];
+  return r2 >= ctx.min_range_m * ctx.min_range_m && r2 < ctx.max_range_m * ctx.max_range_m;
+}
+
+// Step 1: each entry's area id (kNoArea for non-finite coordinates: never ground).
+std::uint32_t assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
+                           int threads, std::vector<std::uint32_t>& area_ids) {
+  area_ids.resize(map.entry_count);
+  std::uint32_t non_finite = 0;
+  const auto count = static_cast<std::int64_t>(map.entry_count);
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : non_finite)
+  for (std::int64_t e = 0; e < count; ++e) {
+    const float* p = points.xyz(map.point(static_cast<std::size_t>(e)));
+    const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+    area_ids[e] = finite ? grid.area_of(p[0], p[1]) : AreaGrid::kNoArea;
+    non_finite += finite ? 0u : 1u;
+  }
+  return non_finite;
+}
+
+// The plane an area inherits when it cannot (or may not) use its own fit.
+Plane borrowed(const Plane& prior, AreaStatus status, std::uint32_t area_points) {
+  Plane plane = prior;
+  plane.status = status;
+  plane.area_point_count = area_points;
+  plane.fit_point_count = 0;
+  return plane;
+}
+
+// Mean height (above the prior) of the `count` lowest values: the area's lowest-point representative.
+float lowest_point_height(std::vector<float>& heights, std::uint32_t count) {
+  const std::size_t n = std::min<std::size_t>(count, heights.size());
+  std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(n - 1), heights.end());
+  float sum = 0.f;
+  for (std::size_t i = 0; i < n; ++i) sum += heights[i];
+  return sum / static_cast<float>(n);
+}
+
+// Steps 2-4 for one area: screen the fitting points, fit iteratively, screen the normal and the step.
+// `prior` is the ground already found: the nearer neighbour's plane (or the scan's ground prior for
+// the first ring). Pure: returns the area's plane, touches only `heights` (scratch).
+Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32_t entry_count,
+               const Plane& prior, std::vector<float>& heights) {
+  const PlaneFitParams& prm = ctx.params;
+  const bool screen = prm.enable_fitting_point_screening;
+
+  // Candidates: points inside the fitting range and, when screening, not deep below the predicted
+  // ground (reflections, DESIGN.md step 2). Heights are relative to the prior's prediction.
+  heights.clear();
+  for (std::uint32_t k = 0; k < entry_count; ++k) {
+    const float* p = ctx.points.xyz(ctx.map.point(entries[k]));
+    if (!in_fitting_range(p, ctx)) continue;
+    const float height = p[2] - prior.height_at(p[0], p[1]);
+    if (screen && height < -prm.reflection_depth_m) continue;
+    heights.push_back(height);
+  }
+  if (heights.size() < prm.min_fit_points) return borrowed(prior, AreaStatus::kBorrowed, entry_count);
+
+  // Cue 1: the average height of the lowest points. Cue 2: the ground already found (prior).
+  float seed_ceiling = std::numeric_limits<float>::infinity();
+  float prediction_margin = std::numeric_limits<float>::infinity();
+  if (screen) {
+    seed_ceiling = lowest_point_height(heights, prm.lowest_point_count) + prm.seed_height_margin_m;
+    prediction_margin = prm.prediction_margin_m;
+  }
+
+  // Visits the screened candidates; `accept(p, height)` says which of them fit the plane.
+  auto accumulate = [&](auto&& accept) {
+    CovarianceAccumulator acc;
+    for (std::uint32_t k = 0; k < entry_count; ++k) {
+      const float* p = ctx.points.xyz(ctx.map.point(entries[k]));
+      if (!in_fitting_range(p, ctx)) continue;
+      const float height = p[2] - prior.height_at(p[0], p[1]);
+      if (screen && (height < -prm.reflection_depth_m || std::fabs(height) > prediction_margin))
+        continue;
+      if (accept(p, height)) acc.add(p[0], p[1], p[2]);
+    }
+    return acc;
+  };
+  auto fit_from_seeds = [&](float ceiling) {
+    CovarianceAccumulator seeds = accumulate([&](const float*, float h) { return h < ceiling; });
+    Plane plane = fit_plane(seeds);
+    // Step 3: refit to the points within the distance threshold of the current plane (Fig. 11).
+    for (std::uint32_t it = 1; it < prm.fit_iterations && plane.fit_point_count >= prm.min_fit_points;
+         ++it) {
+      CovarianceAccumulator inliers = accumulate([&](const float* p, float) {
+        return std::fabs(plane.signed_distance(p[0], p[1], p[2])) < prm.distance_threshold_m;
+      });
+      if (inliers.count() < prm.min_fit_points) break;
+      plane = fit_plane(inliers);
+    }
+    return plane;
+  };
+
+  Plane plane = fit_from_seeds(seed_ceiling);
+  if (plane.fit_point_count < prm.min_fit_points)
+    return borrowed(prior, AreaStatus::kBorrowed, entry_count);
+
+  if (prm.enable_normal_screening) {
+    const float max_angle = prm.max_normal_angle_deg * kDegToRad;
+    if (normal_angle(plane, ctx.reference_normal) > max_angle && screen) {
+      // Step 4, tightened screening: a tilted fit usually means wall or object points got in; refit
+      // on the lowest points only before giving up on the area.
+      plane = fit_from_seeds(seed_ceiling - 0.5f * prm.seed_height_margin_m);
+    }
+    if (plane.fit_point_count < prm.min_fit_points ||
+        normal_angle(plane, ctx.reference_normal) > max_angle)
+      return borrowed(prior, AreaStatus::kRejectedNormal, entry_count);
+    // A plane much higher or lower than the neighbour predicts here is other ground (a roof, a
+    // platform) or a bad fit, not the continuation of the ground already found.
+    const float step = plane.centroid.z() - prior.height_at(plane.centroid.x(), plane.centroid.y());
+    if (std::fabs(step) > prm.max_height_step_m)
+      return borrowed(prior, AreaStatus::kRejectedHeight, entry_count);
+  }
+  plane.status = AreaStatus::kFitted;
+  plane.area_point_count = entry_count;
+  return plane;
+}
+
+// The scan's ground prior for the first ring: a plane fitted to the lowest points all around the
+// sensor in the first ring, so that a tilted mount or a sensor height a little off still starts the
+// ring-to-ring chain on the real ground. Falls back to z = -sensor_height.
+Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const AreaGroups& groups,
+                            std::vector<float>& heights) {
+  const PlaneFitParams& prm = ctx.params;
+  const Plane horizontal = horizontal_plane(prm.sensor_height_m);
+  if (!prm.enable_fitting_point_screening) return horizontal;
+  const Ring& ring = grid.rings().front();
+  CovarianceAccumulator acc;
+  for (std::uint32_t a = ring.first_area; a < ring.first_area + ring.sectors; ++a) {
+    const Plane local = fit_area(ctx, groups.entries.data() + groups.begin(a),
+                                 groups.end(a) - groups.begin(a), horizontal, heights);
+    if (local.status != AreaStatus::kFitted) continue;
+    for (std::uint32_t k = groups.begin(a); k < groups.end(a); ++k) {
+      const float* p = ctx.points.xyz(ctx.map.point(groups.entries[k]));
+      if (in_fitting_range(p, ctx) &&
+          std::fabs(local.signed_distance(p[0], p[1], p[2])) < prm.distance_threshold_m)
+        acc.add(p[0], p[1], p[2]);
+    }
+  }
+  Plane prior = fit_plane(acc);
+  if (prior.fit_point_count < 3 * prm.min_fit_points ||
+      normal_angle(prior, Eigen::Vector3f::UnitZ()) > prm.max_normal_angle_deg * kDegToRad ||
+      std::fabs(prior.height_at(0.f, 0.f) + prm.sensor_height_m) > prm.prediction_margin_m)
+    return horizontal;
+  prior.status = AreaStatus::kFitted;
+  return prior;
+}
+
+// Step 5: a point is ground when it lies within the distance threshold above its area's plane, and
+// not deeper below it than max_depth_below_m.
+void classify(const PointView& points, const EntryMap& map, const std::vector<std::uint32_t>& area_ids,
+              const std::vector<Plane>& planes, const AreaContext& ctx, int threads,
+              std::vector<std::uint8_t>& ground) {
+  const PlaneFitParams& prm = ctx.params;
+  ground.resize(map.entry_count);
+  const auto count = static_cast<std::int64_t>(map.entry_count);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t e = 0; e < count; ++e) {
+    const std::uint32_t area = area_ids[e];
+    std::uint8_t is_ground = 0;
+    if (area != AreaGrid::kNoArea) {
+      const float* p = points.xyz(map.point(static_cast<std::size_t>(e)));
+      const Plane& plane = planes[area];
+      const float distance = plane.signed_distance(p[0], p[1], p[2]);
+      is_ground = plane.usable() && distance < prm.distance_threshold_m &&
+                  distance > -prm.max_depth_below_m &&
+                  (prm.classify_out_of_range || in_fitting_range(p, ctx));
+    }
+    ground[e] = is_ground;
+  }
+}
+
+void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
+  const AreaLayout layout = params.effective_layout();
+  bool same = ws.grid_valid && ws.grid_layout.min_range_m == layout.min_range_m &&
+              ws.grid_layout.zones.size() == layout.zones.size();
+  for (std::size_t z = 0; same && z < layout.zones.size(); ++z) {
+    const Zone &a = ws.grid_layout.zones[z], &b = layout.zones[z];
+    same = a.outer_radius_m == b.outer_radius_m && a.rings == b.rings && a.sectors == b.sectors;
+  }
+  if (same) return;
+  ws.grid = AreaGrid(layout);
+  ws.grid_layout = layout;
+  ws.grid_valid = true;
+}
+
+}  // namespace
+
+void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitParams& params,
+                    Workspace& ws, SegmentationResult& result) {
+  params.validate();
+  const EntryMap map{indices, indices.data ? indices.size : points.size()};
+  if (map.entry_count > 0xFFFFFFF0u)
+    throw std::invalid_argument("segment_ground: more than 4294967280 entries");
+  if (indices.data) {
+    for (std::size_t e = 0; e < indices.size; ++e)
+      if (indices.data[e] < 0 || static_cast<std::size_t>(indices.data[e]) >= points.size())
+        throw std::invalid_argument("segment_ground: index " + std::to_string(indices.data[e]) +
+                                    " at position " + std::to_string(e) +
+                                    " is outside the cloud of " + std::to_string(points.size()) +
+                                    " points");
+  }
+  ensure_grid(params, ws);
+  const AreaGrid& grid = ws.grid;
+  const int threads = resolve_thread_count(params.num_threads);
+  if (ws.scratch.size() < static_cast<std::size_t>(threads)) ws.scratch.resize(threads);
+
+  // Step 1: area division, then a counting sort of the entries by area.
+  result.non_finite_count = assign_areas(points, map, grid, threads, ws.area_ids);
+  ws.groups.build(ws.area_ids, grid.area_count());
+
+  // Steps 2-4, ring by ring from the sensor outwards: each area is screened against the plane of its
+  // nearer neighbour, so the rings run in order and the sectors of a ring in parallel.
+  Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
+  AreaContext ctx{points, map, params, reference, grid.min_range_m(), grid.max_range_m()};
+  const Plane prior = estimate_ground_prior(ctx, grid, ws.groups, ws.scratch[0]);
+  if (params.estimate_reference_normal && prior.status == AreaStatus::kFitted) reference = prior.normal;
+  result.reference_normal = reference;
+
+  result.planes.assign(grid.area_count(), Plane{});
+  for (std::uint32_t r = 0; r < grid.rings().size(); ++r) {
+    const Ring& ring = grid.rings()[r];
+    const auto sectors = static_cast<std::int64_t>(ring.sectors);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (std::int64_t s = 0; s < sectors; ++s) {
+      const auto area = ring.first_area + static_cast<std::uint32_t>(s);
+      const std::uint32_t begin = ws.groups.begin(area), end = ws.groups.end(area);
+      // An empty area still passes its neighbour's plane on outwards (as kEmpty), so the chain of
+      // ground already found is never cut by a gap in the scan.
+      const Plane& neighbour =
+          r == 0 ? prior : result.planes[grid.area_at(r - 1, grid.area_azimuth(area))];
+      result.planes[area] =
+          begin == end ? borrowed(neighbour, AreaStatus::kEmpty, 0)
+                       : fit_area(ctx, ws.groups.entries.data() + begin, end - begin, neighbour,
+                                  ws.scratch[omp_get_thread_num()]);
+    }
+  }
+
+  // Step 5.
+  classify(points, map, ws.area_ids, result.planes, ctx, threads, result.ground);
+}
+
+SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params,
+                                  IndexSpan indices) {
+  Workspace workspace;
+  SegmentationResult result;
+  segment_ground(points, indices, params, workspace, result);
+  return result;
+}
+
+}  // namespace plane_ground

@@ -1,0 +1,42 @@
+#include <plane_ground/plane_fit_params.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace plane_ground {
+
+namespace {
+void require(bool ok, const char* field, const char* rule) {
+  if (!ok) throw std::invalid_argument(std::string("PlaneFitParams.") + field + " " + rule);
+}
+bool finite_positive(float v) { return std::isfinite(v) && v > 0.f; }
+bool finite_non_negative(float v) { return std::isfinite(v) && v >= 0.f; }
+}  // namespace
+
+void PlaneFitParams::validate() const {
+  require(finite_positive(sensor_height_m), "sensor_height_m", "must be finite and > 0");
+  layout.validate("PlaneFitParams.layout");
+  require(lowest_point_count >= 1, "lowest_point_count", "must be >= 1");
+  require(finite_non_negative(seed_height_margin_m), "seed_height_margin_m", "must be finite and >= 0");
+  require(finite_positive(prediction_margin_m), "prediction_margin_m", "must be finite and > 0");
+  require(finite_positive(reflection_depth_m), "reflection_depth_m", "must be finite and > 0");
+  require(min_fit_points >= 3, "min_fit_points", "must be >= 3 (a plane needs three points)");
+  require(fit_iterations >= 1 && fit_iterations <= 100, "fit_iterations", "must be in [1, 100]");
+  require(std::isfinite(max_normal_angle_deg) && max_normal_angle_deg > 0.f &&
+              max_normal_angle_deg < 90.f,
+          "max_normal_angle_deg", "must be in (0, 90) degrees");
+  require(finite_positive(max_height_step_m), "max_height_step_m", "must be finite and > 0");
+  require(finite_positive(distance_threshold_m), "distance_threshold_m", "must be finite and > 0");
+  require(finite_non_negative(max_depth_below_m), "max_depth_below_m", "must be finite and >= 0");
+  require(num_threads >= 0, "num_threads", "must be >= 0 (0 = all cores)");
+}
+
+AreaLayout PlaneFitParams::effective_layout() const {
+  if (enable_area_division) return layout;
+  AreaLayout single;
+  single.min_range_m = layout.min_range_m;
+  single.zones = {{layout.max_range_m(), 1, 1}};
+  return single;
+}
+
+}  // namespace plane_ground

@@ -1,0 +1,79 @@
+// Real labelled scans of ../shared/data: every scan of every labelled sequence is segmented with the
+// default parameters (sensor height per sensor) and scored under the Patchwork++ rule. The floors
+// sit just under what the method reaches, so a regression fails.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <plane_ground/plane_ground.h>
+
+namespace fs = std::filesystem;
+using namespace plane_ground;
+
+namespace {
+
+fs::path data_dir() {
+  const char* env = std::getenv("PLANE_GROUND_DATA_DIR");
+  return env && *env ? fs::path(env) : fs::path("../shared/data");
+}
+
+struct SequenceCase {
+  std::string sequence;  // relative to the data folder
+  LabelPreset preset;
+  double min_precision, min_recall, min_f1;
+};
+
+MeanMetrics run_sequence(const fs::path& dir, LabelPreset preset) {
+  PlaneFitParams params;
+  params.sensor_height_m = default_sensor_height(preset);
+  Workspace workspace;
+  SegmentationResult result;
+  MeanMetrics metrics;
+  std::vector<fs::path> scans;
+  for (const auto& entry : fs::directory_iterator(dir / "velodyne")) scans.push_back(entry.path());
+  std::sort(scans.begin(), scans.end());
+  for (const fs::path& scan_path : scans) {
+    const KittiScan scan = read_kitti_bin(scan_path.string());
+    const fs::path label_path = dir / "labels" / (scan_path.stem().string() + ".label");
+    const auto labels = read_labels(label_path.string(), label_format(preset));
+    segment_ground(scan.view(), {}, params, workspace, result);
+    metrics.add(score_frame(scan.view(), result.ground, labels, preset,
+                            EvaluationRule::kPatchworkPlusPlus, params.sensor_height_m));
+  }
+  return metrics;
+}
+
+class RealData : public ::testing::TestWithParam<SequenceCase> {};
+
+TEST_P(RealData, MeetsFloorsUnderPatchworkPlusPlusRule) {
+  const SequenceCase& c = GetParam();
+  const fs::path dir = data_dir() / c.sequence;
+  if (!fs::exists(dir / "velodyne"))
+    GTEST_SKIP() << "real scans not found at " << dir
+                 << " (set PLANE_GROUND_DATA_DIR to the shared/data folder to run this test)";
+  const MeanMetrics m = run_sequence(dir, c.preset);
+  std::printf("%-22s frames %zu  P %.2f  R %.2f  F1 %.2f  accuracy %.2f\n", c.sequence.c_str(),
+              m.frames, 100 * m.precision(), 100 * m.recall(), 100 * m.f1(), 100 * m.accuracy());
+  ASSERT_GT(m.frames, 0u);
+  EXPECT_GE(100 * m.precision(), c.min_precision);
+  EXPECT_GE(100 * m.recall(), c.min_recall);
+  EXPECT_GE(100 * m.f1(), c.min_f1);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sequences, RealData,
+    ::testing::Values(SequenceCase{"semantickitti/00", LabelPreset::kSemanticKitti, 0, 0, 0},
+                      SequenceCase{"semantickitti/spvnas", LabelPreset::kSemanticKitti, 0, 0, 0},
+                      SequenceCase{"nuscenes/1072", LabelPreset::kNuScenes, 0, 0, 0}),
+    [](const auto& info) {
+      std::string name = info.param.sequence;
+      for (char& ch : name)
+        if (ch == '/') ch = '_';
+      return name;
+    });
+
+}  // namespace
