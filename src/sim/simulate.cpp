@@ -1,0 +1,362 @@
+// The ray caster: one ray per (beam, azimuth step), nearest hit of terrain and objects.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "plane_ground/sim/simulator.h"
+#include "sim_internal.h"
+
+namespace plane_ground::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct V3 {
+  double x, y, z;
+};
+V3 operator+(V3 a, V3 b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+V3 operator*(double s, V3 a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+
+// Row-major 3x3 rotation world_from_sensor = Ry(pitch) * Rx(roll).
+struct Rot {
+  double m[9];
+  V3 apply(V3 v) const {
+    return {m[0] * v.x + m[1] * v.y + m[2] * v.z, m[3] * v.x + m[4] * v.y + m[5] * v.z,
+            m[6] * v.x + m[7] * v.y + m[8] * v.z};
+  }
+  V3 apply_transposed(V3 v) const {
+    return {m[0] * v.x + m[3] * v.y + m[6] * v.z, m[1] * v.x + m[4] * v.y + m[7] * v.z,
+            m[2] * v.x + m[5] * v.y + m[8] * v.z};
+  }
+};
+
+Rot mount_rotation(const Mount& mount) {
+  const double r = mount.roll_deg * kDegToRad, p = mount.pitch_deg * kDegToRad;
+  const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p);
+  // Ry(p) = [cp 0 sp; 0 1 0; -sp 0 cp], Rx(r) = [1 0 0; 0 cr -sr; 0 sr cr]
+  return {{cp, sp * sr, sp * cr, 0, cr, -sr, -sp, cp * sr, cp * cr}};
+}
+
+// ---- analytic object intersections: entry distance along a unit ray, or kInf ----------------
+
+double hit_box(const detail::Primitive& b, V3 o, V3 d) {
+  // Into the box frame (yaw only), then the slab test.
+  const double px = o.x - b.cx, py = o.y - b.cy;
+  const double lo[3] = {b.cos_yaw * px + b.sin_yaw * py, -b.sin_yaw * px + b.cos_yaw * py,
+                        o.z - b.cz};
+  const double ld[3] = {b.cos_yaw * d.x + b.sin_yaw * d.y, -b.sin_yaw * d.x + b.cos_yaw * d.y, d.z};
+  const double half[3] = {b.hx, b.hy, b.hz};
+  double t0 = -kInf, t1 = kInf;
+  for (int k = 0; k < 3; ++k) {
+    if (std::fabs(ld[k]) < 1e-12) {
+      if (std::fabs(lo[k]) > half[k]) return kInf;
+      continue;
+    }
+    const double inv = 1.0 / ld[k];
+    double ta = (-half[k] - lo[k]) * inv, tb = (half[k] - lo[k]) * inv;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return kInf;
+  }
+  return t0 > 0 ? t0 : kInf;  // a ray starting inside the box sees no return from it
+}
+
+double hit_cylinder(const detail::Primitive& c, V3 o, V3 d) {
+  // Vertical cylinder radius hx over z in [hy, hz].
+  const double r = c.hx, z0 = c.hy, z1 = c.hz;
+  double best = kInf;
+  const double px = o.x - c.cx, py = o.y - c.cy;
+  const double a = d.x * d.x + d.y * d.y;
+  if (a > 1e-12) {
+    const double b = px * d.x + py * d.y, cc = px * px + py * py - r * r;
+    const double disc = b * b - a * cc;
+    if (disc >= 0) {
+      const double t = (-b - std::sqrt(disc)) / a;
+      const double z = o.z + t * d.z;
+      if (t > 0 && z >= z0 && z <= z1) best = t;
+    }
+  }
+  if (std::fabs(d.z) > 1e-12) {
+    for (double zc : {z0, z1}) {
+      const double t = (zc - o.z) / d.z;
+      const double x = px + t * d.x, y = py + t * d.y;
+      if (t > 0 && t < best && x * x + y * y <= r * r) best = t;
+    }
+  }
+  return best;
+}
+
+double hit_ellipsoid(const detail::Primitive& e, V3 o, V3 d) {
+  const V3 p{(o.x - e.cx) / e.hx, (o.y - e.cy) / e.hy, (o.z - e.cz) / e.hz};
+  const V3 q{d.x / e.hx, d.y / e.hy, d.z / e.hz};
+  const double a = q.x * q.x + q.y * q.y + q.z * q.z;
+  const double b = p.x * q.x + p.y * q.y + p.z * q.z;
+  const double c = p.x * p.x + p.y * p.y + p.z * p.z - 1.0;
+  const double disc = b * b - a * c;
+  if (disc < 0) return kInf;
+  const double t = (-b - std::sqrt(disc)) / a;
+  return t > 0 ? t : kInf;
+}
+
+double hit_primitive(const detail::Primitive& p, V3 o, V3 d) {
+  switch (p.kind) {
+    case detail::Primitive::Kind::kBox:
+      return hit_box(p, o, d);
+    case detail::Primitive::Kind::kCylinder:
+      return hit_cylinder(p, o, d);
+    case detail::Primitive::Kind::kEllipsoid:
+      return hit_ellipsoid(p, o, d);
+  }
+  return kInf;
+}
+
+double footprint_radius(const detail::Primitive& p) {
+  switch (p.kind) {
+    case detail::Primitive::Kind::kBox:
+      return std::hypot(p.hx, p.hy);
+    case detail::Primitive::Kind::kCylinder:
+      return p.hx;
+    case detail::Primitive::Kind::kEllipsoid:
+      return std::max(p.hx, p.hy);
+  }
+  return 0;
+}
+
+// Every ray starts at the sensor origin, so a primitive can only be hit by rays whose world azimuth
+// lies within the angle its footprint circle subtends: bin primitives by azimuth once per scan and
+// test a ray against its bin only (primitive order kept, so ties resolve as without the bins).
+class AzimuthBins {
+ public:
+  static constexpr int kBins = 720;
+  AzimuthBins(const std::vector<detail::Primitive>& prims, V3 origin) {
+    std::vector<std::vector<std::uint32_t>> bins(kBins);
+    for (std::uint32_t i = 0; i < prims.size(); ++i) {
+      const double cx = prims[i].cx - origin.x, cy = prims[i].cy - origin.y;
+      const double dist = std::hypot(cx, cy), r = footprint_radius(prims[i]) + 1e-3;
+      if (dist <= r) {
+        for (auto& b : bins) b.push_back(i);
+        continue;
+      }
+      const double centre = std::atan2(cy, cx), half = std::asin(r / dist);
+      // One spare bin each side absorbs rounding at the bin edges.
+      const int first = bin_of(centre - half) - 1;
+      const int count = std::min(kBins, static_cast<int>(std::ceil(half / kPi * kBins)) + 3);
+      for (int k = 0; k < count; ++k) bins[(first + k + kBins) % kBins].push_back(i);
+    }
+    offsets_.assign(kBins + 1, 0);
+    for (int b = 0; b < kBins; ++b) offsets_[b + 1] = offsets_[b] + bins[b].size();
+    for (auto& b : bins) items_.insert(items_.end(), b.begin(), b.end());
+  }
+  static int bin_of(double azimuth) {
+    int b = static_cast<int>(std::floor((azimuth + kPi) / (2 * kPi) * kBins));
+    return ((b % kBins) + kBins) % kBins;
+  }
+  const std::uint32_t* begin(int bin) const { return items_.data() + offsets_[bin]; }
+  const std::uint32_t* end(int bin) const { return items_.data() + offsets_[bin + 1]; }
+
+ private:
+  std::vector<std::size_t> offsets_;
+  std::vector<std::uint32_t> items_;
+};
+
+// First crossing of the ray with the height field before t_max, or kInf.
+// The height field is smooth between curb lines, so the ray is split where it crosses them: on each
+// piece, sphere tracing with the scene's directional rise bound (safe steps: no crossing skipped,
+// exact in one step on flat ground), floored at a minimum step that grows with range, then
+// bisection on the bracketing step and a final secant to ~1 mm. Entering a piece below the ground
+// means the ray hit the vertical face of a curb at the split.
+double march_terrain(const Scene& scene, const std::vector<double>& curbs, V3 o, V3 d,
+                     double t_max) {
+  auto clearance = [&](double t) {
+    return o.z + t * d.z - scene.height_at(o.x + t * d.x, o.y + t * d.y);
+  };
+  const double rate = scene.max_rise_rate(d.x, d.y) - d.z;  // max clearance lost per metre
+  double splits[16];
+  int n_splits = 0;
+  if (std::fabs(d.y) > 1e-12)
+    for (double c : curbs) {
+      const double t = (c - o.y) / d.y;
+      if (t > 0 && t < t_max && n_splits < 15) splits[n_splits++] = t;
+    }
+  std::sort(splits, splits + n_splits);
+  splits[n_splits++] = t_max;
+
+  double t = 0, f = clearance(0);
+  if (f <= 0) return kInf;  // the sensor is under the ground: nothing sensible to return
+  for (int piece = 0; piece < n_splits; ++piece) {
+    const double t_end = splits[piece];
+    if (piece > 0) {
+      // Just past the curb line, on its far side.
+      const double t_in = t + 1e-6;
+      f = clearance(t_in);
+      if (f <= 0) return t;  // the curb face
+      t = t_in;
+    }
+    for (int iter = 0; iter < 4096; ++iter) {
+      if (rate <= 1e-12) break;  // climbing at least as fast as any slope here: no landing
+      const double min_step = 0.05 + 0.005 * t;
+      const double t_next = std::min(t + std::max(f / rate, min_step), t_end);
+      const double f_next = clearance(t_next);
+      if (f_next <= 0) {
+        double lo = t, hi = t_next, f_lo = f, f_hi = f_next;
+        while (hi - lo > 2e-3) {
+          const double mid = 0.5 * (lo + hi), f_mid = clearance(mid);
+          if (f_mid > 0) {
+            lo = mid;
+            f_lo = f_mid;
+          } else {
+            hi = mid;
+            f_hi = f_mid;
+          }
+        }
+        // Secant on the final bracket: exact on planar ground, within the bracket elsewhere.
+        return f_lo - f_hi > 0 ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : hi;
+      }
+      t = t_next;
+      f = f_next;
+      if (t >= t_end) break;
+    }
+    t = t_end;
+  }
+  return kInf;
+}
+
+void fail(const char* what) {
+  throw std::invalid_argument(std::string("plane_ground::sim::simulate: ") + what);
+}
+
+}  // namespace
+
+Scan simulate(const Scene& scene, const SensorModel& sensor, const Mount& mount,
+              std::uint64_t seed) {
+  sensor.validate();
+  if (!(std::isfinite(mount.height_m) && mount.height_m > 0.f)) fail("mount.height_m must be > 0");
+  if (!std::isfinite(mount.roll_deg) || !std::isfinite(mount.pitch_deg))
+    fail("mount.roll_deg and mount.pitch_deg must be finite");
+
+  const Rot rot = mount_rotation(mount);
+  const V3 origin{0, 0, scene.height_at(0, 0) + mount.height_m};
+  const V3 world_up_in_sensor = rot.apply_transposed({0, 0, 1});
+  const auto& prims = scene.primitives();
+  const AzimuthBins bins(prims, origin);
+  const std::vector<double> curbs = scene.curb_offsets();
+
+  const int rows = static_cast<int>(sensor.beam_elevations_deg.size());
+  const int cols = sensor.azimuth_steps;
+  std::vector<double> cos_az(cols), sin_az(cols);
+  for (int j = 0; j < cols; ++j) {
+    const double az = kPi - 2.0 * kPi * j / cols;
+    cos_az[j] = std::cos(az);
+    sin_az[j] = std::sin(az);
+  }
+
+  Scan scan;
+  const std::size_t n_rays = static_cast<std::size_t>(rows) * cols;
+  if (sensor.organized) {
+    scan.xyz.assign(3 * n_rays, std::numeric_limits<float>::quiet_NaN());
+    scan.labels.assign(n_rays, label::kUnlabeled);
+  } else {
+    scan.xyz.reserve(3 * n_rays / 2);
+    scan.labels.reserve(n_rays / 2);
+  }
+  const double min_r = sensor.min_range_m, max_r = sensor.max_range_m;
+  const double refl = scene.reflection_fraction();
+
+  for (int i = 0; i < rows; ++i) {
+    const double el = sensor.beam_elevations_deg[i] * kDegToRad;
+    const double ce = std::cos(el), se = std::sin(el);
+    for (int j = 0; j < cols; ++j) {
+      const std::size_t ray = static_cast<std::size_t>(i) * cols + j;
+      const V3 ds{ce * cos_az[j], ce * sin_az[j], se};  // sensor frame
+      const V3 dw = rot.apply(ds);                      // world frame
+      const std::uint64_t ray_key = detail::mix64(seed ^ detail::mix64(ray));
+      detail::CounterRng rng(ray_key);
+
+      // Objects (via the ray's azimuth bin), then terrain only up to the nearest object.
+      double t_hit = kInf;
+      const detail::Primitive* hit = nullptr;
+      const int bin = AzimuthBins::bin_of(std::atan2(dw.y, dw.x));
+      for (const std::uint32_t* it = bins.begin(bin); it != bins.end(bin); ++it) {
+        const auto& p = prims[*it];
+        const double t = hit_primitive(p, origin, dw);
+        if (t >= t_hit) continue;
+        if (p.transmission > 0.f) {
+          detail::CounterRng leaf(ray_key ^ detail::mix64(0x1eaf0000ull + *it));
+          if (leaf.uniform() < p.transmission) continue;  // through a gap in the foliage
+        }
+        t_hit = t;
+        hit = &p;
+      }
+      bool ground = false;
+      if (scene.has_ground()) {
+        const double t = march_terrain(scene, curbs, origin, dw, std::min(t_hit, max_r));
+        if (t < t_hit) {
+          t_hit = t;
+          hit = nullptr;
+          ground = true;
+        }
+      }
+      // Draws in a fixed order whatever the outcome, so one ray's result never shifts another's.
+      const double u_drop = rng.uniform(), noise = rng.gaussian(), u_refl = rng.uniform(),
+                   u_depth = rng.uniform();
+      if (!(t_hit <= max_r) || t_hit < min_r) continue;
+      if (hit != nullptr && !hit->returns) continue;
+      if (u_drop < sensor.dropout_probability) continue;
+
+      std::uint32_t lab;
+      V3 p;
+      const double range = t_hit + sensor.range_noise_m * noise;
+      if (ground && u_refl < refl) {
+        lab = label::kOutlier;
+        const double depth = 0.5 + 2.5 * u_depth;  // metres below the ground
+        const double t_long = dw.z < 0 ? t_hit + depth / -dw.z : kInf;
+        if (t_long <= max_r) {
+          p = (t_long + sensor.range_noise_m * noise) * ds;
+        } else {  // straight down from the ground point
+          p = range * ds + (-depth) * world_up_in_sensor;
+        }
+      } else {
+        // Looked up 0.1 mm further along the ray so that a curb's vertical face takes the label of
+        // the raised side it belongs to.
+        const V3 w = origin + (t_hit + 1e-4) * dw;
+        lab = ground ? scene.ground_label(static_cast<float>(w.x), static_cast<float>(w.y))
+                     : hit->label;
+        p = range * ds;
+      }
+      if (sensor.organized) {
+        scan.xyz[3 * ray] = static_cast<float>(p.x);
+        scan.xyz[3 * ray + 1] = static_cast<float>(p.y);
+        scan.xyz[3 * ray + 2] = static_cast<float>(p.z);
+        scan.labels[ray] = lab;
+      } else {
+        scan.xyz.insert(scan.xyz.end(), {static_cast<float>(p.x), static_cast<float>(p.y),
+                                         static_cast<float>(p.z)});
+        scan.labels.push_back(lab);
+      }
+    }
+  }
+  if (sensor.organized) {
+    scan.width = static_cast<std::uint32_t>(cols);
+    scan.height = static_cast<std::uint32_t>(rows);
+  } else {
+    scan.width = static_cast<std::uint32_t>(scan.labels.size());
+    scan.height = 1;
+  }
+  return scan;
+}
+
+Scan simulate(const Scenario& s, std::uint64_t seed) {
+  return simulate(s.scene, s.sensor, s.mount, seed);
+}
+
+}  // namespace plane_ground::sim
