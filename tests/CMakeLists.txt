@@ -8,4 +8,5 @@ set(PLANE_GROUND_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 
 plane_ground_add_test(test_area_grid test_area_grid.cpp)
 plane_ground_add_test(test_plane_fit test_plane_fit.cpp)
+plane_ground_add_test(test_plane_fit_ground_filter test_plane_fit_ground_filter.cpp)
 plane_ground_add_test(test_real_data test_real_data.cpp)
