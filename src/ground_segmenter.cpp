@@ -7,6 +7,8 @@
 
 #include <omp.h>
 
+#include "fast_math.h"
+
 namespace plane_ground {
 
 namespace {
@@ -108,7 +110,7 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
       const float* p = ctx.points.xyz(ctx.map.point(entries[k]));
       if (!in_fitting_range(p, ctx)) continue;
       const float height = p[2] - prior.height_at(p[0], p[1]);
-      if (screen && (height < -prm.reflection_depth_m || std::fabs(height) > prediction_margin))
+      if (screen && (height < -prm.reflection_depth_m || height > prediction_margin))
         continue;
       if (accept(p, height)) acc.add(p[0], p[1], p[2]);
     }
@@ -145,8 +147,10 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
       return borrowed(prior, AreaStatus::kRejectedNormal, entry_count);
     // A plane much higher or lower than the neighbour predicts here is other ground (a roof, a
     // platform) or a bad fit, not the continuation of the ground already found.
+    // Lower ground (an embankment, a ditch) cannot be a roof or a platform: only the reflection
+    // depth bounds a step down.
     const float step = plane.centroid.z() - prior.height_at(plane.centroid.x(), plane.centroid.y());
-    if (std::fabs(step) > prm.max_height_step_m)
+    if (step > prm.max_height_step_m || step < -prm.reflection_depth_m)
       return borrowed(prior, AreaStatus::kRejectedHeight, entry_count);
   }
   plane.status = AreaStatus::kFitted;
@@ -184,25 +188,128 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
   return prior;
 }
 
-// Step 5: a point is ground when it lies within the distance threshold above its area's plane, and
-// not deeper below it than max_depth_below_m.
+// The sensor's vertical beam spacing (degrees), read off the scan: the elevation angles of the
+// returns pile up at the beams' elevations, so the histogram's peaks are the beams and their median
+// spacing is the beam spacing. A few thousand returns beyond 5 m suffice (nearer ones are skewed by
+// the lasers' offsets from the sensor origin). 0 when the scan shows no beam structure.
+float estimate_beam_spacing(const PointView& points, const EntryMap& map,
+                            std::vector<float>& histogram) {
+  constexpr float kBinDeg = 0.1f, kLowestDeg = -45.f;
+  constexpr int kBins = 900;  // -45 .. +45 degrees
+  constexpr std::size_t kSamples = 32768;
+  histogram.assign(kBins, 0.f);
+  const std::size_t stride = std::max<std::size_t>(1, map.entry_count / kSamples);
+  for (std::size_t e = 0; e < map.entry_count; e += stride) {
+    const float* p = points.xyz(map.point(e));
+    const float r = std::sqrt(p[0] * p[0] + p[1] * p[1]);
+    if (!(r > 5.f) || !std::isfinite(p[2])) continue;
+    const float elevation_deg = std::atan(p[2] / r) * (1.f / kDegToRad);
+    const int bin = static_cast<int>((elevation_deg - kLowestDeg) / kBinDeg);
+    if (bin >= 0 && bin < kBins) histogram[bin] += 1.f;
+  }
+  // Smooth with [1 2 1] so that a beam whose returns straddle two bins makes one peak.
+  float previous = 0.f, occupied_sum = 0.f;
+  int occupied = 0;
+  for (int i = 0; i < kBins; ++i) {
+    const float here = histogram[i], next = i + 1 < kBins ? histogram[i + 1] : 0.f;
+    histogram[i] = previous + 2.f * here + next;
+    previous = here;
+    if (histogram[i] > 0.f) occupied_sum += histogram[i], ++occupied;
+  }
+  if (occupied == 0) return 0.f;
+  const float floor = 0.5f * occupied_sum / static_cast<float>(occupied);
+  constexpr int kHalfWindow = 2;
+  float spacing[kBins];
+  int peaks = 0, last_peak = -1;
+  for (int i = kHalfWindow; i < kBins - kHalfWindow; ++i) {
+    const float h = histogram[i];
+    if (h < floor || !(h > histogram[i - 1])) continue;
+    bool is_max = true;
+    for (int k = -kHalfWindow; k <= kHalfWindow && is_max; ++k) is_max = histogram[i + k] <= h;
+    if (!is_max) continue;
+    if (last_peak >= 0) spacing[peaks++] = static_cast<float>(i - last_peak) * kBinDeg;
+    last_peak = i;
+  }
+  if (peaks < 3) return 0.f;
+  std::nth_element(spacing, spacing + peaks / 2, spacing + peaks);
+  return spacing[peaks / 2];
+}
+
+// Column of a point for the vertical-structure check: a thin polar cell (azimuth x range), so the
+// points of one vertical surface seen by successive beams share it.
+struct ColumnGrid {
+  std::uint32_t azimuth_bins, radial_bins;
+  float radial_m;
+  static ColumnGrid make(const PlaneFitParams& prm, float max_range_m) {
+    const auto azimuth_bins = static_cast<std::uint32_t>(std::ceil(360.f / prm.column_azimuth_deg));
+    const auto radial_bins = static_cast<std::uint32_t>(std::ceil(max_range_m / prm.column_radial_m)) + 1;
+    return {azimuth_bins, radial_bins, prm.column_radial_m};
+  }
+  std::size_t size() const { return static_cast<std::size_t>(azimuth_bins) * radial_bins; }
+  std::uint32_t cell(const float* p) const {
+    const float r = std::sqrt(p[0] * p[0] + p[1] * p[1]);
+    auto radial = static_cast<std::uint32_t>(r / radial_m);
+    if (radial >= radial_bins) radial = radial_bins - 1;
+    auto azimuth = static_cast<std::uint32_t>(detail::azimuth_turns(p[0], p[1]) * azimuth_bins);
+    if (azimuth >= azimuth_bins) azimuth = azimuth_bins - 1;
+    return azimuth * radial_bins + radial;
+  }
+};
+
+// Step 5: a point is ground when it lies within the distance threshold above its area's plane, not
+// deeper below it than max_depth_below_m, and (column check) not at the foot of a vertical structure:
+// a wall's or a tyre's lowest returns lie within the threshold of the ground too, but in their
+// column the next return above the threshold follows closely.
 void classify(const PointView& points, const EntryMap& map, const std::vector<std::uint32_t>& area_ids,
-              const std::vector<Plane>& planes, const AreaContext& ctx, int threads,
-              std::vector<std::uint8_t>& ground) {
+              const std::vector<Plane>& planes, const AreaContext& ctx, float beam_spacing_deg,
+              int threads, Workspace& ws, std::vector<std::uint8_t>& ground) {
+  const float gap_per_metre = ctx.params.column_gap_beams * beam_spacing_deg * kDegToRad;
   const PlaneFitParams& prm = ctx.params;
   ground.resize(map.entry_count);
+  ws.heights.resize(map.entry_count);
   const auto count = static_cast<std::int64_t>(map.entry_count);
+  constexpr float kNoHeight = std::numeric_limits<float>::quiet_NaN();
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t e = 0; e < count; ++e) {
     const std::uint32_t area = area_ids[e];
-    std::uint8_t is_ground = 0;
-    if (area != AreaGrid::kNoArea) {
+    float height = kNoHeight;
+    if (area != AreaGrid::kNoArea && planes[area].usable()) {
       const float* p = points.xyz(map.point(static_cast<std::size_t>(e)));
-      const Plane& plane = planes[area];
-      const float distance = plane.signed_distance(p[0], p[1], p[2]);
-      is_ground = plane.usable() && distance < prm.distance_threshold_m &&
-                  distance > -prm.max_depth_below_m &&
-                  (prm.classify_out_of_range || in_fitting_range(p, ctx));
+      if (prm.classify_out_of_range || in_fitting_range(p, ctx))
+        height = planes[area].signed_distance(p[0], p[1], p[2]);
+    }
+    ws.heights[e] = height;
+  }
+
+  const bool columns = prm.enable_column_check;
+  const ColumnGrid grid = ColumnGrid::make(prm, ctx.max_range_m);
+  if (columns) {
+    ws.column_floor.assign(grid.size(), std::numeric_limits<float>::infinity());
+    ws.column_of.resize(map.entry_count);
+    // Serial on purpose: a scatter of minima, memory-bound, and the result is order-free anyway.
+    for (std::int64_t e = 0; e < count; ++e) {
+      const float height = ws.heights[e];
+      if (!(height < prm.column_cap_m)) continue;  // NaN too
+      const std::uint32_t cell = grid.cell(points.xyz(map.point(static_cast<std::size_t>(e))));
+      ws.column_of[e] = cell;
+      float& floor = ws.column_floor[cell];
+      if (height >= prm.distance_threshold_m && height < floor) floor = height;
+    }
+  }
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t e = 0; e < count; ++e) {
+    const float height = ws.heights[e];
+    float threshold = prm.distance_threshold_m;
+    bool is_ground = height < threshold && height > -prm.max_depth_below_m;
+    // The lowest non-ground return of the column right above the candidate: a surface rising from
+    // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy).
+    if (is_ground && columns) {
+      // The gap a rising surface leaves grows with range: successive beams hit it
+      // range x beam spacing apart.
+      const float* p = points.xyz(map.point(static_cast<std::size_t>(e)));
+      const float range = std::sqrt(p[0] * p[0] + p[1] * p[1]);
+      const float gap = std::max(prm.column_gap_m, gap_per_metre * range);
+      is_ground = ws.column_floor[ws.column_of[e]] - height >= gap;
     }
     ground[e] = is_ground;
   }
@@ -275,7 +382,11 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   }
 
   // Step 5.
-  classify(points, map, ws.area_ids, result.planes, ctx, threads, result.ground);
+  result.beam_spacing_deg = params.beam_spacing_deg > 0.f
+                                ? params.beam_spacing_deg
+                                : estimate_beam_spacing(points, map, ws.elevation_histogram);
+  classify(points, map, ws.area_ids, result.planes, ctx, result.beam_spacing_deg, threads, ws,
+           result.ground);
 }
 
 SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params,

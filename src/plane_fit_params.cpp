@@ -28,6 +28,20 @@ void PlaneFitParams::validate() const {
   require(finite_positive(max_height_step_m), "max_height_step_m", "must be finite and > 0");
   require(finite_positive(distance_threshold_m), "distance_threshold_m", "must be finite and > 0");
   require(finite_non_negative(max_depth_below_m), "max_depth_below_m", "must be finite and >= 0");
+  require(std::isfinite(column_azimuth_deg) && column_azimuth_deg >= 0.01f &&
+              column_azimuth_deg <= 360.f,
+          "column_azimuth_deg", "must be in [0.01, 360] degrees");
+  require(std::isfinite(column_radial_m) && column_radial_m >= 0.01f, "column_radial_m",
+          "must be finite and >= 0.01 m");
+  require(finite_positive(column_gap_m), "column_gap_m", "must be finite and > 0");
+  require(finite_non_negative(column_gap_beams), "column_gap_beams", "must be finite and >= 0");
+  require(std::isfinite(beam_spacing_deg) && beam_spacing_deg >= 0.f && beam_spacing_deg < 45.f,
+          "beam_spacing_deg", "must be in [0, 45) degrees (0 = estimate)");
+  require(finite_positive(column_cap_m), "column_cap_m", "must be finite and > 0");
+  require(static_cast<double>(360.f / column_azimuth_deg) *
+                  (static_cast<double>(layout.max_range_m()) / column_radial_m) <=
+              5e7,
+          "column_radial_m", "with column_azimuth_deg asks for more than 5e7 column cells");
   require(num_threads >= 0, "num_threads", "must be >= 0 (0 = all cores)");
 }
 

@@ -26,6 +26,8 @@ struct SegmentationResult {
   std::vector<Plane> planes;
   /// The reference normal the normal screening used (unit).
   Eigen::Vector3f reference_normal{0.f, 0.f, 1.f};
+  /// The beam spacing the column check used (degrees): the parameter, or the estimate from the scan.
+  float beam_spacing_deg = 0.f;
   /// Entries whose coordinates were not finite (never ground).
   std::uint32_t non_finite_count = 0;
 };
@@ -40,6 +42,10 @@ struct Workspace {
   std::vector<std::uint32_t> area_ids;  ///< per entry
   AreaGroups groups;
   std::vector<std::vector<float>> scratch;  ///< per-thread buffers for the lowest-point selection
+  std::vector<float> heights;               ///< per entry: height above its area's plane (m)
+  std::vector<std::uint32_t> column_of;     ///< per entry: column cell of the vertical check
+  std::vector<float> column_floor;          ///< per column cell: lowest non-ground height (m)
+  std::vector<float> elevation_histogram;   ///< beam spacing estimate
 };
 
 /// Segments ground (DESIGN.md "The method", steps 1-5).

@@ -22,7 +22,7 @@ struct PlaneFitParams {
   bool enable_normal_screening = true;  ///< false: accept any plane, walls included (Fig. 15)
 
   // --- step 2: fitting-point screening ------------------------------------------------------------
-  std::uint32_t lowest_point_count = 20;  ///< points averaged for an area's lowest-point height
+  std::uint32_t lowest_point_count = 10;  ///< points averaged for an area's lowest-point height
   float seed_height_margin_m = 0.3f;   ///< fitting points start at most this far above that height
   float prediction_margin_m = 0.6f;    ///< and at most this far from the nearer area's plane (the ground
                                        ///< already found), so a car roof cannot seed a plane
@@ -31,19 +31,33 @@ struct PlaneFitParams {
   std::uint32_t min_fit_points = 8;    ///< fewer screened points than this: borrow the neighbour's plane
 
   // --- step 3: plane fitting -------------------------------------------------------------------------
-  std::uint32_t fit_iterations = 3;     ///< refits to the points within the distance threshold (Fig. 11)
+  std::uint32_t fit_iterations = 4;     ///< refits to the points within the distance threshold (Fig. 11)
 
   // --- step 4: normal and height screening ---------------------------------------------------------
   float max_normal_angle_deg = 35.f;  ///< largest angle between a ground normal and the reference normal
   bool estimate_reference_normal = true;  ///< reference normal from the nearest ring's ground (tilted
                                           ///< mounts) rather than the sensor's z axis
-  float max_height_step_m = 0.4f;  ///< largest jump of a plane from its neighbour's prediction, at the
+  float max_height_step_m = 0.5f;  ///< largest jump of a plane from its neighbour's prediction, at the
                                    ///< area's centroid (a curb is ~0.15 m)
 
   // --- step 5: classification ----------------------------------------------------------------------
   float distance_threshold_m = 0.15f;  ///< a point is ground within this height above its area's plane
-  float max_depth_below_m = 1.0f;      ///< points further below the plane than this are not ground
+  float max_depth_below_m = 0.2f;      ///< points further below the plane than this are not ground
                                        ///< (reflections / multipath); above it, below-plane points are
+  bool enable_column_check = true;     ///< a ground candidate is not ground when the lowest
+                                       ///< non-ground return of its column (a thin polar cell) is
+                                       ///< less than column_gap_m above it: the foot of a wall, a
+                                       ///< tyre, a pole lies near the ground plane too
+  float column_azimuth_deg = 0.5f;     ///< column width in azimuth (degrees)
+  float column_radial_m = 0.2f;        ///< column depth in range (m)
+  float column_gap_m = 0.15f;          ///< a surface rising from the candidate leaves a smaller gap to
+                                       ///< the next return above the threshold than an overhang (m)
+  float column_gap_beams = 2.f;        ///< beyond column_gap_m / (this x beam spacing) metres of range,
+                                       ///< the gap allowed is this many beam spacings (at the range)
+  float beam_spacing_deg = 0.f;        ///< vertical spacing of the sensor's beams (degrees);
+                                       ///< 0 = estimate it from each scan's elevation histogram
+  float column_cap_m = 1.5f;           ///< returns higher than this above the plane do not count (m):
+                                       ///< canopies and signs overhang ground that is still ground
   bool classify_out_of_range = true;   ///< classify points nearer than min_range / beyond max_range with
                                        ///< their sector's first / last ring plane (false: non-ground)
 
