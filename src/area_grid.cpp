@@ -21,13 +21,15 @@ void AreaLayout::validate(const std::string& prefix) const {
   float inner = min_range_m;
   std::uint64_t areas = 0;
   for (std::size_t i = 0; i < zones.size(); ++i) {
-    const std::string name = prefix + ".zones[" + std::to_string(i) + "]";
+    // Built only on error: validate() runs on every segment_ground() call, whose steady state
+    // allocates nothing (DESIGN.md).
+    const auto name = [&] { return prefix + ".zones[" + std::to_string(i) + "]"; };
     const Zone& zone = zones[i];
     if (!std::isfinite(zone.outer_radius_m) || zone.outer_radius_m <= inner)
-      throw std::invalid_argument(name + ".outer_radius_m must be finite and greater than the inner " +
-                                  "radius " + std::to_string(inner));
-    if (zone.rings == 0) throw std::invalid_argument(name + ".rings must be >= 1");
-    if (zone.sectors == 0) throw std::invalid_argument(name + ".sectors must be >= 1");
+      throw std::invalid_argument(name() + ".outer_radius_m must be finite and greater than the " +
+                                  "inner radius " + std::to_string(inner));
+    if (zone.rings == 0) throw std::invalid_argument(name() + ".rings must be >= 1");
+    if (zone.sectors == 0) throw std::invalid_argument(name() + ".sectors must be >= 1");
     areas += static_cast<std::uint64_t>(zone.rings) * zone.sectors;
     if (areas > kMaxAreas)
       throw std::invalid_argument(prefix + ".zones ask for more than " + std::to_string(kMaxAreas) +

@@ -316,14 +316,19 @@ void classify(const PointView& points, const EntryMap& map, const std::vector<st
 }
 
 void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
-  const AreaLayout layout = params.effective_layout();
-  bool same = ws.grid_valid && ws.grid_layout.min_range_m == layout.min_range_m &&
-              ws.grid_layout.zones.size() == layout.zones.size();
-  for (std::size_t z = 0; same && z < layout.zones.size(); ++z) {
-    const Zone &a = ws.grid_layout.zones[z], &b = layout.zones[z];
+  // Compared with the wanted layout without building it: copying the zones would allocate on every
+  // call, and the steady state allocates nothing (DESIGN.md).
+  const bool divided = params.enable_area_division;
+  const Zone single{params.layout.max_range_m(), 1, 1};  // effective_layout() without division
+  const std::size_t zone_count = divided ? params.layout.zones.size() : 1;
+  bool same = ws.grid_valid && ws.grid_layout.min_range_m == params.layout.min_range_m &&
+              ws.grid_layout.zones.size() == zone_count;
+  for (std::size_t z = 0; same && z < zone_count; ++z) {
+    const Zone &a = ws.grid_layout.zones[z], &b = divided ? params.layout.zones[z] : single;
     same = a.outer_radius_m == b.outer_radius_m && a.rings == b.rings && a.sectors == b.sectors;
   }
   if (same) return;
+  const AreaLayout layout = params.effective_layout();
   ws.grid = AreaGrid(layout);
   ws.grid_layout = layout;
   ws.grid_valid = true;

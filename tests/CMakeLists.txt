@@ -9,4 +9,22 @@ set(PLANE_GROUND_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 plane_ground_add_test(test_area_grid test_area_grid.cpp)
 plane_ground_add_test(test_plane_fit test_plane_fit.cpp)
 plane_ground_add_test(test_plane_fit_ground_filter test_plane_fit_ground_filter.cpp)
+plane_ground_add_test(test_ground_segmenter test_ground_segmenter.cpp)
+target_link_libraries(test_ground_segmenter PRIVATE plane_ground_sim)
+
+# Installs this build into a scratch prefix and builds + runs tests/consumer against it, so a broken
+# install() rule or package config fails here (consumer_test.cmake).
+set(_consumer_linker_flags "")
+if(PLANE_GROUND_SANITIZE)
+  set(_consumer_linker_flags "-fsanitize=${PLANE_GROUND_SANITIZE}")
+endif()
+add_test(NAME consumer_installed_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DSCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_installed_package
+                 -DGENERATOR=${CMAKE_GENERATOR} -DCONFIG=$<CONFIG>
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DC_COMPILER=${CMAKE_C_COMPILER}
+                 -DLINKER_FLAGS=${_consumer_linker_flags}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(consumer_installed_package PROPERTIES TIMEOUT 900)
 plane_ground_add_test(test_real_data test_real_data.cpp)

@@ -1,0 +1,494 @@
+// segment_ground (the method, DESIGN.md steps 1-5) on simulated scenes with exact labels: each
+// ablation switch is shown to matter (on vs off on the scene it exists for), thread count and
+// Workspace reuse do not change the output, bad input gives a defined result or a clear error.
+//
+// The defaults are still being tuned: floors sit well below the figures seen (printed by each
+// test), and the ablation tests assert relations between on and off rather than exact numbers.
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <plane_ground/ground_segmenter.h>
+#include <plane_ground/metrics.h>
+#include <plane_ground/sim/simulator.h>
+
+#include "test_helpers.h"
+
+// ---- a counting allocator: every heap allocation of this test binary goes through here ----------
+namespace {
+std::atomic<std::size_t> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace plane_ground {
+namespace {
+
+namespace label = sim::label;
+constexpr std::uint64_t kSeed = 17;
+
+PointView view_of(const sim::Scan& scan) {
+  return PointView::packed(scan.xyz.data(), scan.size());
+}
+
+sim::Scan simulate_hdl64(const sim::Scene& scene, std::uint64_t seed = kSeed) {
+  return sim::simulate(scene, sim::sensor_model("hdl64"), sim::Mount{}, seed);
+}
+
+Confusion score(const sim::Scan& scan, const std::vector<std::uint8_t>& ground,
+                float sensor_height_m = 1.73f) {
+  return score_frame(view_of(scan), ground, scan.labels, LabelPreset::kSemanticKitti,
+                     EvaluationRule::kPatchworkPlusPlus, sensor_height_m);
+}
+
+// Fraction of the points that `keep(i)` selects that were called ground; -1 if none selected.
+template <typename Keep>
+double ground_fraction(const sim::Scan& scan, const std::vector<std::uint8_t>& ground, Keep keep) {
+  std::size_t selected = 0, called = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (!keep(i)) continue;
+    ++selected;
+    called += ground[i] != 0;
+  }
+  return selected ? static_cast<double>(called) / static_cast<double>(selected) : -1.0;
+}
+
+double fraction_of_label(const sim::Scan& scan, const std::vector<std::uint8_t>& ground,
+                         std::uint32_t which) {
+  return ground_fraction(scan, ground, [&](std::size_t i) { return scan.labels[i] == which; });
+}
+
+double range_of(const sim::Scan& scan, std::size_t i) {
+  return std::hypot(scan.xyz[3 * i], scan.xyz[3 * i + 1]);
+}
+
+void print_scores(const char* name, const Confusion& c) {
+  std::printf("  %-28s P %.4f R %.4f F1 %.4f\n", name, c.precision(), c.recall(), c.f1());
+}
+
+// ---- determinism
+// ---------------------------------------------------------------------------------
+
+void expect_identical(const SegmentationResult& a, const SegmentationResult& b, const char* what) {
+  ASSERT_EQ(a.ground.size(), b.ground.size()) << what;
+  EXPECT_TRUE(a.ground == b.ground) << what << ": labels differ";
+  ASSERT_EQ(a.planes.size(), b.planes.size()) << what;
+  for (std::size_t k = 0; k < a.planes.size(); ++k) {
+    const Plane &p = a.planes[k], &q = b.planes[k];
+    // Bitwise: the same arithmetic in the same order, whatever the thread count.
+    EXPECT_TRUE(p.status == q.status && p.normal == q.normal && p.d == q.d &&
+                p.fit_point_count == q.fit_point_count && p.area_point_count == q.area_point_count)
+        << what << ": plane of area " << k << " differs";
+  }
+  EXPECT_EQ(a.reference_normal, b.reference_normal) << what;
+  EXPECT_EQ(a.non_finite_count, b.non_finite_count) << what;
+}
+
+TEST(GroundSegmenter, OutputIsIdenticalForAnyThreadCount) {
+  const sim::Scan scan = sim::simulate(sim::scenario("urban_flat"), kSeed);
+  ASSERT_GT(scan.size(), 100000u);  // a full-size scan, so every area and thread gets work
+  PlaneFitParams params;
+  params.num_threads = 1;
+  const SegmentationResult one = segment_ground(view_of(scan), params);
+  for (const int threads : {2, 8, 0}) {
+    params.num_threads = threads;
+    const SegmentationResult many = segment_ground(view_of(scan), params);
+    expect_identical(one, many, ("num_threads " + std::to_string(threads)).c_str());
+  }
+  // With an index list too (the other entry-to-point path).
+  std::vector<std::int32_t> indices;
+  for (std::size_t i = 0; i < scan.size(); i += 2) indices.push_back(static_cast<std::int32_t>(i));
+  params.num_threads = 1;
+  const SegmentationResult sub1 =
+      segment_ground(view_of(scan), params, IndexSpan{indices.data(), indices.size()});
+  params.num_threads = 8;
+  const SegmentationResult sub8 =
+      segment_ground(view_of(scan), params, IndexSpan{indices.data(), indices.size()});
+  expect_identical(sub1, sub8, "indices, 8 threads");
+}
+
+TEST(GroundSegmenter, WorkspaceReuseGivesIdenticalResultsAndStopsAllocating) {
+  const sim::Scan a = sim::simulate(sim::scenario("urban_flat"), kSeed);
+  const sim::Scan b = sim::simulate(sim::scenario("hills"), kSeed);
+  PlaneFitParams params;
+  const SegmentationResult fresh = segment_ground(view_of(a), params);
+
+  Workspace ws;
+  SegmentationResult result;
+  segment_ground(view_of(a), {}, params, ws, result);
+  expect_identical(fresh, result, "first call on a workspace");
+  segment_ground(view_of(b), {}, params, ws, result);  // another scan in between
+  EXPECT_NE(result.ground, fresh.ground);
+  segment_ground(view_of(a), {}, params, ws, result);
+  expect_identical(fresh, result, "after another scan");
+
+  // Steady state (DESIGN.md): the same scan again allocates nothing on the heap.
+  const std::size_t before = g_allocations.load();
+  segment_ground(view_of(a), {}, params, ws, result);
+  const std::size_t allocations = g_allocations.load() - before;
+  EXPECT_EQ(allocations, 0u) << "heap allocations in a steady-state call";
+  expect_identical(fresh, result, "steady state");
+
+  // A changed layout is picked up (the grid is rebuilt, not reused stale).
+  PlaneFitParams coarse = params;
+  coarse.layout.zones = {{80.f, 8, 16}};
+  segment_ground(view_of(a), {}, coarse, ws, result);
+  EXPECT_EQ(result.planes.size(), 8u * 16);
+  expect_identical(segment_ground(view_of(a), coarse), result, "after a layout change");
+}
+
+// ---- scenes
+// --------------------------------------------------------------------------------------
+
+TEST(GroundSegmenter, FlatGroundWithBoxes) {
+  sim::Scene scene;
+  scene.flat_ground(label::kRoad);
+  for (int k = 0; k < 10; ++k) {
+    const float a = 0.6f * static_cast<float>(k), r = 7.f + 3.5f * static_cast<float>(k);
+    scene.box(r * std::cos(a), r * std::sin(a), 3.f, 2.f, 1.2f + 0.3f * static_cast<float>(k % 4),
+              20.f * static_cast<float>(k), label::kBuilding);
+  }
+  const sim::Scan scan = simulate_hdl64(scene);
+  const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
+  const Confusion c = score(scan, result.ground);
+  const double boxes = fraction_of_label(scan, result.ground, label::kBuilding);
+  print_scores("flat + boxes", c);
+  std::printf("  box points called ground %.4f\n", boxes);
+  EXPECT_GT(c.recall(), 0.97);
+  EXPECT_GT(c.precision(), 0.95);
+  EXPECT_GT(c.f1(), 0.96);
+  EXPECT_LT(boxes, 0.1);
+  // The ground is found at the mount's height.
+  EXPECT_NEAR(result.planes.front().height_at(5.f, 0.f), -1.73f, 0.05f);
+}
+
+TEST(GroundSegmenter, TenDegreeSlope) {
+  sim::Scene scene;
+  scene.flat_ground(label::kRoad).slope(10.f, 8.f, 0.f);  // rising ahead beyond x = 8 m
+  scene.box(-12.f, 6.f, 4.f, 2.f, 1.5f, 0.f, label::kCar)
+      .box(20.f, -5.f, 4.f, 2.f, 1.5f, 0.f, label::kCar);
+  const sim::Scan scan = simulate_hdl64(scene);
+  const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
+  const Confusion c = score(scan, result.ground);
+  const double on_slope = ground_fraction(scan, result.ground, [&](std::size_t i) {
+    return scan.labels[i] == label::kRoad && scan.xyz[3 * i] > 12.f;
+  });
+  print_scores("10 deg slope", c);
+  std::printf("  slope recall (x > 12 m) %.4f\n", on_slope);
+  EXPECT_GT(on_slope, 0.9);
+  EXPECT_GT(c.f1(), 0.93);
+  // The single-plane ablation cannot follow the slope: it loses much of it.
+  PlaneFitParams one_plane;
+  one_plane.enable_area_division = false;
+  const SegmentationResult single = segment_ground(view_of(scan), one_plane);
+  const double single_slope = ground_fraction(scan, single.ground, [&](std::size_t i) {
+    return scan.labels[i] == label::kRoad && scan.xyz[3 * i] > 12.f;
+  });
+  std::printf("  slope recall, one plane   %.4f\n", single_slope);
+  EXPECT_LT(single_slope, on_slope - 0.2);
+}
+
+TEST(GroundSegmenter, WallBesideTheRoadNeedsNormalScreening) {
+  sim::Scene scene;
+  scene.flat_ground(label::kRoad);
+  scene.wall(-50.f, 3.15f, 50.f, 3.15f, 3.f, 0.3f, label::kBuilding);  // face 3 m to the left
+  scene.wall(-50.f, -8.f, 50.f, -8.f, 6.f, 0.3f, label::kBuilding);
+  const sim::Scan scan = simulate_hdl64(scene);
+  PlaneFitParams on, off;
+  off.enable_normal_screening = false;
+  const SegmentationResult with = segment_ground(view_of(scan), on);
+  const SegmentationResult without = segment_ground(view_of(scan), off);
+  const double wall_on = fraction_of_label(scan, with.ground, label::kBuilding);
+  const double wall_off = fraction_of_label(scan, without.ground, label::kBuilding);
+  const Confusion c_on = score(scan, with.ground), c_off = score(scan, without.ground);
+  print_scores("wall, normal screening on", c_on);
+  print_scores("wall, normal screening off", c_off);
+  std::printf("  wall points called ground: on %.4f off %.4f\n", wall_on, wall_off);
+  EXPECT_LT(wall_on, 0.08);
+  EXPECT_GT(c_on.f1(), 0.93);
+  // Off, the wall's areas are fitted to the wall and much more of it becomes ground.
+  EXPECT_GT(wall_off, wall_on + 0.05);
+  EXPECT_GT(wall_off, 2 * wall_on);
+  EXPECT_LT(c_off.precision(), c_on.precision());
+  std::size_t rejected = 0;
+  for (const Plane& p : with.planes) rejected += p.status == AreaStatus::kRejectedNormal;
+  EXPECT_GT(rejected, 0u) << "no area was rejected for its normal";
+}
+
+TEST(GroundSegmenter, CloseWallScenario) {
+  const sim::Scenario s = sim::scenario("wall_close");
+  const sim::Scan scan = sim::simulate(s, kSeed);
+  PlaneFitParams on, off;
+  off.enable_normal_screening = false;
+  const auto with = segment_ground(view_of(scan), on).ground;
+  const auto without = segment_ground(view_of(scan), off).ground;
+  const double wall_on = fraction_of_label(scan, with, label::kBuilding);
+  const double wall_off = fraction_of_label(scan, without, label::kBuilding);
+  print_scores("wall_close on", score(scan, with));
+  print_scores("wall_close off", score(scan, without));
+  std::printf("  building points called ground: on %.4f off %.4f\n", wall_on, wall_off);
+  EXPECT_GT(score(scan, with).f1(), 0.9);
+  EXPECT_GE(wall_off, wall_on);
+}
+
+TEST(GroundSegmenter, SidewalkBeyondA15cmCurbIsGround) {
+  sim::Scene scene;
+  scene.flat_ground(label::kRoad).curb(5.f, 0.15f).curb(-5.f, 0.15f);
+  scene.box(0.f, 16.f, 60.f, 8.f, 9.f, 0.f, label::kBuilding);
+  for (float x : {-15.f, 9.f}) scene.car(x, -3.5f, 0.f);
+  const sim::Scan scan = simulate_hdl64(scene);
+  const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
+  const Confusion c = score(scan, result.ground);
+  const double sidewalk = fraction_of_label(scan, result.ground, label::kSidewalk);
+  const double road = fraction_of_label(scan, result.ground, label::kRoad);
+  print_scores("15 cm curb", c);
+  std::printf("  sidewalk recall %.4f road recall %.4f\n", sidewalk, road);
+  EXPECT_GT(sidewalk, 0.9);
+  EXPECT_GT(road, 0.95);
+  EXPECT_GT(c.f1(), 0.93);
+}
+
+TEST(GroundSegmenter, CurbsScenario) {
+  const sim::Scan scan = sim::simulate(sim::scenario("curbs"), kSeed);
+  const auto ground = segment_ground(view_of(scan), PlaneFitParams{}).ground;
+  const Confusion c = score(scan, ground);
+  print_scores("curbs scenario", c);
+  std::printf("  sidewalk %.4f terrain %.4f other-ground %.4f\n",
+              fraction_of_label(scan, ground, label::kSidewalk),
+              fraction_of_label(scan, ground, label::kTerrain),
+              fraction_of_label(scan, ground, label::kOtherGround));
+  EXPECT_GT(c.f1(), 0.9);
+  EXPECT_GT(fraction_of_label(scan, ground, label::kSidewalk), 0.85);
+}
+
+TEST(GroundSegmenter, SparseFarGroundIsFoundWithAreaDivision) {
+  // A gently rolling parking lot seen by a 64-beam sensor firing only 400 times a turn: beyond 40 m
+  // the few beams that reach the ground leave a dozen points or so per area.
+  sim::Scene scene;
+  scene.flat_ground(label::kParking).rolling_hills(0.4f, 80.f, 5);
+  for (float x : {-20.f, 14.f, 30.f}) scene.car(x, 6.f, 90.f);
+  sim::SensorModel sparse = sim::sensor_model("hdl64");
+  sparse.azimuth_steps = 400;
+  const sim::Scan scan = sim::simulate(scene, sparse, sim::Mount{}, kSeed);
+  const auto ground = segment_ground(view_of(scan), PlaneFitParams{}).ground;
+  auto far_ground = [&](std::size_t i) {
+    return sim::is_ground_label(scan.labels[i]) && range_of(scan, i) > 40.0 &&
+           range_of(scan, i) < 80.0;
+  };
+  std::size_t far_points = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) far_points += far_ground(i);
+  const double far_recall = ground_fraction(scan, ground, far_ground);
+  print_scores("sparse far ground", score(scan, ground));
+  std::printf("  ground points beyond 40 m: %zu, recall %.4f\n", far_points, far_recall);
+  EXPECT_GT(far_points, 300u);
+  EXPECT_GT(far_recall, 0.8);
+}
+
+// The far_sparse scenario (ego vehicle and parked cars hide the near ground; ground mostly beyond
+// 40 m) is not handled yet: F1 0.57, recall beyond 40 m 0.43 with the defaults of 2bef93a. Enable
+// with --gtest_also_run_disabled_tests once the method handles it.
+TEST(GroundSegmenter, DISABLED_FarSparseScenario) {
+  const sim::Scan scan = sim::simulate(sim::scenario("far_sparse"), kSeed);
+  const auto ground = segment_ground(view_of(scan), PlaneFitParams{}).ground;
+  const double far_recall = ground_fraction(scan, ground, [&](std::size_t i) {
+    return sim::is_ground_label(scan.labels[i]) && range_of(scan, i) > 40.0;
+  });
+  print_scores("far_sparse", score(scan, ground));
+  EXPECT_GT(far_recall, 0.85);
+  EXPECT_GT(score(scan, ground).f1(), 0.9);
+}
+
+TEST(GroundSegmenter, OnePlaneLosesFarGroundOnAHill) {
+  // Flat near the sensor, rising 6 degrees beyond 30 m (a hill ahead, ~5 m up at 80 m): every area
+  // fits its own piece; one plane for the scan fits the near flat ground and loses the hill.
+  sim::Scene scene;
+  scene.flat_ground(label::kTerrain).slope(6.f, 30.f, 0.f);
+  for (float x : {-12.f, 10.f, 25.f}) scene.car(x, -4.f, 0.f);
+  const sim::Scan scan = simulate_hdl64(scene);
+  PlaneFitParams on, off;
+  off.enable_area_division = false;
+  const SegmentationResult divided = segment_ground(view_of(scan), on);
+  const SegmentationResult single = segment_ground(view_of(scan), off);
+  EXPECT_EQ(single.planes.size(), 1u);
+  auto far_hill = [&](std::size_t i) {
+    return sim::is_ground_label(scan.labels[i]) && scan.xyz[3 * i] > 40.f;
+  };
+  const double far_on = ground_fraction(scan, divided.ground, far_hill);
+  const double far_off = ground_fraction(scan, single.ground, far_hill);
+  print_scores("hill, area division on", score(scan, divided.ground));
+  print_scores("hill, area division off", score(scan, single.ground));
+  std::printf("  hill recall beyond 40 m: on %.4f off %.4f\n", far_on, far_off);
+  EXPECT_GT(far_on, 0.8);
+  EXPECT_LT(far_off, far_on - 0.3);
+}
+
+TEST(GroundSegmenter, FittingPointScreeningKeepsRoofsAndBoxesOutOfThePlanes) {
+  // Cars and boxes packed around the sensor: without screening, their points seed the areas' planes
+  // and more of them are called ground.
+  sim::Scene scene;
+  scene.flat_ground(label::kRoad);
+  for (int k = 0; k < 24; ++k) {
+    const float a = 0.2618f * static_cast<float>(k), r = 6.f + 2.f * static_cast<float>(k % 5);
+    scene.car(r * std::cos(a), r * std::sin(a), 15.f * static_cast<float>(k));
+  }
+  for (int k = 0; k < 12; ++k) {
+    const float a = 0.5236f * static_cast<float>(k) + 0.2f,
+                r = 20.f + 4.f * static_cast<float>(k % 3);
+    scene.box(r * std::cos(a), r * std::sin(a), 4.f, 4.f, 1.6f, 0.f, label::kBuilding);
+  }
+  const sim::Scan scan = simulate_hdl64(scene);
+  PlaneFitParams on, off;
+  off.enable_fitting_point_screening = false;
+  const auto with = segment_ground(view_of(scan), on).ground;
+  const auto without = segment_ground(view_of(scan), off).ground;
+  auto objects = [&](std::size_t i) {
+    return scan.labels[i] == label::kCar || scan.labels[i] == label::kBuilding;
+  };
+  const double obj_on = ground_fraction(scan, with, objects);
+  const double obj_off = ground_fraction(scan, without, objects);
+  const Confusion c_on = score(scan, with), c_off = score(scan, without);
+  print_scores("objects, screening on", c_on);
+  print_scores("objects, screening off", c_off);
+  std::printf("  object points called ground: on %.4f off %.4f\n", obj_on, obj_off);
+  EXPECT_GT(c_on.f1(), 0.9);
+  // Off, object points seed the planes: more of them are called ground, and the lifted or tilted
+  // planes lose ground too.
+  EXPECT_GT(obj_off, 2 * obj_on);
+  EXPECT_GT(c_on.f1(), c_off.f1() + 0.05);
+}
+
+TEST(GroundSegmenter, BuiltInScenariosReachFloors) {
+  for (const char* name : {"urban_flat", "hills", "tilted_5deg", "crowded", "sparse_vlp16"}) {
+    const sim::Scenario s = sim::scenario(name);
+    const sim::Scan scan = sim::simulate(s, kSeed);
+    PlaneFitParams params;
+    params.sensor_height_m = s.mount.height_m;
+    const auto ground = segment_ground(view_of(scan), params).ground;
+    const Confusion c = score(scan, ground, s.mount.height_m);
+    print_scores(name, c);
+    EXPECT_GT(c.f1(), 0.85) << name;
+  }
+}
+
+// ---- bad input
+// -----------------------------------------------------------------------------------
+
+TEST(GroundSegmenter, NonFinitePointsAreNeverGroundAndCounted) {
+  sim::Scan scan = sim::simulate(sim::scenario("urban_flat"), kSeed);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<std::size_t> corrupted;
+  for (std::size_t i = 0; i < scan.size(); i += 97) {
+    scan.xyz[3 * i + (i % 3)] = (i % 2) ? nan : -inf;
+    corrupted.push_back(i);
+  }
+  const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
+  for (const std::size_t i : corrupted) EXPECT_EQ(result.ground[i], 0) << "point " << i;
+  EXPECT_EQ(result.non_finite_count, corrupted.size());
+  EXPECT_GT(score(scan, result.ground).f1(), 0.85);  // the rest is still segmented
+  // A cloud of nothing but non-finite points.
+  const std::vector<float> all_nan(30, nan);
+  const SegmentationResult none = segment_ground(PointView::packed(all_nan.data(), 10), {});
+  EXPECT_EQ(none.ground, std::vector<std::uint8_t>(10, 0));
+  EXPECT_EQ(none.non_finite_count, 10u);
+}
+
+TEST(GroundSegmenter, EmptyCloudGivesEmptyResult) {
+  const SegmentationResult result = segment_ground(PointView{}, PlaneFitParams{});
+  EXPECT_TRUE(result.ground.empty());
+  EXPECT_EQ(result.planes.size(), AreaGrid(AreaLayout{}).area_count());
+  for (const Plane& p : result.planes) EXPECT_EQ(p.status, AreaStatus::kEmpty);
+  // An empty index list on a non-empty cloud.
+  const std::vector<float> xyz = {5.f, 0.f, -1.73f};
+  const std::int32_t dummy = 0;
+  const SegmentationResult none =
+      segment_ground(PointView::packed(xyz.data(), 1), PlaneFitParams{}, IndexSpan{&dummy, 0});
+  EXPECT_TRUE(none.ground.empty());
+}
+
+TEST(GroundSegmenter, IndexOutOfRangeThrows) {
+  const test::TinyCloud tiny = test::ground_with_boxes(1);
+  const PointView view = PointView::packed(tiny.xyz.data(), tiny.size());
+  for (const std::int32_t bad :
+       {static_cast<std::int32_t>(tiny.size()), -1, std::numeric_limits<std::int32_t>::min()}) {
+    const std::vector<std::int32_t> indices = {0, 1, bad, 2};
+    try {
+      segment_ground(view, PlaneFitParams{}, IndexSpan{indices.data(), indices.size()});
+      FAIL() << "index " << bad << " accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(std::to_string(bad)), std::string::npos)
+          << error.what();
+    }
+  }
+}
+
+TEST(GroundSegmenter, InvalidParamsThrowNamingTheField) {
+  const test::TinyCloud tiny = test::ground_with_boxes(1);
+  const PointView view = PointView::packed(tiny.xyz.data(), tiny.size());
+  PlaneFitParams bad;
+  bad.distance_threshold_m = -1.f;
+  try {
+    segment_ground(view, bad);
+    FAIL() << "negative distance threshold accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("distance_threshold_m"), std::string::npos);
+  }
+  PlaneFitParams nan_height;
+  nan_height.sensor_height_m = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(segment_ground(view, nan_height), std::invalid_argument);
+}
+
+TEST(GroundSegmenter, AllPointsInOneAreaOrOutOfRange) {
+  // Every point in one area: the rest of the grid is empty, the area still fitted.
+  test::Rng rng(9);
+  std::vector<float> xyz;
+  for (int i = 0; i < 500; ++i) {
+    xyz.push_back(static_cast<float>(rng.uniform(5.0, 5.5)));
+    xyz.push_back(static_cast<float>(rng.uniform(0.1, 0.4)));
+    xyz.push_back(static_cast<float>(-1.73 + 0.01 * rng.normal()));
+  }
+  const SegmentationResult one = segment_ground(PointView::packed(xyz.data(), 500), {});
+  std::size_t non_empty = 0, ground = 0;
+  for (const Plane& p : one.planes) non_empty += p.status != AreaStatus::kEmpty;
+  for (const auto g : one.ground) ground += g;
+  EXPECT_EQ(non_empty, 1u);
+  EXPECT_GT(ground, 450u);
+  // Every point beyond max range: classified against the last ring (classify_out_of_range) or not.
+  for (std::size_t i = 0; i < 500; ++i) xyz[3 * i] += 100.f;
+  PlaneFitParams params;
+  const SegmentationResult far = segment_ground(PointView::packed(xyz.data(), 500), params);
+  EXPECT_EQ(far.ground.size(), 500u);
+  params.classify_out_of_range = false;
+  const SegmentationResult far_off = segment_ground(PointView::packed(xyz.data(), 500), params);
+  EXPECT_EQ(far_off.ground, std::vector<std::uint8_t>(500, 0));
+}
+
+}  // namespace
+}  // namespace plane_ground
