@@ -14,3 +14,11 @@ function(plane_ground_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "PLANE_GROUND_DATA_DIR=${PLANE_GROUND_DATA_DIR}")
 endfunction()
+
+# One Google Benchmark executable (manif's pattern): linked to the library and benchmark::benchmark,
+# with the project's warnings. Not a test: run it by hand (bench/bench_main.cpp says how).
+function(plane_ground_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE plane_ground::plane_ground benchmark::benchmark)
+  plane_ground_set_warnings(${name})
+endfunction()

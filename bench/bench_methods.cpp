@@ -1,0 +1,124 @@
+// Every method on the real scans: the plane-fitting core and its PCL filter (1 and 2 threads), and
+// the baselines RANSAC, GPF and R-GPF through their PCL filters, each beside the streaming floor of
+// the same scan.
+#include <algorithm>
+#include <numeric>
+#include <string>
+
+#include <plane_ground/gpf_ground_filter.h>
+#include <plane_ground/ground_segmenter.h>
+#include <plane_ground/plane_fit_ground_filter.h>
+#include <plane_ground/ransac_ground_filter.h>
+
+#include "bench_support.h"
+
+namespace plane_ground::bench {
+namespace {
+
+void set_ground_fraction(benchmark::State& state, std::size_t ground, std::size_t points) {
+  // A sanity figure: a method that found no ground would look fast for the wrong reason.
+  state.counters["ground_fraction"] =
+      points == 0 ? 0.0 : static_cast<double>(ground) / static_cast<double>(points);
+}
+
+/// segment_ground() with a Workspace and a SegmentationResult reused across scans: the core's own
+/// cost and its steady-state allocations, without PCL's filter plumbing.
+void planefit_core(benchmark::State& state, const Input& input, int threads) {
+  const auto points = cloud_or_skip(state, input);
+  if (!points) return;
+  PlaneFitParams params;
+  params.sensor_height_m = input.sensor_height_m;
+  params.num_threads = threads;
+  const PointView view = view_of(*points);
+  Workspace workspace;
+  SegmentationResult result;
+  segment_ground(view, {}, params, workspace, result);  // warm-up: buffers sized, threads started
+  AllocationWindow window;
+  for (auto _ : state) {
+    segment_ground(view, {}, params, workspace, result);
+    benchmark::DoNotOptimize(result.ground.data());
+    benchmark::ClobberMemory();
+  }
+  window.finish(state);
+  set_scan_counters(state, input, points->size());
+  set_ground_fraction(state, std::count(result.ground.begin(), result.ground.end(), 1),
+                      points->size());
+}
+
+/// A filter as a user calls it: setInputCloud once, then filter(pcl::Indices&) per scan (no
+/// setIndices: PCL builds its "fake" indices on the first call and keeps them while the size
+/// holds).
+template <typename Filter>
+void filter_path(benchmark::State& state, const Input& input, Filter& filter) {
+  const auto points = cloud_or_skip(state, input);
+  if (!points) return;
+  filter.setInputCloud(points);
+  pcl::Indices kept;
+  filter.filter(kept);  // warm-up
+  AllocationWindow window;
+  for (auto _ : state) {
+    filter.filter(kept);
+    benchmark::DoNotOptimize(kept.data());
+    benchmark::ClobberMemory();
+  }
+  window.finish(state);
+  set_scan_counters(state, input, points->size());
+  set_ground_fraction(state, kept.size(), points->size());
+}
+
+void planefit_filter(benchmark::State& state, const Input& input, int threads) {
+  PlaneFitParams params;
+  params.sensor_height_m = input.sensor_height_m;
+  params.num_threads = threads;
+  PlaneFitGroundFilter<pcl::PointXYZ> filter(params);
+  filter_path(state, input, filter);
+}
+
+void ransac_filter(benchmark::State& state, const Input& input) {
+  RansacParams params;
+  params.sensor_height_m = input.sensor_height_m;
+  RansacGroundFilter<pcl::PointXYZ> filter(params);
+  filter_path(state, input, filter);
+}
+
+void gpf_filter(benchmark::State& state, const Input& input, bool regionwise) {
+  GpfParams params;
+  params.sensor_height_m = input.sensor_height_m;
+  params.regionwise = regionwise;
+  GpfGroundFilter<pcl::PointXYZ> filter(params);
+  filter_path(state, input, filter);
+}
+
+template <typename Fn>
+void add(const std::string& name, Fn&& fn) {
+  benchmark::RegisterBenchmark(name.c_str(), std::forward<Fn>(fn))
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();  // OpenMP workers: the main thread's CPU time would undercount
+}
+
+}  // namespace
+
+void register_planefit_benchmarks(const Input& input) {
+  for (int threads : {1, 2}) {
+    const std::string suffix = "/" + input.name + "/threads:" + std::to_string(threads);
+    add("planefit_core" + suffix,
+        [input, threads](benchmark::State& state) { planefit_core(state, input, threads); });
+    add("planefit_filter" + suffix,
+        [input, threads](benchmark::State& state) { planefit_filter(state, input, threads); });
+  }
+}
+
+void register_method_benchmarks() {
+  for (const Input& input : real_inputs()) {
+    register_floor(input);
+    register_planefit_benchmarks(input);
+    add("ransac_filter/" + input.name,
+        [input](benchmark::State& state) { ransac_filter(state, input); });
+    add("gpf_filter/" + input.name,
+        [input](benchmark::State& state) { gpf_filter(state, input, false); });
+    add("rgpf_filter/" + input.name,
+        [input](benchmark::State& state) { gpf_filter(state, input, true); });
+  }
+}
+
+}  // namespace plane_ground::bench
