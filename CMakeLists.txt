@@ -46,6 +46,10 @@ add_library(plane_ground
   src/io.cpp
   src/metrics.cpp
   src/plane_fit_ground_filter.cpp
+  src/baseline_params.cpp
+  src/gpf_segmenter.cpp
+  src/ransac_ground_filter.cpp
+  src/gpf_ground_filter.cpp
 )
 add_library(plane_ground::plane_ground ALIAS plane_ground)
 target_include_directories(plane_ground PUBLIC

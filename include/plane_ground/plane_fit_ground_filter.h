@@ -93,14 +93,7 @@ class PlaneFitGroundFilter : public pcl::FilterIndices<PointT> {
 #ifdef PLANE_GROUND_NO_PRECOMPILE
 #include <plane_ground/impl/plane_fit_ground_filter.hpp>
 #else
-#define PLANE_GROUND_EXTERN_FILTER(Filter)                        \
-  extern template class Filter<pcl::PointXYZ>;                    \
-  extern template class Filter<pcl::PointXYZI>;                   \
-  extern template class Filter<pcl::PointXYZRGB>;                 \
-  extern template class Filter<pcl::PointXYZRGBA>;                \
-  extern template class Filter<pcl::PointXYZL>;                   \
-  extern template class Filter<pcl::PointXYZINormal>;             \
-  extern template class Filter<pcl::PointNormal>;
+#include <plane_ground/impl/instantiate.h>
 namespace plane_ground {
 PLANE_GROUND_EXTERN_FILTER(PlaneFitGroundFilter)
 }  // namespace plane_ground

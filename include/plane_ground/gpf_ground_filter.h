@@ -1,0 +1,103 @@
+/// @file gpf_ground_filter.h
+/// @brief GpfGroundFilter: the GPF (Zermas et al. 2017) and R-GPF (ERASOR) baselines of PAPER.md
+/// Table 1 as a drop-in PCL filter.
+///
+/// Thread safety: one filter object must not be used from two threads at once (it reuses its
+/// buffers across calls); separate filter objects are independent and may run concurrently.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <pcl/filters/filter_indices.h>
+#include <pcl/point_types.h>
+
+#include <plane_ground/baseline_params.h>
+#include <plane_ground/gpf_segmenter.h>
+
+namespace plane_ground {
+
+/// Ground Plane Fitting: per segment along x (GPF) or per area of a polar grid (R-GPF, with
+/// GpfParams::regionwise), seeds from the lowest-point representative and an iterative plane fit;
+/// ground = within distance_threshold_m of the region's plane (see GpfParams,
+/// segment_ground_gpf()).
+///
+/// Same contract as PlaneFitGroundFilter: `filter()` keeps the ground points, `setNegative(true)`
+/// the others; `*indices_` is honoured, removed indices are filled when constructed with
+/// `extract_removed_indices = true`, setKeepOrganized(true) works; non-finite points are never
+/// ground.
+///
+/// @code
+///   plane_ground::GpfParams params;
+///   params.regionwise = true;  // R-GPF
+///   plane_ground::GpfGroundFilter<pcl::PointXYZ> filter(params);
+///   filter.setInputCloud(cloud);
+///   filter.filter(ground);
+/// @endcode
+template <typename PointT>
+class GpfGroundFilter : public pcl::FilterIndices<PointT> {
+ protected:
+  using Base = pcl::FilterIndices<PointT>;
+  using typename Base::PointCloud;
+
+ public:
+  using Ptr = std::shared_ptr<GpfGroundFilter<PointT>>;
+  using ConstPtr = std::shared_ptr<const GpfGroundFilter<PointT>>;
+
+  /// @param extract_removed_indices keep the indices that filter() removes (getRemovedIndices())
+  explicit GpfGroundFilter(bool extract_removed_indices = false);
+  /// @throws std::invalid_argument if `params` is invalid (validate())
+  explicit GpfGroundFilter(const GpfParams& params, bool extract_removed_indices = false);
+
+  /// Replaces every parameter. @throws std::invalid_argument naming the bad field.
+  void setParams(const GpfParams& params);
+  const GpfParams& getParams() const { return params_; }
+
+  /// Sensor height above the ground (metres). @throws std::invalid_argument unless finite and > 0.
+  void setSensorHeight(float height_m);
+  float getSensorHeight() const { return params_.sensor_height_m; }
+  /// Classification distance from a region's plane (metres). @throws std::invalid_argument unless >
+  /// 0.
+  void setDistanceThreshold(float distance_m);
+  float getDistanceThreshold() const { return params_.distance_threshold_m; }
+  /// OpenMP threads (0 = all cores). @throws std::invalid_argument if negative.
+  void setNumberOfThreads(int threads);
+  int getNumberOfThreads() const { return params_.num_threads; }
+
+  /// Every region's plane from the last filter() call: segments along x in x order (GPF) or areas
+  /// in AreaGrid id order (R-GPF). Empty before the first call or after a call that failed.
+  const std::vector<Plane>& getPlanes() const { return result_.planes; }
+  /// The whole result of the last call: per-entry ground labels (in `*indices_` order), planes.
+  const SegmentationResult& getResult() const { return result_; }
+  /// The area grid the last R-GPF call used (empty for GPF).
+  const AreaGrid& getAreaGrid() const { return workspace_.grid; }
+
+ protected:
+  using Base::applyFilter;  // keep PCL's applyFilter(PointCloud&), which handles keep-organized
+  void applyFilter(pcl::Indices& indices) override;
+
+  using Base::extract_removed_indices_;
+  using Base::filter_name_;
+  using Base::getClassName;
+  using Base::indices_;
+  using Base::input_;
+  using Base::negative_;
+  using Base::removed_indices_;
+
+ private:
+  GpfParams params_;
+  GpfWorkspace workspace_;
+  SegmentationResult result_;
+};
+
+}  // namespace plane_ground
+
+#ifdef PLANE_GROUND_NO_PRECOMPILE
+#include <plane_ground/impl/gpf_ground_filter.hpp>
+#else
+#include <plane_ground/impl/instantiate.h>
+namespace plane_ground {
+PLANE_GROUND_EXTERN_FILTER(GpfGroundFilter)
+}  // namespace plane_ground
+#endif

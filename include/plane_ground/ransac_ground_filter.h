@@ -1,0 +1,100 @@
+/// @file ransac_ground_filter.h
+/// @brief RansacGroundFilter: the RANSAC baseline (one ground plane per scan, PAPER.md Table 1) as
+/// a drop-in PCL filter.
+///
+/// Thread safety: one filter object must not be used from two threads at once (it reuses its
+/// buffers across calls); separate filter objects are independent and may run concurrently.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <pcl/filters/filter_indices.h>
+#include <pcl/point_types.h>
+
+#include <plane_ground/baseline_params.h>
+#include <plane_ground/ground_segmenter.h>
+#include <plane_ground/plane.h>
+
+namespace plane_ground {
+
+/// One ground plane for the whole scan, found by `pcl::SACSegmentation` (RANSAC,
+/// SACMODEL_PERPENDICULAR_PLANE around +z, eps angle max_angle_deg) among the candidate points of
+/// RansacParams (a height band around the expected ground); a point is ground when its distance to
+/// that plane is below distance_threshold_m, above or below it. Repeatable: PCL's samplers are
+/// seeded with a fixed seed, and the RANSAC search runs on one thread.
+///
+/// Same contract as PlaneFitGroundFilter: `filter()` keeps the ground points, `setNegative(true)`
+/// the others; `*indices_` is honoured, removed indices are filled when constructed with
+/// `extract_removed_indices = true`, setKeepOrganized(true) works; non-finite points are never
+/// ground. No plane found, or a plane further than RansacParams::kMaxHeightErrorM from the expected
+/// ground height: nothing is ground (getPlane().status says kEmpty or kRejectedHeight).
+template <typename PointT>
+class RansacGroundFilter : public pcl::FilterIndices<PointT> {
+ protected:
+  using Base = pcl::FilterIndices<PointT>;
+  using typename Base::PointCloud;
+
+ public:
+  using Ptr = std::shared_ptr<RansacGroundFilter<PointT>>;
+  using ConstPtr = std::shared_ptr<const RansacGroundFilter<PointT>>;
+
+  /// @param extract_removed_indices keep the indices that filter() removes (getRemovedIndices())
+  explicit RansacGroundFilter(bool extract_removed_indices = false);
+  /// @throws std::invalid_argument if `params` is invalid (validate())
+  explicit RansacGroundFilter(const RansacParams& params, bool extract_removed_indices = false);
+
+  /// Replaces every parameter. @throws std::invalid_argument naming the bad field.
+  void setParams(const RansacParams& params);
+  const RansacParams& getParams() const { return params_; }
+
+  /// Sensor height above the ground (metres). @throws std::invalid_argument unless finite and > 0.
+  void setSensorHeight(float height_m);
+  float getSensorHeight() const { return params_.sensor_height_m; }
+  /// Inlier and classification distance (metres). @throws std::invalid_argument unless > 0.
+  void setDistanceThreshold(float distance_m);
+  float getDistanceThreshold() const { return params_.distance_threshold_m; }
+  /// OpenMP threads of the classification pass (0 = all cores). @throws std::invalid_argument if <
+  /// 0.
+  void setNumberOfThreads(int threads);
+  int getNumberOfThreads() const { return params_.num_threads; }
+
+  /// The ground plane of the last filter() call (status kFitted, or kEmpty / kRejectedHeight when
+  /// no plane was accepted); fit_point_count = RANSAC inliers, area_point_count = candidates.
+  const Plane& getPlane() const { return plane_; }
+  /// The same plane as a one-area list, like PlaneFitGroundFilter::getPlanes(); empty before the
+  /// first call or after a call that failed.
+  const std::vector<Plane>& getPlanes() const { return result_.planes; }
+  /// The whole result of the last call: per-entry ground labels (in `*indices_` order), the plane.
+  const SegmentationResult& getResult() const { return result_; }
+
+ protected:
+  using Base::applyFilter;  // keep PCL's applyFilter(PointCloud&), which handles keep-organized
+  void applyFilter(pcl::Indices& indices) override;
+
+  using Base::extract_removed_indices_;
+  using Base::filter_name_;
+  using Base::getClassName;
+  using Base::indices_;
+  using Base::input_;
+  using Base::negative_;
+  using Base::removed_indices_;
+
+ private:
+  RansacParams params_;
+  pcl::Indices candidates_;  ///< reused across calls
+  Plane plane_;
+  SegmentationResult result_;
+};
+
+}  // namespace plane_ground
+
+#ifdef PLANE_GROUND_NO_PRECOMPILE
+#include <plane_ground/impl/ransac_ground_filter.hpp>
+#else
+#include <plane_ground/impl/instantiate.h>
+namespace plane_ground {
+PLANE_GROUND_EXTERN_FILTER(RansacGroundFilter)
+}  // namespace plane_ground
+#endif
