@@ -28,3 +28,6 @@ add_test(NAME consumer_installed_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_installed_package PROPERTIES TIMEOUT 900)
 plane_ground_add_test(test_real_data test_real_data.cpp)
+plane_ground_add_test(test_ransac_ground_filter test_ransac_ground_filter.cpp)
+plane_ground_add_test(test_gpf_ground_filter test_gpf_ground_filter.cpp)
+plane_ground_add_test(test_baselines_real_data test_baselines_real_data.cpp)
