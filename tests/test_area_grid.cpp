@@ -160,6 +160,11 @@ TEST(AreaGrid, RingBoundariesAndOutOfRangeClamping) {
   EXPECT_EQ(grid.ring_of(80.f), rings.size() - 1);
   EXPECT_EQ(grid.ring_of(500.f), rings.size() - 1);
   EXPECT_EQ(grid.ring_of(std::numeric_limits<float>::infinity()), rings.size() - 1);
+  // Finite coordinates whose range overflows to infinity still get the last ring, never one past
+  // it.
+  EXPECT_EQ(grid.area_of(3e38f, 0.f), rings.back().first_area);
+  EXPECT_GE(grid.area_of(-3e38f, -3e38f), rings.back().first_area);
+  EXPECT_LT(grid.area_of(-3e38f, -3e38f), grid.area_count());
   EXPECT_EQ(grid.area_of(0.5f, 0.f), rings.front().first_area);
   EXPECT_EQ(grid.area_of(0.f, 0.f), rings.front().first_area);
   EXPECT_EQ(grid.area_of(200.f, 0.f), rings.back().first_area);
