@@ -29,6 +29,8 @@ include(cmake/plane_ground_helpers.cmake)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common filters sample_consensus segmentation io)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(yaml-cpp REQUIRED)  # parameter files (src/params_yaml.cpp only)
+find_package(PNG REQUIRED)  # bird's-eye images (src/bev.cpp only)
 
 if(PLANE_GROUND_SANITIZE)
   add_compile_options(-fsanitize=${PLANE_GROUND_SANITIZE} -fno-sanitize-recover=all
@@ -46,6 +48,9 @@ add_library(plane_ground
   src/io.cpp
   src/metrics.cpp
   src/plane_fit_ground_filter.cpp
+  src/cloud_io.cpp
+  src/params_yaml.cpp
+  src/bev.cpp
   src/baseline_params.cpp
   src/gpf_segmenter.cpp
   src/ransac_ground_filter.cpp
@@ -62,6 +67,8 @@ target_include_directories(plane_ground SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(plane_ground PUBLIC ${PCL_DEFINITIONS})
 set_target_properties(plane_ground PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME plane_ground)
 plane_ground_set_warnings(plane_ground)
+# Implementation details of the tools' I/O: no public header includes them.
+target_link_libraries(plane_ground PRIVATE yaml-cpp PNG::PNG)
 
 # The LiDAR simulator (scenes with exact per-point labels): used by the tests, the demo, the benchmarks.
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/sim/CMakeLists.txt)

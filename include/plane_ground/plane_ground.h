@@ -4,11 +4,14 @@
 
 #include <plane_ground/area_grid.h>
 #include <plane_ground/baseline_params.h>
+#include <plane_ground/bev.h>
+#include <plane_ground/cloud_io.h>
 #include <plane_ground/gpf_ground_filter.h>
 #include <plane_ground/gpf_segmenter.h>
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/io.h>
 #include <plane_ground/metrics.h>
+#include <plane_ground/params_yaml.h>
 #include <plane_ground/plane.h>
 #include <plane_ground/plane_fit_ground_filter.h>
 #include <plane_ground/plane_fit_params.h>

@@ -1,0 +1,165 @@
+// Metrics against confusion counts worked out by hand, for every preset and both rules.
+#include <cstdint>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <plane_ground/metrics.h>
+
+namespace {
+
+using plane_ground::Confusion;
+using plane_ground::EvaluationRule;
+using plane_ground::LabelPreset;
+using plane_ground::MeanMetrics;
+using plane_ground::PointView;
+using plane_ground::Truth;
+
+// Class ids of one preset, picked to exercise every branch of its class map.
+struct PresetCase {
+  LabelPreset preset;
+  std::uint32_t ground_a, ground_b;       // ground classes
+  std::uint32_t other_a, other_b;         // non-ground classes
+  std::uint32_t vegetation;               // vegetation: rule-dependent
+  std::uint32_t ignored_a, ignored_b;     // left out under both rules
+  std::vector<std::uint32_t> all_ground;  // every ground class of the README
+  float sensor_height_m;
+};
+
+class MetricsByPreset : public ::testing::TestWithParam<PresetCase> {};
+
+// The hand-made frame, one point per line:
+//   point  class       z        predicted   patchwork++   patchwork
+//   0      ground_a    -h       ground      TP            TP
+//   1      ground_b    -h       non-ground  FN            FN
+//   2      other_a     0        ground      FP            FP
+//   3      other_b     0        non-ground  TN            TN
+//   4      vegetation  -0.8 h   ground      ignored       TP (below -0.75 h)
+//   5      vegetation  -0.7 h   ground      ignored       FP (above -0.75 h)
+//   6      vegetation  -0.9 h   non-ground  ignored       FN
+//   7      ignored_a   -h       ground      ignored       ignored
+//   8      ignored_b   0        non-ground  ignored       ignored
+//   9      ground_a    (0,0,0)  non-ground  padding       padding
+//   10     ground_b    -h       ground      TP            TP
+TEST_P(MetricsByPreset, ConfusionMatchesHandCountsUnderBothRules) {
+  const PresetCase& c = GetParam();
+  const float h = c.sensor_height_m;
+  const std::vector<float> xyz = {5, 0,  -h, 6,         0,  -h, 7,         0,  0,  8,         0,
+                                  0, 9,  0,  -0.8f * h, 10, 0,  -0.7f * h, 11, 0,  -0.9f * h, 12,
+                                  0, -h, 13, 0,         0,  0,  0,         0,  14, 0,         -h};
+  const std::vector<std::uint32_t> labels = {c.ground_a,   c.ground_b,   c.other_a,    c.other_b,
+                                             c.vegetation, c.vegetation, c.vegetation, c.ignored_a,
+                                             c.ignored_b,  c.ground_a,   c.ground_b};
+  const std::vector<std::uint8_t> predicted = {1, 0, 1, 0, 1, 1, 0, 1, 0, 0, 1};
+  const PointView view = PointView::packed(xyz.data(), labels.size());
+
+  const Confusion pp = plane_ground::score_frame(view, predicted, labels, c.preset,
+                                                 EvaluationRule::kPatchworkPlusPlus, h);
+  EXPECT_EQ(pp.true_positive, 2u);
+  EXPECT_EQ(pp.false_negative, 1u);
+  EXPECT_EQ(pp.false_positive, 1u);
+  EXPECT_EQ(pp.true_negative, 1u);
+  EXPECT_DOUBLE_EQ(pp.precision(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(pp.recall(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(pp.f1(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(pp.accuracy(), 3.0 / 5.0);
+
+  const Confusion pw =
+      plane_ground::score_frame(view, predicted, labels, c.preset, EvaluationRule::kPatchwork, h);
+  EXPECT_EQ(pw.true_positive, 3u);
+  EXPECT_EQ(pw.false_negative, 2u);
+  EXPECT_EQ(pw.false_positive, 2u);
+  EXPECT_EQ(pw.true_negative, 1u);
+  EXPECT_DOUBLE_EQ(pw.precision(), 3.0 / 5.0);
+  EXPECT_DOUBLE_EQ(pw.recall(), 3.0 / 5.0);
+  EXPECT_DOUBLE_EQ(pw.f1(), 3.0 / 5.0);
+  EXPECT_DOUBLE_EQ(pw.accuracy(), 4.0 / 8.0);
+}
+
+TEST_P(MetricsByPreset, EveryGroundClassIsGroundUnderBothRules) {
+  const PresetCase& c = GetParam();
+  for (const std::uint32_t label : c.all_ground) {
+    for (const EvaluationRule rule :
+         {EvaluationRule::kPatchworkPlusPlus, EvaluationRule::kPatchwork})
+      EXPECT_EQ(plane_ground::ground_truth(label, c.preset, rule, 0.f, c.sensor_height_m),
+                Truth::kGround)
+          << "class " << label << " of " << plane_ground::to_string(c.preset);
+  }
+  EXPECT_FLOAT_EQ(plane_ground::default_sensor_height(c.preset), c.sensor_height_m);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Presets, MetricsByPreset,
+    ::testing::Values(
+        // SemanticKITTI: ground 40 44 48 49 60 72; vegetation 70; left out 0 unlabeled, 1 outlier.
+        PresetCase{
+            LabelPreset::kSemanticKitti, 40, 48, 10, 50, 70, 0, 1, {40, 44, 48, 49, 60, 72}, 1.73f},
+        // nuScenes-lidarseg: ground 24-27; vegetation 30; left out 0 noise, 31 ego vehicle.
+        PresetCase{LabelPreset::kNuScenes, 24, 27, 17, 28, 30, 0, 31, {24, 25, 26, 27}, 1.84f},
+        // RELLIS-3D: ground 1 3 10 23 31 33 34; vegetation 4 tree (and 19 bush); left out 0 void.
+        PresetCase{
+            LabelPreset::kRellis3d, 3, 34, 8, 17, 4, 0, 0, {1, 3, 10, 23, 31, 33, 34}, 1.3f}),
+    [](const auto& info) { return std::string(plane_ground::to_string(info.param.preset)); });
+
+TEST(Metrics, RellisBushIsVegetationLikeTree) {
+  EXPECT_EQ(plane_ground::ground_truth(19, LabelPreset::kRellis3d,
+                                       EvaluationRule::kPatchworkPlusPlus, -2.f, 1.3f),
+            Truth::kIgnored);
+  EXPECT_EQ(plane_ground::ground_truth(19, LabelPreset::kRellis3d, EvaluationRule::kPatchwork, -2.f,
+                                       1.3f),
+            Truth::kGround);
+  EXPECT_EQ(
+      plane_ground::ground_truth(19, LabelPreset::kRellis3d, EvaluationRule::kPatchwork, 0.f, 1.3f),
+      Truth::kNonGround);
+}
+
+TEST(Metrics, EmptyCountsHaveDocumentedValues) {
+  const Confusion none;
+  EXPECT_DOUBLE_EQ(none.precision(), 1.0);
+  EXPECT_DOUBLE_EQ(none.recall(), 1.0);
+  EXPECT_DOUBLE_EQ(none.accuracy(), 1.0);
+  Confusion all_wrong;
+  all_wrong.false_positive = 3;
+  all_wrong.false_negative = 2;
+  EXPECT_DOUBLE_EQ(all_wrong.precision(), 0.0);
+  EXPECT_DOUBLE_EQ(all_wrong.recall(), 0.0);
+  EXPECT_DOUBLE_EQ(all_wrong.f1(), 0.0);
+  EXPECT_DOUBLE_EQ(all_wrong.accuracy(), 0.0);
+}
+
+TEST(Metrics, MeanIsOverFramesAndMergesExactly) {
+  Confusion a;  // P 1/2, R 1, accuracy 1/2
+  a.true_positive = 1;
+  a.false_positive = 1;
+  Confusion b;  // P 1, R 1/3, accuracy 1/3 (TP 1, FN 2)
+  b.true_positive = 1;
+  b.false_negative = 2;
+  MeanMetrics whole;
+  whole.add(a);
+  whole.add(b);
+  EXPECT_EQ(whole.frames, 2u);
+  EXPECT_DOUBLE_EQ(whole.precision(), (0.5 + 1.0) / 2);
+  EXPECT_DOUBLE_EQ(whole.recall(), (1.0 + 1.0 / 3) / 2);
+  EXPECT_DOUBLE_EQ(whole.accuracy(), (0.5 + 1.0 / 3) / 2);
+  EXPECT_DOUBLE_EQ(whole.f1(), (2 * 0.5 / 1.5 + 2 * (1.0 / 3) / (4.0 / 3)) / 2);
+  // The mean of frame means, not the metric of summed counts (which would give P 2/3).
+  EXPECT_NE(whole.precision(), 2.0 / 3.0);
+
+  MeanMetrics first, second;
+  first.add(a);
+  second.add(b);
+  first += second;
+  EXPECT_EQ(first.frames, whole.frames);
+  EXPECT_DOUBLE_EQ(first.f1(), whole.f1());
+  EXPECT_DOUBLE_EQ(first.precision(), whole.precision());
+}
+
+TEST(Metrics, MismatchedSizesAreAnError) {
+  const std::vector<float> xyz = {1, 0, 0, 2, 0, 0};
+  EXPECT_THROW(plane_ground::score_frame(PointView::packed(xyz.data(), 2), {1}, {40, 40},
+                                         LabelPreset::kSemanticKitti,
+                                         EvaluationRule::kPatchworkPlusPlus, 1.73f),
+               std::invalid_argument);
+}
+
+}  // namespace
