@@ -35,3 +35,18 @@ plane_ground_add_test(test_cloud_io test_cloud_io.cpp)
 plane_ground_add_test(test_params_yaml test_params_yaml.cpp)
 plane_ground_add_test(test_metrics test_metrics.cpp)
 plane_ground_add_test(test_bev test_bev.cpp)
+
+# CLI smoke tests of the tools (exit codes, outputs, shard + merge = one run): test_tools_cli.cmake.
+if(PLANE_GROUND_BUILD_EXAMPLES)  # the tools are defined later (examples/), known at generate time
+  add_executable(json_metrics_close json_metrics_close.cpp)
+  target_link_libraries(json_metrics_close PRIVATE yaml-cpp)
+  foreach(mode errors config_round_trip demo simulate real_pcd eval shard_merge)
+    add_test(NAME tools_cli_${mode}
+             COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSEGMENT=$<TARGET_FILE:plane_ground_segment>
+                     -DEVAL=$<TARGET_FILE:plane_ground_eval>
+                     -DCOMPARE=$<TARGET_FILE:json_metrics_close> -DDATA=${PLANE_GROUND_DATA_DIR}
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tools_cli_${mode}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/test_tools_cli.cmake)
+    set_tests_properties(tools_cli_${mode} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: real scans")
+  endforeach()
+endif()

@@ -1,0 +1,306 @@
+// plane_ground_segment: segments the ground out of one scan file and writes it labelled.
+// See usage() for the options; DESIGN.md "Tools" for what it is for.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+
+#include <plane_ground/bev.h>
+#include <plane_ground/cloud_io.h>
+#include <plane_ground/metrics.h>
+#include <plane_ground/params_yaml.h>
+
+#ifdef PLANE_GROUND_HAVE_SIM
+#include <plane_ground/sim/simulator.h>
+#endif
+
+#include "cli.h"
+#include "methods.h"
+
+namespace fs = std::filesystem;
+using namespace plane_ground;
+using namespace plane_ground::tools;
+
+namespace {
+
+void usage(std::ostream& out) {
+  out << "Usage: plane_ground_segment INPUT [options]\n"
+         "       plane_ground_segment --demo [options]\n"
+         "       plane_ground_segment --simulate SCENARIO [--sensor MODEL] [--seed N] -o OUT.pcd\n"
+         "       plane_ground_segment --print-config [--method M] [--config P.yaml]\n"
+         "\n"
+         "Segments the ground out of a LiDAR scan. INPUT is a .pcd (ascii, binary or\n"
+         "binary_compressed; any fields with x, y, z; organized or not), a .ply or a KITTI .bin.\n"
+         "The output keeps every input field and adds `label` (1 ground, 0 non-ground), binary "
+         ".pcd.\n"
+         "\n"
+         "Options:\n"
+         "  -o, --output OUT.pcd   labelled cloud (default: <input stem>_labeled.pcd here)\n"
+         "  --method M             "
+      << method_list()
+      << " (default planefit)\n"
+         "  --config P.yaml        parameters of the method (see --print-config)\n"
+         "  --print-config         write the method's parameters as YAML to stdout and exit\n"
+         "  --ground G.pcd         also write the ground points alone\n"
+         "  --nonground N.pcd      also write the non-ground points alone\n"
+         "  --bev B.png            bird's-eye picture: ground, non-ground, area grid, scale bar\n"
+         "  --sensor-height H      sensor height above the ground, metres (overrides the config)\n"
+         "  --threads N            OpenMP threads, 0 = all cores (overrides the config)\n"
+         "  --label-type T         uint8 (default) or uint32 for the label field\n"
+         "  --demo                 segment a built-in synthetic street scan; writes\n"
+         "                         demo_labeled.pcd and demo_bev.png here (or -o / --bev)\n"
+         "  --simulate SCENARIO    write a simulated scan whose `label` is the simulator's class\n"
+         "                         (SemanticKITTI ids) to -o, and print the method's scores on it\n"
+         "  --sensor MODEL         sensor model for --simulate (default: the scenario's)\n"
+         "  --seed N               noise seed for --demo / --simulate (default 1)\n"
+         "  -h, --help             this text\n"
+         "\n"
+         "Prints one line: points in, ground, non-ground, milliseconds of the filter call.\n"
+         "Exit status: 0 success, 1 failure (bad file, bad parameters), 2 bad command line.\n";
+}
+
+struct Options {
+  std::string input;
+  std::string output;
+  std::string method = "planefit";
+  std::string config;
+  bool print_config = false;
+  std::string ground_out, nonground_out, bev_out;
+  MethodOverrides overrides;
+  LabelFieldType label_type = LabelFieldType::kUint8;
+  bool demo = false;
+  std::string simulate, sensor;
+  std::uint64_t seed = 1;
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-o" || a == "--output") {
+      o.output = option_value(argc, argv, i);
+    } else if (a == "--method") {
+      o.method = option_value(argc, argv, i);
+      const auto& names = method_names();
+      if (std::find(names.begin(), names.end(), o.method) == names.end())
+        throw UsageError("--method: unknown method '" + o.method + "' (expected " + method_list() +
+                         ")");
+    } else if (a == "--config") {
+      o.config = option_value(argc, argv, i);
+    } else if (a == "--print-config") {
+      o.print_config = true;
+    } else if (a == "--ground") {
+      o.ground_out = option_value(argc, argv, i);
+    } else if (a == "--nonground") {
+      o.nonground_out = option_value(argc, argv, i);
+    } else if (a == "--bev") {
+      o.bev_out = option_value(argc, argv, i);
+    } else if (a == "--sensor-height") {
+      const float h = parse_float(a, option_value(argc, argv, i));
+      if (!(h > 0.f)) throw UsageError("--sensor-height must be > 0 metres");
+      o.overrides.sensor_height_m = h;
+    } else if (a == "--threads") {
+      o.overrides.num_threads =
+          static_cast<int>(parse_int(a, option_value(argc, argv, i), 0, 4096));
+    } else if (a == "--label-type") {
+      const std::string t = option_value(argc, argv, i);
+      if (t == "uint8") {
+        o.label_type = LabelFieldType::kUint8;
+      } else if (t == "uint32") {
+        o.label_type = LabelFieldType::kUint32;
+      } else {
+        throw UsageError("--label-type: '" + t + "' (expected uint8 or uint32)");
+      }
+    } else if (a == "--demo") {
+      o.demo = true;
+    } else if (a == "--simulate") {
+      o.simulate = option_value(argc, argv, i);
+    } else if (a == "--sensor") {
+      o.sensor = option_value(argc, argv, i);
+    } else if (a == "--seed") {
+      o.seed = static_cast<std::uint64_t>(parse_int(a, option_value(argc, argv, i), 0, 1L << 62));
+    } else if (!a.empty() && a[0] == '-' && a != "-") {
+      throw UsageError("unknown option '" + a + "'");
+    } else if (o.input.empty()) {
+      o.input = a;
+    } else {
+      throw UsageError("one INPUT only (got '" + o.input + "' and '" + a + "')");
+    }
+  }
+  const int modes = (!o.input.empty()) + o.demo + !o.simulate.empty();
+  if (!o.print_config && modes == 0) throw UsageError("no INPUT given (or --demo / --simulate)");
+  if (modes > 1) throw UsageError("give one of INPUT, --demo and --simulate");
+  if (!o.simulate.empty() && o.output.empty())
+    throw UsageError("--simulate needs -o OUT.pcd for the simulated scan");
+  if (!o.sensor.empty() && o.simulate.empty()) throw UsageError("--sensor goes with --simulate");
+  return o;
+}
+
+struct Segmented {
+  pcl::Indices ground;
+  std::vector<std::uint32_t> labels;  // one per point: 1 ground
+  double ms = 0;
+};
+
+Segmented segment(Method& method, const pcl::PointCloud<pcl::PointXYZ>& xyz) {
+  // The filter keeps a shared pointer; the cloud outlives the call, so a non-owning one will do.
+  const pcl::PointCloud<pcl::PointXYZ>::ConstPtr cloud(&xyz, [](const auto*) {});
+  Segmented s;
+  method.filter->setInputCloud(cloud);
+  const auto start = std::chrono::steady_clock::now();
+  method.filter->filter(s.ground);
+  s.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  s.labels.assign(xyz.size(), 0u);
+  for (const auto i : s.ground) s.labels[static_cast<std::size_t>(i)] = 1u;
+  return s;
+}
+
+pcl::Indices complement(const pcl::Indices& ground, std::size_t n) {
+  std::vector<bool> is_ground(n, false);
+  for (const auto i : ground) is_ground[static_cast<std::size_t>(i)] = true;
+  pcl::Indices rest;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!is_ground[i]) rest.push_back(static_cast<pcl::index_t>(i));
+  return rest;
+}
+
+void write_bev(const std::string& path, const Method& method,
+               const pcl::PointCloud<pcl::PointXYZ>& xyz,
+               const std::vector<std::uint32_t>& labels) {
+  std::vector<std::uint8_t> ground(labels.begin(), labels.end());
+  BevOptions options;
+  options.layout = method.layout;
+  write_png(path,
+            render_bev(PointView(&xyz[0].x, xyz.size(), sizeof(pcl::PointXYZ)), ground, options));
+}
+
+// The outputs every mode shares: labelled cloud, ground / non-ground subsets, picture, summary
+// line.
+void write_outputs(const Options& o, const std::string& name, const std::string& output,
+                   const std::string& bev, Method& method, const LoadedCloud& cloud,
+                   const Segmented& s) {
+  if (!output.empty()) {
+    const pcl::PCLPointCloud2 labelled = with_label_field(cloud.fields, s.labels, o.label_type);
+    write_pcd_binary(output, labelled);
+    if (!o.ground_out.empty()) write_pcd_binary(o.ground_out, select_points(labelled, s.ground));
+    if (!o.nonground_out.empty())
+      write_pcd_binary(o.nonground_out,
+                       select_points(labelled, complement(s.ground, cloud.xyz.size())));
+  }
+  if (!bev.empty()) write_bev(bev, method, cloud.xyz, s.labels);
+  std::printf("%s: %zu points in, %zu ground, %zu non-ground, %.2f ms (%s)\n", name.c_str(),
+              cloud.xyz.size(), s.ground.size(), cloud.xyz.size() - s.ground.size(), s.ms,
+              method.name.c_str());
+}
+
+#ifdef PLANE_GROUND_HAVE_SIM
+// A simulated scan as a file would hold it: x, y, z and the simulator's class as `class_field`.
+LoadedCloud cloud_of(const sim::Scan& scan, const std::string& class_field) {
+  LoadedCloud cloud;
+  cloud.xyz.resize(scan.size());
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    cloud.xyz[i].x = scan.xyz[3 * i];
+    cloud.xyz[i].y = scan.xyz[3 * i + 1];
+    cloud.xyz[i].z = scan.xyz[3 * i + 2];
+  }
+  cloud.xyz.width = scan.width;
+  cloud.xyz.height = scan.height;
+  cloud.xyz.is_dense = scan.height == 1;
+  cloud.fields =
+      with_label_field(packed_xyz_fields(cloud.xyz), scan.labels, LabelFieldType::kUint32);
+  cloud.fields.fields.back().name = class_field;
+  return cloud;
+}
+
+void print_scores(const LoadedCloud& cloud, const sim::Scan& scan, const Segmented& s,
+                  float sensor_height_m) {
+  std::vector<std::uint8_t> predicted(s.labels.begin(), s.labels.end());
+  const Confusion c = score_frame(
+      PointView(&cloud.xyz[0].x, cloud.xyz.size(), sizeof(pcl::PointXYZ)), predicted, scan.labels,
+      LabelPreset::kSemanticKitti, EvaluationRule::kPatchworkPlusPlus, sensor_height_m);
+  std::printf(
+      "vs ground truth (patchwork++ rule): precision %.2f  recall %.2f  F1 %.2f  "
+      "accuracy %.2f (%%)\n",
+      100 * c.precision(), 100 * c.recall(), 100 * c.f1(), 100 * c.accuracy());
+}
+#endif
+
+int run(const Options& o) {
+  const std::string yaml = o.config.empty() ? std::string() : read_text_file(o.config);
+  MethodOverrides overrides = o.overrides;
+  Method method = make_method(o.method, yaml, o.config, overrides);
+  if (o.print_config) {
+    std::cout << method.params_yaml;
+    return 0;
+  }
+
+  if (o.demo || !o.simulate.empty()) {
+#ifdef PLANE_GROUND_HAVE_SIM
+    sim::Scenario scenario = sim::scenario(o.demo ? "urban_flat" : o.simulate);
+    if (!o.sensor.empty()) scenario.sensor = sim::sensor_model(o.sensor);
+    // The simulator knows the mount: the method starts from the true height (config and
+    // --sensor-height still win).
+    overrides.default_sensor_height_m = scenario.mount.height_m;
+    method = make_method(o.method, yaml, o.config, overrides);
+    const sim::Scan scan = sim::simulate(scenario, o.seed);
+    const LoadedCloud cloud = cloud_of(scan, o.demo ? "class" : "label");
+    const Segmented s = segment(method, cloud.xyz);
+    if (o.demo) {
+      const std::string output = o.output.empty() ? "demo_labeled.pcd" : o.output;
+      const std::string bev = o.bev_out.empty() ? "demo_bev.png" : o.bev_out;
+      write_outputs(o, "demo (" + scenario.name + ")", output, bev, method, cloud, s);
+      std::printf("wrote %s and %s\n", output.c_str(), bev.c_str());
+    } else {
+      write_pcd_binary(o.output, cloud.fields);
+      write_outputs(o, "simulated " + scenario.name + " (" + scenario.sensor.name + ")", "",
+                    o.bev_out, method, cloud, s);
+      std::printf("wrote %s (label = simulator class)\n", o.output.c_str());
+    }
+    print_scores(cloud, scan, s, method.sensor_height_m);
+    return 0;
+#else
+    std::cerr << "plane_ground_segment: built without the simulator (plane_ground_sim), so "
+                 "--demo and --simulate are unavailable\n";
+    return 1;
+#endif
+  }
+
+  const LoadedCloud cloud = read_cloud(o.input);
+  const Segmented s = segment(method, cloud.xyz);
+  const std::string output =
+      o.output.empty() ? fs::path(o.input).stem().string() + "_labeled.pcd" : o.output;
+  write_outputs(o, o.input, output, o.bev_out, method, cloud, s);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      usage(std::cout);
+      return 0;
+    }
+  }
+  // PCL's readers log warnings for ordinary files (e.g. unknown fields); errors still show.
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+  try {
+    return run(parse(argc, argv));
+  } catch (const UsageError& e) {
+    std::cerr << "plane_ground_segment: " << e.what() << "\n(see plane_ground_segment --help)\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "plane_ground_segment: " << e.what() << '\n';
+    return 1;
+  }
+}
