@@ -11,6 +11,14 @@
 namespace plane_ground::sim {
 namespace {
 
+// Below-ground returns (multipath) as a fraction of the ground returns. Measured on the project's
+// real scans: SemanticKITTI 00 frames 0-2 label 4-14 points a scan as outliers (0.006-0.02 percent
+// of the ~67k ground points), most of them at or above the road, a few 8-12 m under it. With the
+// 0.2-0.3 percent used before, ~200 returns a scan lay 0.5-3 m under a flat road, the lowest points
+// of the scan: GPF seeded its one plane on them and found no ground on urban_flat (F1 0.15 percent,
+// against 98 on the real KITTI scans), a failure the real data does not show.
+constexpr float kReflectionFraction = 0.0002f;
+
 // A straight street along x: a 10 m road with 12 cm curbs, 4 m sidewalks, terrain behind them,
 // buildings with gaps 10-16 m away, parked and moving cars, poles, trees and pedestrians.
 Scene urban_street() {
@@ -22,7 +30,7 @@ Scene urban_street() {
       .ground_patch(-200.f, -200.f, 200.f, -9.f, label::kTerrain)
       .ground_patch(-45.f, -5.f, 40.f, -2.8f, label::kParking)
       .pothole(9.f, 1.2f, 0.5f, 0.08f)
-      .reflections(0.003f);
+      .reflections(kReflectionFraction);
   // Buildings: {x start, x end, facade distance, height} per side; 12 m deep.
   struct Block {
     float x0, x1, facade, height;
@@ -61,7 +69,7 @@ Scene hills() {
       .slope(10.f, 20.f, 250.f)  // a 10 deg rise behind-right
       .slope(-6.f, 25.f, 130.f)  // falling away behind-left
       .ground_patch(-200.f, -2.5f, 200.f, 2.5f, label::kOtherGround)  // a dirt track
-      .reflections(0.002f);
+      .reflections(kReflectionFraction);
   detail::CounterRng rng(0x68696c6c7331ull);
   for (int i = 0; i < 120; ++i) {
     const double r = 7.0 + 60.0 * rng.uniform(), a = 6.283185307179586 * rng.uniform();
@@ -80,7 +88,7 @@ Scene hills() {
 
 Scene wall_close() {
   Scene s;
-  s.flat_ground(label::kRoad).curb(-5.f, 0.12f).reflections(0.003f);
+  s.flat_ground(label::kRoad).curb(-5.f, 0.12f).reflections(kReflectionFraction);
   s.wall(-60.f, 1.15f, 60.f, 1.15f, 3.f, 0.3f);  // face at y = +1.0 m
   for (float x : {-25.f, -14.f, 6.f, 19.f}) s.car(x, -3.2f, 0.f);
   for (float x : {-70.f, -35.f, 10.f, 45.f})
@@ -96,7 +104,7 @@ Scene curbs() {
       .curb(9.f, 0.15f, label::kTerrain)        // a raised planter behind the sidewalk
       .curb(-3.5f, 0.10f)                       // 10 cm curb on the right
       .curb(-7.5f, 0.15f, label::kOtherGround)  // a second, raised walkway
-      .reflections(0.003f);
+      .reflections(kReflectionFraction);
   s.box(0.f, 20.f, 80.f, 10.f, 10.f, 0.f, label::kBuilding);
   s.box(5.f, -18.f, 70.f, 8.f, 7.f, 0.f, label::kBuilding);
   for (float x : {-20.f, 11.f, 24.f}) s.car(x, -2.4f, 0.f);
@@ -109,7 +117,7 @@ Scene crowded() {
   Scene s;
   s.flat_ground(label::kRoad)
       .ground_patch(-200.f, -200.f, 200.f, -5.f, label::kParking)
-      .reflections(0.003f)
+      .reflections(kReflectionFraction)
       .ego_vehicle(4.5f, 1.8f, 1.5f);
   s.car(4.8f, 0.f, 0.f).car(-5.0f, 0.1f, 0.f).car(0.3f, 3.1f, 0.f).car(5.6f, 3.2f, 2.f);
   s.car(-5.2f, 3.0f, -3.f).car(0.f, -3.2f, 180.f).car(5.8f, -3.3f, 180.f).car(-6.f, -3.4f, 178.f);
@@ -126,7 +134,7 @@ Scene far_sparse() {
   s.flat_ground(label::kTerrain)
       .rolling_hills(0.4f, 80.f, 5)
       .ground_patch(-50.f, -16.f, 50.f, 16.f, label::kParking)
-      .reflections(0.002f)
+      .reflections(kReflectionFraction)
       .ego_vehicle(4.5f, 1.8f, 1.5f);
   // Perpendicular parking rows 6 m to both sides and cars 6 m ahead and behind across the aisle:
   // the rays that clear their roofs land beyond ~45 m, the ego vehicle hides the steeper ones.
