@@ -35,6 +35,10 @@ plane_ground_add_test(test_cloud_io test_cloud_io.cpp)
 plane_ground_add_test(test_params_yaml test_params_yaml.cpp)
 plane_ground_add_test(test_metrics test_metrics.cpp)
 plane_ground_add_test(test_bev test_bev.cpp)
+plane_ground_add_test(test_simulator test_simulator.cpp)
+target_link_libraries(test_simulator PRIVATE plane_ground_sim)
+plane_ground_add_test(test_scenarios test_scenarios.cpp)
+target_link_libraries(test_scenarios PRIVATE plane_ground_sim)
 
 # CLI smoke tests of the tools (exit codes, outputs, shard + merge = one run): test_tools_cli.cmake.
 if(PLANE_GROUND_BUILD_EXAMPLES)  # the tools are defined later (examples/), known at generate time
