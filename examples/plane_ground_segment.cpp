@@ -48,7 +48,8 @@ void usage(std::ostream& out) {
       << method_list()
       << " (default planefit)\n"
          "  --config P.yaml        parameters of the method (see --print-config)\n"
-         "  --print-config         write the method's parameters as YAML to stdout and exit\n"
+         "  --print-config         write the method's parameters as YAML to stdout and exit (the\n"
+         "                         defaults, or as --config and the options above set them)\n"
          "  --ground G.pcd         also write the ground points alone\n"
          "  --nonground N.pcd      also write the non-ground points alone\n"
          "  --bev B.png            bird's-eye picture: ground, non-ground, area grid, scale bar\n"

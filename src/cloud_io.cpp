@@ -85,6 +85,10 @@ void check_pcd_header(pcl::PCDReader& reader, const std::string& path) {
 
 pcl::PCLPointCloud2 read_pcl_file(const std::string& path, bool ply) {
   pcl::PCLPointCloud2 cloud;
+  if (!ply) {
+    pcl::PCDReader reader;
+    check_pcd_header(reader, path);
+  }
   int status = 0;
   try {
     if (ply) {
@@ -95,7 +99,6 @@ pcl::PCLPointCloud2 read_pcl_file(const std::string& path, bool ply) {
       status = reader.read(path, cloud, origin, orientation, version);
     } else {
       pcl::PCDReader reader;
-      check_pcd_header(reader, path);
       status = reader.read(path, cloud);
     }
   } catch (const pcl::PCLException& e) {
