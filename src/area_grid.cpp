@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "fast_math.h"
@@ -14,16 +15,19 @@ namespace {
 constexpr std::uint64_t kMaxAreas = 10'000'000;
 }  // namespace
 
-void AreaLayout::validate(const std::string& prefix) const {
+void AreaLayout::validate(const char* prefix_text) const {
+  // A view, not a std::string: validate() runs on every segment_ground() call, whose steady state
+  // allocates nothing; strings are built only to report an error.
+  const auto prefix = [prefix_text] { return std::string(prefix_text); };
   if (!std::isfinite(min_range_m) || min_range_m < 0.f)
-    throw std::invalid_argument(prefix + ".min_range_m must be finite and >= 0");
-  if (zones.empty()) throw std::invalid_argument(prefix + ".zones must hold at least one zone");
+    throw std::invalid_argument(prefix() + ".min_range_m must be finite and >= 0");
+  if (zones.empty()) throw std::invalid_argument(prefix() + ".zones must hold at least one zone");
   float inner = min_range_m;
   std::uint64_t areas = 0;
   for (std::size_t i = 0; i < zones.size(); ++i) {
     // Built only on error: validate() runs on every segment_ground() call, whose steady state
     // allocates nothing (DESIGN.md).
-    const auto name = [&] { return prefix + ".zones[" + std::to_string(i) + "]"; };
+    const auto name = [&] { return prefix() + ".zones[" + std::to_string(i) + "]"; };
     const Zone& zone = zones[i];
     if (!std::isfinite(zone.outer_radius_m) || zone.outer_radius_m <= inner)
       throw std::invalid_argument(name() + ".outer_radius_m must be finite and greater than the " +
@@ -32,7 +36,7 @@ void AreaLayout::validate(const std::string& prefix) const {
     if (zone.sectors == 0) throw std::invalid_argument(name() + ".sectors must be >= 1");
     areas += static_cast<std::uint64_t>(zone.rings) * zone.sectors;
     if (areas > kMaxAreas)
-      throw std::invalid_argument(prefix + ".zones ask for more than " + std::to_string(kMaxAreas) +
+      throw std::invalid_argument(prefix() + ".zones ask for more than " + std::to_string(kMaxAreas) +
                                   " areas");
     inner = zone.outer_radius_m;
   }
@@ -56,13 +60,27 @@ AreaGrid::AreaGrid(const AreaLayout& layout) {
     }
     inner = zone.outer_radius_m;
   }
-}
-
-std::uint32_t AreaGrid::ring_of(float r) const {
-  // Rings are few (14 by default) and sorted: the first ring whose outer edge lies beyond r.
-  const auto it = std::upper_bound(rings_.begin(), rings_.end() - 1, r,
-                                   [](float value, const Ring& ring) { return value < ring.outer_radius_m; });
-  return static_cast<std::uint32_t>(it - rings_.begin());
+  // Slots of half the narrowest ring's width hold at most one ring boundary each.
+  float narrowest = rings_.front().outer_radius_m - rings_.front().inner_radius_m;
+  for (const Ring& ring : rings_) narrowest = std::min(narrowest, ring.outer_radius_m - ring.inner_radius_m);
+  const float max_range = rings_.back().outer_radius_m;
+  const float slot_m = std::max(0.5f * narrowest, max_range / 1'000'000.f);
+  inverse_slot_m_ = 1.f / slot_m;
+  ring_slots_.resize(static_cast<std::size_t>(max_range * inverse_slot_m_) + 2);
+  const auto last = static_cast<std::uint32_t>(rings_.size() - 1);
+  std::uint32_t ring = 0;
+  // The slot edges are widened by a thousandth of a slot, so a range that rounds into a slot from
+  // just outside it still meets the right boundary.
+  const float guard = 1e-3f * slot_m;
+  for (std::size_t slot = 0; slot < ring_slots_.size(); ++slot) {
+    const float start = static_cast<float>(slot) * slot_m - guard;
+    while (ring < last && start >= rings_[ring].outer_radius_m) ++ring;
+    const float end = static_cast<float>(slot + 1) * slot_m + guard;
+    const bool boundary_inside = ring < last && rings_[ring].outer_radius_m < end;
+    // NaN where the slot holds no boundary: r >= NaN is false for every r, infinity included.
+    ring_slots_[slot] = {ring, boundary_inside ? rings_[ring].outer_radius_m
+                                               : std::numeric_limits<float>::quiet_NaN()};
+  }
 }
 
 std::uint32_t AreaGrid::sector_of(float x, float y, std::uint32_t sectors) {
@@ -73,8 +91,7 @@ std::uint32_t AreaGrid::sector_of(float x, float y, std::uint32_t sectors) {
 
 std::uint32_t AreaGrid::area_of(float x, float y) const {
   if (!std::isfinite(x) || !std::isfinite(y) || rings_.empty()) return kNoArea;
-  const Ring& ring = rings_[ring_of(std::sqrt(x * x + y * y))];
-  return ring.first_area + sector_of(x, y, ring.sectors);
+  return area_of_polar(std::sqrt(x * x + y * y), detail::azimuth_turns(x, y));
 }
 
 float AreaGrid::area_azimuth(std::uint32_t area) const {

@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include "fast_math.h"
+#include "parallel.h"
 
 namespace plane_ground {
 
@@ -41,20 +42,49 @@ bool in_fitting_range(const float* p, const AreaContext& ctx) {
   return r2 >= ctx.min_range_m * ctx.min_range_m && r2 < ctx.max_range_m * ctx.max_range_m;
 }
 
-// Step 1: each entry's area id (kNoArea for non-finite coordinates: never ground).
-std::uint32_t assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
-                           int threads, std::vector<std::uint32_t>& area_ids) {
-  area_ids.resize(map.entry_count);
-  std::uint32_t non_finite = 0;
-  const auto count = static_cast<std::int64_t>(map.entry_count);
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : non_finite)
-  for (std::int64_t e = 0; e < count; ++e) {
+// Column of a point for the vertical-structure check (step 5): a thin polar cell (azimuth x range),
+// so that the points of one vertical surface seen by successive beams share it.
+struct ColumnGrid {
+  std::uint32_t azimuth_bins, radial_bins;
+  float radial_m;
+  static ColumnGrid make(const PlaneFitParams& prm, float max_range_m) {
+    const auto azimuth_bins = static_cast<std::uint32_t>(std::ceil(360.f / prm.column_azimuth_deg));
+    const auto radial_bins =
+        static_cast<std::uint32_t>(std::ceil(max_range_m / prm.column_radial_m)) + 1;
+    return {azimuth_bins, radial_bins, prm.column_radial_m};
+  }
+  std::size_t size() const { return static_cast<std::size_t>(azimuth_bins) * radial_bins; }
+  std::uint32_t cell(float range, float azimuth_turns) const {
+    const auto radial = std::min(static_cast<std::uint32_t>(range / radial_m), radial_bins - 1);
+    const auto azimuth =
+        std::min(static_cast<std::uint32_t>(azimuth_turns * static_cast<float>(azimuth_bins)),
+                 azimuth_bins - 1);
+    return azimuth * radial_bins + radial;
+  }
+};
+
+// Step 1: each entry's area id (kNoArea for non-finite coordinates: never ground), its range and
+// its column, from one polar conversion per point.
+void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
+                  const ColumnGrid& columns, int threads, Workspace& ws) {
+  ws.area_ids.resize(map.entry_count);
+  ws.ranges.resize(map.entry_count);
+  ws.column_of.resize(map.entry_count);
+  detail::parallel_for(static_cast<std::int64_t>(map.entry_count), threads, [&](std::int64_t e) {
     const float* p = points.xyz(map.point(static_cast<std::size_t>(e)));
     const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-    area_ids[e] = finite ? grid.area_of(p[0], p[1]) : AreaGrid::kNoArea;
-    non_finite += finite ? 0u : 1u;
-  }
-  return non_finite;
+    std::uint32_t area = AreaGrid::kNoArea, column = 0;
+    float range = 0.f;
+    if (finite) {
+      range = std::sqrt(p[0] * p[0] + p[1] * p[1]);
+      const float turns = detail::azimuth_turns(p[0], p[1]);
+      area = grid.area_of_polar(range, turns);
+      column = columns.cell(range, turns);
+    }
+    ws.area_ids[e] = area;
+    ws.ranges[e] = range;
+    ws.column_of[e] = column;
+  });
 }
 
 // The plane an area inherits when it cannot (or may not) use its own fit.
@@ -67,9 +97,9 @@ Plane borrowed(const Plane& prior, AreaStatus status, std::uint32_t area_points)
 }
 
 // Mean height (above the prior) of the `count` lowest values: the area's lowest-point representative.
-float lowest_point_height(std::vector<float>& heights, std::uint32_t count) {
-  const std::size_t n = std::min<std::size_t>(count, heights.size());
-  std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(n - 1), heights.end());
+float lowest_point_height(float* heights, std::size_t size, std::uint32_t count) {
+  const std::size_t n = std::min<std::size_t>(count, size);
+  std::nth_element(heights, heights + (n - 1), heights + size);
   float sum = 0.f;
   for (std::size_t i = 0; i < n; ++i) sum += heights[i];
   return sum / static_cast<float>(n);
@@ -77,54 +107,52 @@ float lowest_point_height(std::vector<float>& heights, std::uint32_t count) {
 
 // Steps 2-4 for one area: screen the fitting points, fit iteratively, screen the normal and the step.
 // `prior` is the ground already found: the nearer neighbour's plane (or the scan's ground prior for
-// the first ring). Pure: returns the area's plane, touches only `heights` (scratch).
+// the first ring). Pure: returns the area's plane, touches only `scratch`.
 Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32_t entry_count,
-               const Plane& prior, std::vector<float>& heights) {
+               const Plane& prior, AreaScratch& scratch) {
   const PlaneFitParams& prm = ctx.params;
   const bool screen = prm.enable_fitting_point_screening;
+  const float prediction_margin = screen ? prm.prediction_margin_m : std::numeric_limits<float>::infinity();
 
-  // Candidates: points inside the fitting range and, when screening, not deep below the predicted
-  // ground (reflections, DESIGN.md step 2). Heights are relative to the prior's prediction.
-  heights.clear();
+  // Candidates: points inside the fitting range and, when screening, neither deep below the
+  // predicted ground (reflections, DESIGN.md step 2) nor far above it (cue 2: the ground already
+  // found, so a car roof cannot seed the plane). Gathered once, contiguously, with their height
+  // above the prior, so the iterations below stream through them.
+  // Height above the prior = signed distance / n.z (n.z > 0: the prior passed normal screening).
+  const float nx = prior.normal.x(), ny = prior.normal.y(), nz = prior.normal.z(), nd = prior.d;
+  const float inverse_nz = 1.f / std::max(nz, 1e-3f);
+  const float min_r2 = ctx.min_range_m * ctx.min_range_m, max_r2 = ctx.max_range_m * ctx.max_range_m;
+  const float lowest_height = screen ? -prm.reflection_depth_m : -std::numeric_limits<float>::infinity();
+  scratch.reserve_points(entry_count);
+  std::size_t kept = 0;
   for (std::uint32_t k = 0; k < entry_count; ++k) {
     const float* p = ctx.points.xyz(ctx.map.point(entries[k]));
-    if (!in_fitting_range(p, ctx)) continue;
-    const float height = p[2] - prior.height_at(p[0], p[1]);
-    if (screen && height < -prm.reflection_depth_m) continue;
-    heights.push_back(height);
+    const float x = p[0], y = p[1], z = p[2];
+    const float r2 = x * x + y * y;
+    const float height = (nx * x + ny * y + nz * z + nd) * inverse_nz;
+    // Written unconditionally, kept or not: a branch-free compaction.
+    scratch.x[kept] = x, scratch.y[kept] = y, scratch.z[kept] = z, scratch.height[kept] = height;
+    kept += (r2 >= min_r2) & (r2 < max_r2) & (height >= lowest_height) & (height <= prediction_margin);
   }
-  if (heights.size() < prm.min_fit_points) return borrowed(prior, AreaStatus::kBorrowed, entry_count);
+  scratch.count = kept;
+  if (kept < prm.min_fit_points) return borrowed(prior, AreaStatus::kBorrowed, entry_count);
+  const PointColumns candidates{scratch.x.data(), scratch.y.data(), scratch.z.data(), kept};
 
-  // Cue 1: the average height of the lowest points. Cue 2: the ground already found (prior).
+  // Cue 1: the average height of the lowest points.
   float seed_ceiling = std::numeric_limits<float>::infinity();
-  float prediction_margin = std::numeric_limits<float>::infinity();
   if (screen) {
-    seed_ceiling = lowest_point_height(heights, prm.lowest_point_count) + prm.seed_height_margin_m;
-    prediction_margin = prm.prediction_margin_m;
+    std::copy_n(scratch.height.begin(), kept, scratch.lowest.begin());
+    seed_ceiling = lowest_point_height(scratch.lowest.data(), kept, prm.lowest_point_count) +
+                   prm.seed_height_margin_m;
   }
 
-  // Visits the screened candidates; `accept(p, height)` says which of them fit the plane.
-  auto accumulate = [&](auto&& accept) {
-    CovarianceAccumulator acc;
-    for (std::uint32_t k = 0; k < entry_count; ++k) {
-      const float* p = ctx.points.xyz(ctx.map.point(entries[k]));
-      if (!in_fitting_range(p, ctx)) continue;
-      const float height = p[2] - prior.height_at(p[0], p[1]);
-      if (screen && (height < -prm.reflection_depth_m || height > prediction_margin))
-        continue;
-      if (accept(p, height)) acc.add(p[0], p[1], p[2]);
-    }
-    return acc;
-  };
   auto fit_from_seeds = [&](float ceiling) {
-    CovarianceAccumulator seeds = accumulate([&](const float*, float h) { return h < ceiling; });
-    Plane plane = fit_plane(seeds);
+    Plane plane = fit_plane(accumulate_below(candidates, scratch.height.data(), ceiling));
     // Step 3: refit to the points within the distance threshold of the current plane (Fig. 11).
     for (std::uint32_t it = 1; it < prm.fit_iterations && plane.fit_point_count >= prm.min_fit_points;
          ++it) {
-      CovarianceAccumulator inliers = accumulate([&](const float* p, float) {
-        return std::fabs(plane.signed_distance(p[0], p[1], p[2])) < prm.distance_threshold_m;
-      });
+      const CovarianceAccumulator inliers =
+          accumulate_near_plane(candidates, plane, prm.distance_threshold_m);
       if (inliers.count() < prm.min_fit_points) break;
       plane = fit_plane(inliers);
     }
@@ -162,7 +190,7 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
 // sensor in the first ring, so that a tilted mount or a sensor height a little off still starts the
 // ring-to-ring chain on the real ground. Falls back to z = -sensor_height.
 Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const AreaGroups& groups,
-                            std::vector<float>& heights) {
+                            AreaScratch& scratch) {
   const PlaneFitParams& prm = ctx.params;
   const Plane horizontal = horizontal_plane(prm.sensor_height_m);
   if (!prm.enable_fitting_point_screening) return horizontal;
@@ -170,7 +198,7 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
   CovarianceAccumulator acc;
   for (std::uint32_t a = ring.first_area; a < ring.first_area + ring.sectors; ++a) {
     const Plane local = fit_area(ctx, groups.entries.data() + groups.begin(a),
-                                 groups.end(a) - groups.begin(a), horizontal, heights);
+                                 groups.end(a) - groups.begin(a), horizontal, scratch);
     if (local.status != AreaStatus::kFitted) continue;
     for (std::uint32_t k = groups.begin(a); k < groups.end(a); ++k) {
       const float* p = ctx.points.xyz(ctx.map.point(groups.entries[k]));
@@ -203,7 +231,7 @@ float estimate_beam_spacing(const PointView& points, const EntryMap& map,
     const float* p = points.xyz(map.point(e));
     const float r = std::sqrt(p[0] * p[0] + p[1] * p[1]);
     if (!(r > 5.f) || !std::isfinite(p[2])) continue;
-    const float elevation_deg = std::atan(p[2] / r) * (1.f / kDegToRad);
+    const float elevation_deg = detail::atan_fast(p[2] / r) * (1.f / kDegToRad);
     const int bin = static_cast<int>((elevation_deg - kLowestDeg) / kBinDeg);
     if (bin >= 0 && bin < kBins) histogram[bin] += 1.f;
   }
@@ -235,27 +263,6 @@ float estimate_beam_spacing(const PointView& points, const EntryMap& map,
   return spacing[peaks / 2];
 }
 
-// Column of a point for the vertical-structure check: a thin polar cell (azimuth x range), so the
-// points of one vertical surface seen by successive beams share it.
-struct ColumnGrid {
-  std::uint32_t azimuth_bins, radial_bins;
-  float radial_m;
-  static ColumnGrid make(const PlaneFitParams& prm, float max_range_m) {
-    const auto azimuth_bins = static_cast<std::uint32_t>(std::ceil(360.f / prm.column_azimuth_deg));
-    const auto radial_bins = static_cast<std::uint32_t>(std::ceil(max_range_m / prm.column_radial_m)) + 1;
-    return {azimuth_bins, radial_bins, prm.column_radial_m};
-  }
-  std::size_t size() const { return static_cast<std::size_t>(azimuth_bins) * radial_bins; }
-  std::uint32_t cell(const float* p) const {
-    const float r = std::sqrt(p[0] * p[0] + p[1] * p[1]);
-    auto radial = static_cast<std::uint32_t>(r / radial_m);
-    if (radial >= radial_bins) radial = radial_bins - 1;
-    auto azimuth = static_cast<std::uint32_t>(detail::azimuth_turns(p[0], p[1]) * azimuth_bins);
-    if (azimuth >= azimuth_bins) azimuth = azimuth_bins - 1;
-    return azimuth * radial_bins + radial;
-  }
-};
-
 // Step 5: a point is ground when it lies within the distance threshold above its area's plane, not
 // deeper below it than max_depth_below_m, and (column check) not at the foot of a vertical structure:
 // a wall's or a tyre's lowest returns lie within the threshold of the ground too, but in their
@@ -269,8 +276,7 @@ void classify(const PointView& points, const EntryMap& map, const std::vector<st
   ws.heights.resize(map.entry_count);
   const auto count = static_cast<std::int64_t>(map.entry_count);
   constexpr float kNoHeight = std::numeric_limits<float>::quiet_NaN();
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t e = 0; e < count; ++e) {
+  detail::parallel_for(count, threads, [&](std::int64_t e) {
     const std::uint32_t area = area_ids[e];
     float height = kNoHeight;
     if (area != AreaGrid::kNoArea && planes[area].usable()) {
@@ -279,40 +285,42 @@ void classify(const PointView& points, const EntryMap& map, const std::vector<st
         height = planes[area].signed_distance(p[0], p[1], p[2]);
     }
     ws.heights[e] = height;
-  }
+  });
 
   const bool columns = prm.enable_column_check;
-  const ColumnGrid grid = ColumnGrid::make(prm, ctx.max_range_m);
   if (columns) {
-    ws.column_floor.assign(grid.size(), std::numeric_limits<float>::infinity());
-    ws.column_of.resize(map.entry_count);
+    // Cells are reset lazily by a generation stamp, not by clearing the whole grid every scan.
+    if (ws.column_stamp.size() != ws.column_floor.size() || ++ws.column_generation == 0) {
+      ws.column_stamp.assign(ws.column_floor.size(), 0);
+      ws.column_generation = 1;
+    }
+    const std::uint32_t generation = ws.column_generation;
     // Serial on purpose: a scatter of minima, memory-bound, and the result is order-free anyway.
     for (std::int64_t e = 0; e < count; ++e) {
       const float height = ws.heights[e];
       if (!(height < prm.column_cap_m)) continue;  // NaN too
-      const std::uint32_t cell = grid.cell(points.xyz(map.point(static_cast<std::size_t>(e))));
-      ws.column_of[e] = cell;
+      const std::uint32_t cell = ws.column_of[e];
+      if (ws.column_stamp[cell] != generation) {
+        ws.column_stamp[cell] = generation;
+        ws.column_floor[cell] = std::numeric_limits<float>::infinity();
+      }
       float& floor = ws.column_floor[cell];
       if (height >= prm.distance_threshold_m && height < floor) floor = height;
     }
   }
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t e = 0; e < count; ++e) {
+  detail::parallel_for(count, threads, [&](std::int64_t e) {
     const float height = ws.heights[e];
-    float threshold = prm.distance_threshold_m;
-    bool is_ground = height < threshold && height > -prm.max_depth_below_m;
-    // The lowest non-ground return of the column right above the candidate: a surface rising from
-    // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy).
+    bool is_ground = height < prm.distance_threshold_m && height > -prm.max_depth_below_m;
     if (is_ground && columns) {
-      // The gap a rising surface leaves grows with range: successive beams hit it
-      // range x beam spacing apart.
-      const float* p = points.xyz(map.point(static_cast<std::size_t>(e)));
-      const float range = std::sqrt(p[0] * p[0] + p[1] * p[1]);
-      const float gap = std::max(prm.column_gap_m, gap_per_metre * range);
+      // The lowest non-ground return of the column right above the candidate: a surface rising
+      // from it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The
+      // gap a rising surface leaves grows with range: successive beams hit it range x beam
+      // spacing apart.
+      const float gap = std::max(prm.column_gap_m, gap_per_metre * ws.ranges[e]);
       is_ground = ws.column_floor[ws.column_of[e]] - height >= gap;
     }
     ground[e] = is_ground;
-  }
+  });
 }
 
 void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
@@ -356,8 +364,11 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   if (ws.scratch.size() < static_cast<std::size_t>(threads)) ws.scratch.resize(threads);
 
   // Step 1: area division, then a counting sort of the entries by area.
-  result.non_finite_count = assign_areas(points, map, grid, threads, ws.area_ids);
+  const ColumnGrid columns = ColumnGrid::make(params, grid.max_range_m());
+  if (ws.column_floor.size() != columns.size()) ws.column_floor.resize(columns.size());
+  assign_areas(points, map, grid, columns, threads, ws);
   ws.groups.build(ws.area_ids, grid.area_count());
+  result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
 
   // Steps 2-4, ring by ring from the sensor outwards: each area is screened against the plane of its
   // nearer neighbour, so the rings run in order and the sectors of a ring in parallel.
@@ -371,8 +382,7 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   for (std::uint32_t r = 0; r < grid.rings().size(); ++r) {
     const Ring& ring = grid.rings()[r];
     const auto sectors = static_cast<std::int64_t>(ring.sectors);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t s = 0; s < sectors; ++s) {
+    detail::parallel_for_dynamic(sectors, threads, [&](std::int64_t s) {
       const auto area = ring.first_area + static_cast<std::uint32_t>(s);
       const std::uint32_t begin = ws.groups.begin(area), end = ws.groups.end(area);
       // An empty area still passes its neighbour's plane on outwards (as kEmpty), so the chain of
@@ -382,8 +392,8 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
       result.planes[area] =
           begin == end ? borrowed(neighbour, AreaStatus::kEmpty, 0)
                        : fit_area(ctx, ws.groups.entries.data() + begin, end - begin, neighbour,
-                                  ws.scratch[omp_get_thread_num()]);
-    }
+                                  ws.scratch[threads > 1 ? omp_get_thread_num() : 0]);
+    });
   }
 
   // Step 5.

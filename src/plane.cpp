@@ -41,6 +41,58 @@ Plane fit_plane(const CovarianceAccumulator& points) {
   return plane;
 }
 
+namespace {
+
+// Sums of the selected points relative to the first point, over kLanes interleaved partial sums
+// in float (each lane sees a strided slice of the area, so the sums stay small), reduced in
+// double at the end. `select(i)` returns 1 or 0.
+template <typename Select>
+CovarianceAccumulator accumulate_selected(const PointColumns& pts, Select&& select) {
+  if (pts.size == 0) return {};
+  constexpr std::size_t kLanes = 8;
+  const float ox = pts.x[0], oy = pts.y[0], oz = pts.z[0];
+  float n[kLanes] = {}, sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {}, sxx[kLanes] = {},
+        sxy[kLanes] = {}, sxz[kLanes] = {}, syy[kLanes] = {}, syz[kLanes] = {}, szz[kLanes] = {};
+  auto lane_add = [&](std::size_t lane, std::size_t i) {
+    const float w = select(i);
+    const float dx = pts.x[i] - ox, dy = pts.y[i] - oy, dz = pts.z[i] - oz;
+    const float wx = w * dx, wy = w * dy, wz = w * dz;
+    n[lane] += w;
+    sx[lane] += wx, sy[lane] += wy, sz[lane] += wz;
+    sxx[lane] += wx * dx, sxy[lane] += wx * dy, sxz[lane] += wx * dz;
+    syy[lane] += wy * dy, syz[lane] += wy * dz, szz[lane] += wz * dz;
+  };
+  std::size_t i = 0;
+  for (; i + kLanes <= pts.size; i += kLanes)
+    for (std::size_t lane = 0; lane < kLanes; ++lane) lane_add(lane, i + lane);
+  for (std::size_t lane = 0; i < pts.size; ++i, ++lane) lane_add(lane, i);
+
+  double count = 0, sums[9] = {};
+  for (std::size_t lane = 0; lane < kLanes; ++lane) {
+    count += n[lane];
+    sums[0] += sx[lane], sums[1] += sy[lane], sums[2] += sz[lane];
+    sums[3] += sxx[lane], sums[4] += sxy[lane], sums[5] += sxz[lane];
+    sums[6] += syy[lane], sums[7] += syz[lane], sums[8] += szz[lane];
+  }
+  const double shift[3] = {ox, oy, oz};
+  return CovarianceAccumulator::from_shifted_sums(static_cast<std::uint32_t>(count), shift, sums);
+}
+
+}  // namespace
+
+CovarianceAccumulator accumulate_below(const PointColumns& points, const float* key, float ceiling) {
+  return accumulate_selected(points, [&](std::size_t i) { return key[i] < ceiling ? 1.f : 0.f; });
+}
+
+CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Plane& plane,
+                                            float max_distance_m) {
+  const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
+  return accumulate_selected(points, [&](std::size_t i) {
+    const float distance = nx * points.x[i] + ny * points.y[i] + nz * points.z[i] + d;
+    return std::fabs(distance) < max_distance_m ? 1.f : 0.f;
+  });
+}
+
 float normal_angle(const Plane& plane, const Eigen::Vector3f& reference_normal) {
   const float cosine = std::clamp(plane.normal.dot(reference_normal), -1.f, 1.f);
   return std::acos(cosine);

@@ -15,9 +15,7 @@ bool finite_non_negative(float v) { return std::isfinite(v) && v >= 0.f; }
 
 void PlaneFitParams::validate() const {
   require(finite_positive(sensor_height_m), "sensor_height_m", "must be finite and > 0");
-  // A static name: a temporary string this long would allocate on every segment_ground() call.
-  static const std::string kLayoutName = "PlaneFitParams.layout";
-  layout.validate(kLayoutName);
+  layout.validate("PlaneFitParams.layout");
   require(lowest_point_count >= 1, "lowest_point_count", "must be >= 1");
   require(finite_non_negative(seed_height_margin_m), "seed_height_margin_m", "must be finite and >= 0");
   require(finite_positive(prediction_margin_m), "prediction_margin_m", "must be finite and > 0");

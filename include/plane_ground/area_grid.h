@@ -4,6 +4,8 @@
 /// dense and coarser far away where they are sparse.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,7 +30,7 @@ struct AreaLayout {
   /// Outer radius of the last zone (metres).
   float max_range_m() const { return zones.empty() ? min_range_m : zones.back().outer_radius_m; }
   /// Throws std::invalid_argument naming the field when the layout cannot be used.
-  void validate(const std::string& prefix = "layout") const;
+  void validate(const char* prefix = "layout") const;
 };
 
 /// The layout resolved into rings: ring k covers [inner_radius, outer_radius) and holds `sectors`
@@ -56,12 +58,27 @@ class AreaGrid {
   float max_range_m() const { return rings_.empty() ? 0.f : rings_.back().outer_radius_m; }
 
   /// Ring index of a projection distance r (metres), clamped to the first / last ring.
-  std::uint32_t ring_of(float r) const;
+  std::uint32_t ring_of(float r) const {
+    const float scaled = r * inverse_slot_m_;
+    const std::size_t last = ring_slots_.size() - 1;
+    const std::size_t slot =
+        scaled > 0.f ? std::min(static_cast<std::size_t>(std::min(scaled, 1e9f)), last) : 0;
+    const RingSlot& s = ring_slots_[slot];
+    return s.ring + (r >= s.boundary ? 1u : 0u);
+  }
   /// Sector index of a point's azimuth within a ring of `sectors` sectors.
   static std::uint32_t sector_of(float x, float y, std::uint32_t sectors);
   /// Area id of (x, y): ring clamped, so points nearer than min_range or beyond max_range get the
   /// first or last ring's area of their sector. kNoArea for non-finite input.
   std::uint32_t area_of(float x, float y) const;
+  /// Area id from polar coordinates: range r (metres, finite, >= 0) and azimuth as a fraction of a
+  /// turn in [0, 1). Same rules as area_of().
+  std::uint32_t area_of_polar(float r, float azimuth_turns) const {
+    const Ring& ring = rings_[ring_of(r)];
+    auto sector = static_cast<std::uint32_t>(azimuth_turns * static_cast<float>(ring.sectors));
+    if (sector >= ring.sectors) sector = ring.sectors - 1;
+    return ring.first_area + sector;
+  }
   /// Ring of an area id.
   std::uint32_t ring_of_area(std::uint32_t area) const { return ring_of_area_[area]; }
   /// Centre azimuth (radians, in [0, 2 pi)) of an area.
@@ -71,6 +88,14 @@ class AreaGrid {
 
  private:
   std::vector<Ring> rings_;
+  // Ring lookup by range in slots no wider than half the narrowest ring, so a slot holds at most
+  // one ring boundary: ring = slot.ring + (r >= slot.boundary). Branch-free and exact.
+  struct RingSlot {
+    std::uint32_t ring;  // ring at the slot's start
+    float boundary;      // outer edge of that ring if inside the slot, else NaN
+  };
+  std::vector<RingSlot> ring_slots_;
+  float inverse_slot_m_ = 1.f;
   std::vector<std::uint32_t> ring_of_area_;
   std::uint32_t area_count_ = 0;
 };

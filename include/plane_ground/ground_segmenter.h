@@ -32,6 +32,19 @@ struct SegmentationResult {
   std::uint32_t non_finite_count = 0;
 };
 
+/// Per-thread buffers of the area fits: the area's candidate fitting points as columns. The
+/// buffers only grow (`count` says how much is in use), so steady state allocates nothing.
+struct AreaScratch {
+  std::vector<float> x, y, z;  ///< coordinates (m)
+  std::vector<float> height;   ///< height above the predicted ground (m)
+  std::vector<float> lowest;   ///< copy of `height` for the lowest-point selection
+  std::size_t count = 0;       ///< candidates in use
+  /// Makes room for n candidates (keeps what is there).
+  void reserve_points(std::size_t n) {
+    if (x.size() < n) x.resize(n), y.resize(n), z.resize(n), height.resize(n), lowest.resize(n);
+  }
+};
+
 /// Reusable buffers. A Workspace kept across calls makes the steady state allocation-free: after the
 /// first scan, a scan of the same size and layout allocates nothing. Not shareable between concurrent
 /// calls.
@@ -41,10 +54,13 @@ struct Workspace {
   bool grid_valid = false;
   std::vector<std::uint32_t> area_ids;  ///< per entry
   AreaGroups groups;
-  std::vector<std::vector<float>> scratch;  ///< per-thread buffers for the lowest-point selection
+  std::vector<AreaScratch> scratch;  ///< per-thread buffers of the area fits
+  std::vector<float> ranges;                ///< per entry: projection distance (m)
   std::vector<float> heights;               ///< per entry: height above its area's plane (m)
   std::vector<std::uint32_t> column_of;     ///< per entry: column cell of the vertical check
   std::vector<float> column_floor;          ///< per column cell: lowest non-ground height (m)
+  std::vector<std::uint32_t> column_stamp;  ///< per column cell: generation of column_floor
+  std::uint32_t column_generation = 0;      ///< bumped every scan (lazy reset of the cells)
   std::vector<float> elevation_histogram;   ///< beam spacing estimate
 };
 

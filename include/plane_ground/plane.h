@@ -2,6 +2,7 @@
 /// @brief Plane values and the one plane-fitting kernel every method shares.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -53,32 +54,82 @@ inline Plane horizontal_plane(float height_below_sensor) {
   return plane;
 }
 
-/// One-pass accumulator of a point set's mean and 3x3 covariance. Sums are kept in double and
-/// shifted by the first point, so far-away areas (large coordinates, small spread) lose no precision.
+/// One-pass accumulator of a point set's mean and 3x3 covariance. Plain scalar sums in double,
+/// shifted by the first point, so far-away areas (large coordinates, small spread) lose no precision
+/// and the per-point cost stays a dozen multiply-adds.
 class CovarianceAccumulator {
  public:
   void add(float x, float y, float z) {
-    if (count_ == 0) shift_ = {x, y, z};
-    const Eigen::Vector3d p = Eigen::Vector3d(x, y, z) - shift_;
-    sum_ += p;
-    sum_outer_ += p * p.transpose();
+    if (count_ == 0) {
+      shift_x_ = x;
+      shift_y_ = y;
+      shift_z_ = z;
+    }
+    const double dx = static_cast<double>(x) - shift_x_;
+    const double dy = static_cast<double>(y) - shift_y_;
+    const double dz = static_cast<double>(z) - shift_z_;
+    sx_ += dx, sy_ += dy, sz_ += dz;
+    sxx_ += dx * dx, sxy_ += dx * dy, sxz_ += dx * dz;
+    syy_ += dy * dy, syz_ += dy * dz, szz_ += dz * dz;
     ++count_;
   }
+  /// Adds `count` points at once from their sums relative to a shift point: sum of (p - shift)
+  /// (sx, sy, sz) and of the products (sxx ... szz). Lets batch kernels accumulate in their own
+  /// order. Only valid on an empty accumulator.
+  static CovarianceAccumulator from_shifted_sums(std::uint32_t count, const double shift[3],
+                                                 const double sums[9]) {
+    CovarianceAccumulator acc;
+    acc.count_ = count;
+    acc.shift_x_ = shift[0], acc.shift_y_ = shift[1], acc.shift_z_ = shift[2];
+    acc.sx_ = sums[0], acc.sy_ = sums[1], acc.sz_ = sums[2];
+    acc.sxx_ = sums[3], acc.sxy_ = sums[4], acc.sxz_ = sums[5];
+    acc.syy_ = sums[6], acc.syz_ = sums[7], acc.szz_ = sums[8];
+    return acc;
+  }
   std::uint32_t count() const { return count_; }
-  /// Mean of the points added (metres).
-  Eigen::Vector3d mean() const { return shift_ + sum_ / static_cast<double>(count_); }
+  /// Mean of the points added (metres); requires count() > 0.
+  Eigen::Vector3d mean() const {
+    const double n = static_cast<double>(count_);
+    return {shift_x_ + sx_ / n, shift_y_ + sy_ / n, shift_z_ + sz_ / n};
+  }
   /// Population covariance (square metres); requires count() > 0.
   Eigen::Matrix3d covariance() const {
-    const Eigen::Vector3d m = sum_ / static_cast<double>(count_);
-    return sum_outer_ / static_cast<double>(count_) - m * m.transpose();
+    const double n = static_cast<double>(count_);
+    const double mx = sx_ / n, my = sy_ / n, mz = sz_ / n;
+    Eigen::Matrix3d c;
+    c(0, 0) = sxx_ / n - mx * mx;
+    c(0, 1) = c(1, 0) = sxy_ / n - mx * my;
+    c(0, 2) = c(2, 0) = sxz_ / n - mx * mz;
+    c(1, 1) = syy_ / n - my * my;
+    c(1, 2) = c(2, 1) = syz_ / n - my * mz;
+    c(2, 2) = szz_ / n - mz * mz;
+    return c;
   }
 
  private:
-  Eigen::Vector3d shift_{0, 0, 0};
-  Eigen::Vector3d sum_{0, 0, 0};
-  Eigen::Matrix3d sum_outer_ = Eigen::Matrix3d::Zero();
+  double shift_x_ = 0, shift_y_ = 0, shift_z_ = 0;
+  double sx_ = 0, sy_ = 0, sz_ = 0;
+  double sxx_ = 0, sxy_ = 0, sxz_ = 0, syy_ = 0, syz_ = 0, szz_ = 0;
   std::uint32_t count_ = 0;
 };
+
+/// Points as separate coordinate arrays (metres), the layout the batch kernels below stream through.
+struct PointColumns {
+  const float* x = nullptr;
+  const float* y = nullptr;
+  const float* z = nullptr;
+  std::size_t size = 0;
+};
+
+/// The covariance of the points whose `key[i]` is below `ceiling` (seed selection: key = height).
+/// Branch-free over fixed lanes, so the compiler vectorises it; the summation order is fixed, so
+/// the result does not depend on threads or vector width.
+CovarianceAccumulator accumulate_below(const PointColumns& points, const float* key, float ceiling);
+
+/// The covariance of the points within `max_distance_m` of `plane` (|signed distance| below it):
+/// the refit step of an iterative plane fit. Same properties as accumulate_below().
+CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Plane& plane,
+                                            float max_distance_m);
 
 /// Fits a plane to the accumulated points: the normal is the eigenvector of the covariance's smallest
 /// eigenvalue (Eigen's closed-form SelfAdjointEigenSolver::computeDirect), oriented up, and
