@@ -2,7 +2,8 @@
 """Side-by-side comparison of plane_ground with Patchwork++, PatchWork and linefit, on real scans.
 
     python3 bench/compare_peers.py [--data ../shared/data] [--build build] [--venv .venv-peers]
-                                   [--threads 1] [--repeat 3] [--all-methods] [--json OUT.json]
+                                   [--threads 1] [--repeat 3] [--min-scans 20] [--all-methods]
+                                   [--json OUT.json]
 
 What it does, in one run so that speed ratios mean something on a shared, noisy machine:
   1. creates a virtual environment and pip-installs the peers pinned in bench/requirements-peers.txt
@@ -18,10 +19,14 @@ What it does, in one run so that speed ratios mean something on a shared, noisy 
      figures of ../shared/data/README.md.
 
 Timing: the peers' objects are built, and their input arrays laid out the way their bindings take
-them, outside the timed call. A sequence's ms/scan is the mean over its scans in one round; with
---repeat R the reported figure is the smallest of the R round means (the least disturbed round), for
-every method alike. Patchwork++ and PatchWork are single-threaded (pypatchworkpp has no OpenMP; the
-peers run with OMP_NUM_THREADS=1 and friends anyway). linefit starts its own std::threads inside
+them, outside the timed call. Scores come from one pass over a sequence through a fresh object (the
+README's protocol). Times come from the sequence's scans repeated to at least --min-scans calls
+through one object (plane_ground_eval gets a folder of links to the scans, repeated alike), because
+a first call is slower (Patchwork++: about 17 ms more on a KITTI scan, its buffers being set up) and
+the KITTI sequences hold 3 scans and 1. A round's figure is the mean over those calls; with
+--repeat R the reported ms/scan is the smallest of the R round means (the least disturbed round),
+for every method alike. Patchwork++ and PatchWork are single-threaded (pypatchworkpp has no OpenMP;
+the peers run with OMP_NUM_THREADS=1 and friends anyway). linefit starts its own std::threads inside
 each call, with its built-in thread count: it reads n_threads only from a TOML file, and a partial
 file changes its other defaults too (its sensor height falls back to 0.4 m), so it runs as shipped.
 
@@ -248,43 +253,52 @@ def run_worker(args):
     self_ms = {n: [] for n in names}
     points = 0
     clock = time.perf_counter
-    for _, xyzi, labels in frames:
-        xyz = xyzi[:, :3]
-        points += len(xyzi)
-        # Patchwork++ takes an Eigen::MatrixXf (column-major) by value: handing it a Fortran-order
-        # array makes the binding's unavoidable copy a plain one. x, y, z, intensity: Patchwork++'s
-        # reflected-noise removal reads the intensity column.
-        xyzi_f = np.asfortranarray(xyzi)
-        xyz_d = np.ascontiguousarray(xyz, dtype=np.float64)
-        for name in names:
-            predicted = np.zeros(len(xyzi), dtype=bool)
-            if name in ("patchworkpp", "patchwork"):
-                seg = segmenters[name]
-                start = clock()
-                seg.estimateGround(xyzi_f)
-                elapsed = clock() - start
-                self_ms[name].append(seg.getTimeTaken() / 1000.0)
-                predicted[np.asarray(seg.getGroundIndices(), dtype=np.int64).ravel()] = True
-            elif name == "linefit":
-                seg = segmenters[name]
-                start = clock()
-                result = seg.run(xyz_d)
-                elapsed = clock() - start
-                predicted[:] = np.asarray(result, dtype=bool)
-            else:  # height threshold
-                z = xyzi[:, 2]
-                start = clock()
-                predicted = z < threshold
-                elapsed = clock() - start
-            ms[name].append(1000.0 * elapsed)
-            per_frame[name].append(frame_metrics(*score_frame(np, xyz, predicted, labels, preset)))
-        alt = xyzi[:, 2] < alt_threshold
-        alt_frames.append(frame_metrics(*score_frame(np, xyz, alt, labels, preset)))
+    # Pass 0 is the scored one (a fresh object, the sequence in order); later passes only time, so
+    # that a peer's first call on a fresh object (Patchwork++: about 17 ms more on a KITTI scan) is
+    # spread over as many calls as plane_ground_eval's first call is.
+    for pass_index in range(args.passes):
+        scored = pass_index == 0
+        for _, xyzi, labels in frames:
+            xyz = xyzi[:, :3]
+            points += len(xyzi) if scored else 0
+            # Patchwork++ takes an Eigen::MatrixXf (column-major) by value: a Fortran-order array
+            # makes the binding's unavoidable copy a plain one. x, y, z, intensity: Patchwork++'s
+            # reflected-noise removal reads the intensity column.
+            xyzi_f = np.asfortranarray(xyzi)
+            xyz_d = np.ascontiguousarray(xyz, dtype=np.float64)
+            for name in names:
+                predicted = np.zeros(len(xyzi), dtype=bool)
+                if name in ("patchworkpp", "patchwork"):
+                    seg = segmenters[name]
+                    start = clock()
+                    seg.estimateGround(xyzi_f)
+                    elapsed = clock() - start
+                    self_ms[name].append(seg.getTimeTaken() / 1000.0)
+                    predicted[np.asarray(seg.getGroundIndices(), dtype=np.int64).ravel()] = True
+                elif name == "linefit":
+                    seg = segmenters[name]
+                    start = clock()
+                    result = seg.run(xyz_d)
+                    elapsed = clock() - start
+                    predicted[:] = np.asarray(result, dtype=bool)
+                else:  # height threshold
+                    z = xyzi[:, 2]
+                    start = clock()
+                    predicted = z < threshold
+                    elapsed = clock() - start
+                ms[name].append(1000.0 * elapsed)
+                if scored:
+                    counts = score_frame(np, xyz, predicted, labels, preset)
+                    per_frame[name].append(frame_metrics(*counts))
+            if scored:
+                alt = xyzi[:, 2] < alt_threshold
+                alt_frames.append(frame_metrics(*score_frame(np, xyz, alt, labels, preset)))
     for name in names:
         m = mean_metrics(per_frame[name])
         m["frames"] = len(per_frame[name])
         m["ms_per_frame"] = sum(ms[name]) / len(ms[name]) if ms[name] else 0.0
         m["points_per_frame"] = points / len(frames) if frames else 0.0
+        m["timed_calls"] = len(ms[name])
         if self_ms[name]:
             m["self_reported_ms_per_frame"] = sum(self_ms[name]) / len(self_ms[name])
         out["methods"][name] = m
@@ -379,6 +393,35 @@ def find_sequences(data):
     return found
 
 
+def repeated_sequence(tmp, name, seq_dir, passes):
+    """A sequence folder for plane_ground_eval holding the labelled scans of `seq_dir` `passes`
+    times over (symbolic links named so that they sort pass by pass), named like the original
+    (<preset>/<sequence>) so that the evaluator infers the same preset."""
+    if passes == 1:
+        return seq_dir
+    out = Path(tmp) / "repeated" / name
+    if out.exists():
+        return out
+    (out / "velodyne").mkdir(parents=True)
+    (out / "labels").mkdir()
+    for scan in sorted((seq_dir / "velodyne").glob("*.bin")):
+        label = seq_dir / "labels" / (scan.stem + ".label")
+        if not label.exists():
+            continue
+        for k in range(passes):
+            (out / "velodyne" / f"{k:04d}_{scan.name}").symlink_to(scan.resolve())
+            (out / "labels" / f"{k:04d}_{label.name}").symlink_to(label.resolve())
+    return out
+
+
+def count_labelled(seq_dir):
+    return sum(
+        1
+        for scan in (seq_dir / "velodyne").glob("*.bin")
+        if (seq_dir / "labels" / (scan.stem + ".label")).exists()
+    )
+
+
 def run_eval(binary, seq_dir, threads, all_methods, tmp):
     """plane_ground_eval on one sequence; returns {method: result dict} from its JSON."""
     out = Path(tmp) / "eval.json"
@@ -391,11 +434,11 @@ def run_eval(binary, seq_dir, threads, all_methods, tmp):
     return {e["method"]: e for e in results}
 
 
-def run_peers(python, seq_dir, preset, height, peers, tmp):
+def run_peers(python, seq_dir, preset, height, peers, passes, tmp):
     out = Path(tmp) / "peers.json"
     cmd = [str(python), str(Path(__file__).resolve()), "--worker", str(seq_dir)]
     cmd += ["--preset", preset, "--sensor-height", repr(height), "--peers", ",".join(peers)]
-    cmd += ["--out", str(out)]
+    cmd += ["--out", str(out), "--passes", str(passes)]
     env = dict(os.environ, **SINGLE_THREAD_ENV)
     # The peers print banners on stdout ("INITIALIZATION COMPLETE"); errors come on stderr.
     r = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -420,7 +463,8 @@ def print_report(report):
         "peers: "
         + ", ".join(f"{k} {v[k]}" for k in ("pypatchworkpp", "linefit", "numpy") if k in v)
         + f"; python {report['python']}; plane_ground_eval --threads {report['threads']}; "
-        f"{report['rounds']} round(s), ms/scan = smallest round mean"
+        f"{report['rounds']} round(s), ms/scan = smallest round mean over >= "
+        f"{report['min_scans']} calls"
     )
     print(
         "threads: planefit --threads as above; Patchwork++/PatchWork single-threaded; linefit "
@@ -517,6 +561,10 @@ def main(argv=None):
                         help="plane_ground_eval --threads (0 = all cores; default 1)")
     parser.add_argument("--repeat", type=int, default=3,
                         help="rounds; ms/scan is the smallest round mean (default 3)")
+    parser.add_argument("--min-scans", type=int, default=20,
+                        help="time each method on a sequence's scans repeated to at least this "
+                        "many calls through one object, so a first call's set-up is spread "
+                        "alike (default 20)")
     parser.add_argument("--requirements", default=str(REQUIREMENTS),
                         help="pinned peers to pip-install (default: bench/requirements-peers.txt)")
     parser.add_argument("--all-methods", action="store_true",
@@ -528,6 +576,7 @@ def main(argv=None):
     parser.add_argument("--sensor-height", type=float, help=argparse.SUPPRESS)
     parser.add_argument("--peers", default=",".join(PEERS), help=argparse.SUPPRESS)
     parser.add_argument("--out", help=argparse.SUPPRESS)
+    parser.add_argument("--passes", type=int, default=1, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
 
     try:
@@ -544,6 +593,8 @@ def drive(args):
         raise Failure("--threads must be >= 0 (0 = all cores)")
     if args.repeat < 1:
         raise Failure("--repeat must be >= 1")
+    if args.min_scans < 1:
+        raise Failure("--min-scans must be >= 1")
     data = Path(args.data)
     if not data.is_dir():
         raise Failure(f"{data}: no such data folder (pass --data DIR; see "
@@ -564,6 +615,7 @@ def drive(args):
         "python": platform.python_version(),
         "threads": args.threads,
         "rounds": args.repeat,
+        "min_scans": args.min_scans,
         "rule": "patchwork++",
         "notes": [],
         "versions": {},
@@ -579,19 +631,28 @@ def drive(args):
         report["notes"].append(f"pip install {req} failed, its methods are not run: {err}")
 
     rounds = {}  # (sequence, method) -> list of per-round results
+    scores = {}  # (sequence, method) -> plane_ground_eval's one-pass result
     alt_f1 = {}  # sequence -> height-threshold F1 at Patchwork's default height
     with tempfile.TemporaryDirectory(prefix="compare_peers_") as tmp:
         for k in range(args.repeat):
             for name, seq_dir, preset in sequences:
                 height = PRESETS[preset][0]
                 print(f"round {k + 1}/{args.repeat}: {name}", file=sys.stderr)
+                n = count_labelled(seq_dir)
+                passes = max(1, -(-args.min_scans // n)) if n else 1
                 # plane_ground first, then the peers, on the same scans, sequence by sequence, so a
-                # burst of load on the shared machine hits both sides of a ratio alike.
-                for method, r in run_eval(binary, seq_dir, args.threads, args.all_methods,
+                # burst of load on the shared machine hits both sides of a ratio alike. Scores come
+                # from one pass (round 1), times from `passes` passes through one object each.
+                if k == 0:
+                    scores.update({(name, m): r for m, r in run_eval(
+                        binary, seq_dir, args.threads, args.all_methods, tmp).items()})
+                timed_dir = repeated_sequence(tmp, name, seq_dir, passes)
+                for method, r in run_eval(binary, timed_dir, args.threads, args.all_methods,
                                           tmp).items():
+                    r["timed_calls"] = r["frames"]
                     rounds.setdefault((name, method), []).append(r)
                 if peers:
-                    w = run_peers(python, seq_dir, preset, height, peers, tmp)
+                    w = run_peers(python, seq_dir, preset, height, peers, passes, tmp)
                     report["versions"].update(w["versions"])
                     alt_f1[name] = w["height_at_patchwork_default_f1"]
                     for method, r in w["methods"].items():
@@ -618,6 +679,14 @@ def drive(args):
             first = runs[0]
             if any(abs(r["f1"] - first["f1"]) > 1e-12 for r in runs):
                 report["notes"].append(f"{name} {method}: F1 differs between rounds")
+            if (name, method) in scores:
+                # plane_ground's filters keep no state between scans: the repeated passes must
+                # score exactly as one pass does.
+                if abs(scores[(name, method)]["f1"] - first["f1"]) > 1e-9:
+                    report["notes"].append(
+                        f"{name} {method}: F1 over repeated passes differs from one pass"
+                    )
+                first = dict(scores[(name, method)], points_per_frame=first["points_per_frame"])
             seq["methods"][method] = {
                 "frames": first["frames"],
                 "precision": first["precision"],
@@ -626,6 +695,7 @@ def drive(args):
                 "accuracy": first["accuracy"],
                 "ms_per_frame": min(r["ms_per_frame"] for r in runs),
                 "ms_per_frame_rounds": [r["ms_per_frame"] for r in runs],
+                "timed_calls_per_round": runs[0].get("timed_calls"),
             }
             if "self_reported_ms_per_frame" in first:
                 seq["methods"][method]["self_reported_ms_per_frame"] = min(
