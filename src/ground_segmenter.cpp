@@ -55,7 +55,10 @@ struct ColumnGrid {
   }
   std::size_t size() const { return static_cast<std::size_t>(azimuth_bins) * radial_bins; }
   std::uint32_t cell(float range, float azimuth_turns) const {
-    const auto radial = std::min(static_cast<std::uint32_t>(range / radial_m), radial_bins - 1);
+    // Clamped as a float: a range beyond ~8.6e8 m (or infinite, when hypot overflows) would make
+    // the cast to uint32 undefined.
+    const auto radial = static_cast<std::uint32_t>(
+        std::min(range / radial_m, static_cast<float>(radial_bins - 1)));
     const auto azimuth =
         std::min(static_cast<std::uint32_t>(azimuth_turns * static_cast<float>(azimuth_bins)),
                  azimuth_bins - 1);
@@ -146,15 +149,30 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
                    prm.seed_height_margin_m;
   }
 
+  // Points on one scan line (a far ring, a narrow strip) fix a plane's tilt only along the line:
+  // across it the fit is free to tip. Such a fit keeps the prior's normal and takes only its
+  // height from the points. A strip up a wall is thin too, but its fit stands steep: that one is
+  // left to the normal screening.
+  const float min_spread2 = prm.min_fit_spread_m * prm.min_fit_spread_m;
+  const float steepest_line_fit = prm.max_normal_angle_deg * kDegToRad;
+  auto fit = [&](const CovarianceAccumulator& points) {
+    Plane plane = fit_plane(points);
+    if (plane.fit_point_count >= 3 && plane.eigenvalues[1] < min_spread2 &&
+        normal_angle(plane, prior.normal) < steepest_line_fit) {
+      plane.normal = prior.normal;
+      plane.d = -plane.normal.dot(plane.centroid);
+    }
+    return plane;
+  };
   auto fit_from_seeds = [&](float ceiling) {
-    Plane plane = fit_plane(accumulate_below(candidates, scratch.height.data(), ceiling));
+    Plane plane = fit(accumulate_below(candidates, scratch.height.data(), ceiling));
     // Step 3: refit to the points within the distance threshold of the current plane (Fig. 11).
     for (std::uint32_t it = 1; it < prm.fit_iterations && plane.fit_point_count >= prm.min_fit_points;
          ++it) {
       const CovarianceAccumulator inliers =
           accumulate_near_plane(candidates, plane, prm.distance_threshold_m);
       if (inliers.count() < prm.min_fit_points) break;
-      plane = fit_plane(inliers);
+      plane = fit(inliers);
     }
     return plane;
   };

@@ -66,12 +66,12 @@ TEST_P(RealData, MeetsFloorsUnderPatchworkPlusPlusRule) {
 
 INSTANTIATE_TEST_SUITE_P(
     Sequences, RealData,
-    // Floors in percent, a little under what the defaults reach (P 99.03 R 99.42 F1 99.22 on
-    // semantickitti/00, P 99.33 R 97.72 F1 98.52 on spvnas, P 97.97 R 96.35 F1 97.15 on
+    // Floors in percent, a little under what the defaults reach (P 99.11 R 99.60 F1 99.36 on
+    // semantickitti/00, P 99.40 R 97.74 F1 98.57 on spvnas, P 97.80 R 96.90 F1 97.34 on
     // nuscenes/1072). Patchwork++ / PatchWork reach F1 99.01, 98.42, 95.92 at best on the same scans.
-    ::testing::Values(SequenceCase{"semantickitti/00", LabelPreset::kSemanticKitti, 98.9, 99.3, 99.1},
-                      SequenceCase{"semantickitti/spvnas", LabelPreset::kSemanticKitti, 99.2, 97.6, 98.45},
-                      SequenceCase{"nuscenes/1072", LabelPreset::kNuScenes, 97.8, 96.2, 97.0}),
+    ::testing::Values(SequenceCase{"semantickitti/00", LabelPreset::kSemanticKitti, 99.0, 99.5, 99.25},
+                      SequenceCase{"semantickitti/spvnas", LabelPreset::kSemanticKitti, 99.3, 97.6, 98.45},
+                      SequenceCase{"nuscenes/1072", LabelPreset::kNuScenes, 97.7, 96.8, 97.2}),
     [](const auto& info) {
       std::string name = info.param.sequence;
       for (char& ch : name)

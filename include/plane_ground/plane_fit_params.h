@@ -31,17 +31,20 @@ struct PlaneFitParams {
   std::uint32_t min_fit_points = 8;    ///< fewer screened points than this: borrow the neighbour's plane
 
   // --- step 3: plane fitting -------------------------------------------------------------------------
+  float min_fit_spread_m = 0.3f;  ///< fitting points spread less than this (m, 1 sigma) across
+                                  ///< their main direction lie on one scan line, which fixes no
+                                  ///< tilt across it: the plane keeps the prior's normal
   std::uint32_t fit_iterations = 4;     ///< refits to the points within the distance threshold (Fig. 11)
 
   // --- step 4: normal and height screening ---------------------------------------------------------
-  float max_normal_angle_deg = 35.f;  ///< largest angle between a ground normal and the reference normal
+  float max_normal_angle_deg = 20.f;  ///< largest angle between a ground normal and the reference normal
   bool estimate_reference_normal = true;  ///< reference normal from the nearest ring's ground (tilted
                                           ///< mounts) rather than the sensor's z axis
   float max_height_step_m = 0.5f;  ///< largest jump of a plane from its neighbour's prediction, at the
                                    ///< area's centroid (a curb is ~0.15 m)
 
   // --- step 5: classification ----------------------------------------------------------------------
-  float distance_threshold_m = 0.15f;  ///< a point is ground within this height above its area's plane
+  float distance_threshold_m = 0.16f;  ///< a point is ground within this height above its area's plane
   float max_depth_below_m = 0.2f;      ///< points further below the plane than this are not ground
                                        ///< (reflections / multipath); above it, below-plane points are
   bool enable_column_check = true;     ///< a ground candidate is not ground when the lowest
@@ -50,7 +53,7 @@ struct PlaneFitParams {
                                        ///< tyre, a pole lies near the ground plane too
   float column_azimuth_deg = 0.5f;     ///< column width in azimuth (degrees)
   float column_radial_m = 0.2f;        ///< column depth in range (m)
-  float column_gap_m = 0.15f;          ///< a surface rising from the candidate leaves a smaller gap to
+  float column_gap_m = 0.12f;          ///< a surface rising from the candidate leaves a smaller gap to
                                        ///< the next return above the threshold than an overhang (m)
   float column_gap_beams = 2.f;        ///< beyond column_gap_m / (this x beam spacing) metres of range,
                                        ///< the gap allowed is this many beam spacings (at the range)
