@@ -241,6 +241,8 @@ void visit(V& v, PlaneFitParams& p) {
           "m: points deeper than this below the predicted ground are reflections");
   v.field("min_fit_points", p.min_fit_points,
           "points: fewer screened points borrow the neighbour's plane (>= 3)");
+  v.field("min_fit_spread_m", p.min_fit_spread_m,
+          "m: fitting points spread less than this across their line keep the prior's normal");
   v.field("fit_iterations", p.fit_iterations,
           "count: refits to the points within the distance threshold (step 3, 1-100)");
   v.field("max_normal_angle_deg", p.max_normal_angle_deg,

@@ -104,7 +104,7 @@ TEST(ParamsYaml, StructsHaveTheFieldsTheYamlKnows) {
 TEST(ParamsYaml, EveryFieldIsWrittenWithAComment) {
   // Field counts of the structs (layout counts as layout + min_range_m + zones): when a struct
   // gains a field, add it to src/params_yaml.cpp and here.
-  EXPECT_EQ(field_lines(plane_ground::to_yaml(PlaneFitParams{})), 3u + 24u);
+  EXPECT_EQ(field_lines(plane_ground::to_yaml(PlaneFitParams{})), 3u + 25u);
   EXPECT_EQ(field_lines(plane_ground::to_yaml(RansacParams{})), 5u);
   EXPECT_EQ(field_lines(plane_ground::to_yaml(GpfParams{})), 3u + 8u);
 }
