@@ -266,6 +266,16 @@ TEST(PlaneFitGroundFilter, OutOfRangeIndexReportsAnErrorAndGivesEmptyOutput) {
     filter.filter(output);
     ::testing::internal::GetCapturedStderr();
     EXPECT_TRUE(output.empty());
+
+    // Keep-organized: the failed call's cloud keeps its shape with every point blanked, never
+    // the input handed back as if all of it were ground.
+    filter.setKeepOrganized(true);
+    Cloud organized;
+    ::testing::internal::CaptureStderr();
+    filter.filter(organized);
+    ::testing::internal::GetCapturedStderr();
+    ASSERT_EQ(organized.size(), input->size());
+    for (const auto& p : organized) EXPECT_TRUE(is_nan_xyz(p));
   }
 }
 

@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <type_traits>
 #include <vector>
 
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/types.h>
 
@@ -42,6 +44,19 @@ inline void split_indices(const pcl::Indices& entries, const std::vector<std::ui
       removed.push_back(entries[e]);
     }
   }
+}
+
+/// What a filter's applyFilter does when segmentation fails: report it the PCL way, then clear the
+/// outputs. With keep-organized, PCL's applyFilter(PointCloud&) copies the input and blanks the
+/// removed points, so "cleared" means every point of the cloud removed (an all-NaN cloud of the
+/// same shape) rather than an empty list, which would hand the input back unchanged.
+inline void fail_filter(const std::string& class_name, const char* what, std::size_t cloud_size,
+                        bool keep_organized, pcl::Indices& kept, pcl::Indices& removed) {
+  PCL_ERROR("[plane_ground::%s::applyFilter] %s\n", class_name.c_str(), what);
+  kept.clear();
+  removed.clear();
+  if (keep_organized)
+    for (std::size_t i = 0; i < cloud_size; ++i) removed.push_back(static_cast<pcl::index_t>(i));
 }
 
 }  // namespace plane_ground::detail

@@ -62,10 +62,9 @@ void PlaneFitGroundFilter<PointT>::applyFilter(pcl::Indices& indices) {
     segment_ground(detail::view_of(*input_), detail::span_of(*indices_), params_, workspace_,
                    result_);
   } catch (const std::exception& error) {
-    PCL_ERROR("[plane_ground::%s::applyFilter] %s\n", getClassName().c_str(), error.what());
     result_ = SegmentationResult{};
-    indices.clear();
-    removed_indices_->clear();
+    detail::fail_filter(getClassName(), error.what(), input_->size(), this->keep_organized_, indices,
+                        *removed_indices_);
     return;
   }
   detail::split_indices(*indices_, result_.ground, negative_, extract_removed_indices_, indices,

@@ -148,11 +148,10 @@ void RansacGroundFilter<PointT>::applyFilter(pcl::Indices& indices) {
     result_.reference_normal = Eigen::Vector3f::UnitZ();
     result_.non_finite_count = non_finite;
   } catch (const std::exception& error) {
-    PCL_ERROR("[plane_ground::%s::applyFilter] %s\n", getClassName().c_str(), error.what());
     plane_ = Plane{};
     result_ = SegmentationResult{};
-    indices.clear();
-    removed_indices_->clear();
+    detail::fail_filter(getClassName(), error.what(), input_->size(), this->keep_organized_, indices,
+                        *removed_indices_);
     return;
   }
   detail::split_indices(entries, result_.ground, negative_, extract_removed_indices_, indices,
