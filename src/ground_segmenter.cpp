@@ -172,6 +172,11 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
       const CovarianceAccumulator inliers =
           accumulate_near_plane(candidates, plane, prm.distance_threshold_m);
       if (inliers.count() < prm.min_fit_points) break;
+      // As many inliers with the same mean as the plane was fitted to: the same set again, in
+      // all likelihood, so the fit has converged and refitting would repeat it.
+      if (inliers.count() == plane.fit_point_count &&
+          inliers.mean().cast<float>() == plane.centroid)
+        break;
       plane = fit(inliers);
     }
     return plane;
@@ -208,25 +213,31 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
 // sensor in the first ring, so that a tilted mount or a sensor height a little off still starts the
 // ring-to-ring chain on the real ground. Falls back to z = -sensor_height.
 Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const AreaGroups& groups,
-                            AreaScratch& scratch) {
+                            AreaScratch& scratch, std::vector<std::uint32_t>& sample) {
   const PlaneFitParams& prm = ctx.params;
   const Plane horizontal = horizontal_plane(prm.sensor_height_m);
   if (!prm.enable_fitting_point_screening) return horizontal;
+  // Every kStride-th point of an area is plenty for one plane across the whole first ring, and the
+  // first ring holds a third of a scan's points.
+  constexpr std::uint32_t kStride = 4;
   const Ring& ring = grid.rings().front();
   CovarianceAccumulator acc;
   for (std::uint32_t a = ring.first_area; a < ring.first_area + ring.sectors; ++a) {
-    const Plane local = fit_area(ctx, groups.entries.data() + groups.begin(a),
-                                 groups.end(a) - groups.begin(a), horizontal, scratch);
+    sample.clear();
+    for (std::uint32_t k = groups.begin(a); k < groups.end(a); k += kStride)
+      sample.push_back(groups.entries[k]);
+    const Plane local = fit_area(ctx, sample.data(), static_cast<std::uint32_t>(sample.size()),
+                                 horizontal, scratch);
     if (local.status != AreaStatus::kFitted) continue;
-    for (std::uint32_t k = groups.begin(a); k < groups.end(a); ++k) {
-      const float* p = ctx.points.xyz(ctx.map.point(groups.entries[k]));
+    for (const std::uint32_t entry : sample) {
+      const float* p = ctx.points.xyz(ctx.map.point(entry));
       if (in_fitting_range(p, ctx) &&
           std::fabs(local.signed_distance(p[0], p[1], p[2])) < prm.distance_threshold_m)
         acc.add(p[0], p[1], p[2]);
     }
   }
   Plane prior = fit_plane(acc);
-  if (prior.fit_point_count < 3 * prm.min_fit_points ||
+  if (prior.fit_point_count < prm.min_fit_points ||
       normal_angle(prior, Eigen::Vector3f::UnitZ()) > prm.max_normal_angle_deg * kDegToRad ||
       std::fabs(prior.height_at(0.f, 0.f) + prm.sensor_height_m) > prm.prediction_margin_m)
     return horizontal;
@@ -242,9 +253,11 @@ float estimate_beam_spacing(const PointView& points, const EntryMap& map,
                             std::vector<float>& histogram) {
   constexpr float kBinDeg = 0.1f, kLowestDeg = -45.f;
   constexpr int kBins = 900;  // -45 .. +45 degrees
-  constexpr std::size_t kSamples = 32768;
+  constexpr std::size_t kSamples = 16384;
   histogram.assign(kBins, 0.f);
-  const std::size_t stride = std::max<std::size_t>(1, map.entry_count / kSamples);
+  // An odd stride: scans are often stored firing by firing, beams interleaved in groups of a power
+  // of two, and an even stride would see only every other beam (and double the spacing).
+  const std::size_t stride = std::max<std::size_t>(1, map.entry_count / kSamples) | 1u;
   for (std::size_t e = 0; e < map.entry_count; e += stride) {
     const float* p = points.xyz(map.point(e));
     const float r = std::sqrt(p[0] * p[0] + p[1] * p[1]);
@@ -392,7 +405,7 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   // nearer neighbour, so the rings run in order and the sectors of a ring in parallel.
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
   AreaContext ctx{points, map, params, reference, grid.min_range_m(), grid.max_range_m()};
-  const Plane prior = estimate_ground_prior(ctx, grid, ws.groups, ws.scratch[0]);
+  const Plane prior = estimate_ground_prior(ctx, grid, ws.groups, ws.scratch[0], ws.prior_sample);
   if (params.estimate_reference_normal && prior.status == AreaStatus::kFitted) reference = prior.normal;
   result.reference_normal = reference;
 

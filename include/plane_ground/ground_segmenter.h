@@ -62,6 +62,7 @@ struct Workspace {
   std::vector<std::uint32_t> column_stamp;  ///< per column cell: generation of column_floor
   std::uint32_t column_generation = 0;      ///< bumped every scan (lazy reset of the cells)
   std::vector<float> elevation_histogram;   ///< beam spacing estimate
+  std::vector<std::uint32_t> prior_sample;  ///< first-ring entries the ground prior is fitted to
 };
 
 /// Segments ground (DESIGN.md "The method", steps 1-5).
