@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include <pcl/PCLPointField.h>
 #include <pcl/conversions.h>
@@ -61,13 +65,71 @@ void require_data_size(const pcl::PCLPointCloud2& cloud, const std::string& what
 
 // PCL 1.13's PCDReader::read() dereferences a header without FIELDS or points (it crashes on a
 // text file named .pcd): check the header first, and that the body can hold what it promises.
+// PCL's readHeader() itself allocates WIDTH x HEIGHT x point_step bytes, and reads any DATA kind
+// other than binary / binary_compressed as ascii: look at the header text first (fuzz_pcd).
+void precheck_pcd_text(const std::string& path, std::size_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line, kind;
+  std::uint64_t width = 1, height = 1, points = 0, step = 0;
+  std::vector<std::uint64_t> sizes, counts;
+  auto numbers = [](std::istringstream& words) {
+    std::vector<std::uint64_t> out;
+    for (std::string w; words >> w;) out.push_back(std::strtoull(w.c_str(), nullptr, 10));
+    return out;
+  };
+  // The header is a few hundred bytes; 64 KiB bounds the scan of a file that has no DATA line.
+  for (std::size_t read = 0; kind.empty() && read < 65536 && std::getline(in, line);
+       read += line.size() + 1) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "DATA") words >> kind;
+    if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      const auto v = numbers(words);
+      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v.empty() ? 0 : v[0];
+    }
+    if (key == "SIZE") sizes = numbers(words);
+    if (key == "COUNT") counts = numbers(words);
+  }
+  if (kind.empty()) return;  // readHeader() says what is wrong
+  if (kind != "ascii" && kind != "binary" && kind != "binary_compressed")
+    throw std::runtime_error(path + ": not a valid PCD file (DATA '" + kind +
+                             "' is not ascii, binary or binary_compressed)");
+  for (std::size_t f = 0; f < sizes.size(); ++f) {
+    const std::uint64_t count = f < counts.size() ? counts[f] : 1;
+    if (sizes[f] > 8 || count > 1'000'000) return;  // readHeader() rejects these
+    step += sizes[f] * count;
+  }
+  // PCL takes the larger of POINTS and WIDTH x HEIGHT in places; bound both. 64-bit safe: each
+  // factor is capped before multiplying.
+  const std::uint64_t cap = std::uint64_t{1} << 31;
+  const std::uint64_t n = std::max(points, std::min(width, cap) * std::min(height, cap));
+  // Only a bound against absurd allocations (the exact checks follow readHeader()): no encoding
+  // packs points into much less than their size (LZF expands at most ~88 times).
+  const std::uint64_t budget =
+      (100 * static_cast<std::uint64_t>(file_size) + (1u << 20)) / std::max<std::uint64_t>(step, 1);
+  if (n > budget)
+    throw std::runtime_error(path + ": not a valid PCD file (" + std::to_string(n) +
+                             " points cannot fit in a file of " + std::to_string(file_size) +
+                             " bytes)");
+}
+
 void check_pcd_header(pcl::PCDReader& reader, const std::string& path) {
+  std::error_code size_error;
+  precheck_pcd_text(path, static_cast<std::size_t>(fs::file_size(path, size_error)));
   pcl::PCLPointCloud2 header;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_idx = 0;
-  if (reader.readHeader(path, header, origin, orientation, version, data_type, data_idx) < 0)
+  int status = -1;
+  try {
+    status = reader.readHeader(path, header, origin, orientation, version, data_type, data_idx);
+  } catch (const std::exception& e) {
+    // PCL 1.13 lets std::out_of_range escape on some malformed lines (fuzz_pcd): name the file.
+    throw std::runtime_error(path + ": not a valid PCD file (" + e.what() + ")");
+  }
+  if (status < 0)
     throw std::runtime_error(path + ": not a valid PCD file (bad or incomplete header)");
   if (header.fields.empty() || header.point_step == 0)
     throw std::runtime_error(path + ": not a valid PCD file (no FIELDS / SIZE / TYPE / COUNT)");
@@ -75,12 +137,41 @@ void check_pcd_header(pcl::PCDReader& reader, const std::string& path) {
   if (n == 0) throw std::runtime_error(path + ": holds no points");
   std::error_code ec;
   const auto file_size = static_cast<std::size_t>(fs::file_size(path, ec));
-  if (data_type == 1 && (data_idx > file_size || file_size - data_idx < n * header.point_step))
+  if (data_type == 1 &&
+      (data_idx > file_size || (file_size - data_idx) / header.point_step < n))  // no overflow
     throw std::runtime_error(path + ": truncated: " + std::to_string(n) + " binary points of " +
                              std::to_string(header.point_step) + " bytes need " +
                              std::to_string(n * header.point_step) + " bytes after the header");
   if (data_type == 2 && (data_idx > file_size || file_size - data_idx < 8))
     throw std::runtime_error(path + ": truncated: no compressed block after the header");
+  // An ascii value takes at least one byte.
+  std::size_t values = 0;
+  for (const pcl::PCLPointField& f : header.fields) values += f.count;
+  if (data_type == 0 && n > file_size / std::max<std::size_t>(values, 1))
+    throw std::runtime_error(path + ": POINTS " + std::to_string(n) + " of " +
+                             std::to_string(values) + " values cannot fit in a file of " +
+                             std::to_string(file_size) + " bytes");
+  if (data_type == 2) {
+    // PCL maps and allocates the sizes the block declares before it checks them (fuzz_pcd): a
+    // compressed size past the end of the file, or an uncompressed size other than the points'
+    // (LZF expands at most ~88 times), must be caught here.
+    std::uint32_t sizes[2] = {0, 0};
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(data_idx));
+    if (!in.read(reinterpret_cast<char*>(sizes), sizeof(sizes)))
+      throw std::runtime_error(path + ": truncated: no compressed block after the header");
+    const std::uint64_t compressed = sizes[0], uncompressed = sizes[1];
+    // n x point_step can overflow 64 bits for a lying WIDTH x HEIGHT; it never fits 32 then.
+    const bool small = n <= 0xFFFFFFFFull / header.point_step;
+    const std::uint64_t needed = small ? static_cast<std::uint64_t>(n) * header.point_step : 0;
+    if (!small || compressed > file_size - data_idx - 8 || uncompressed != needed ||
+        uncompressed > 100 * compressed + 1024)
+      throw std::runtime_error(path + ": corrupt compressed block (" + std::to_string(compressed) +
+                               " bytes declared, " + std::to_string(file_size - data_idx - 8) +
+                               " in the file; " + std::to_string(uncompressed) +
+                               " bytes uncompressed declared, " + std::to_string(needed) +
+                               " needed by the header)");
+  }
 }
 
 pcl::PCLPointCloud2 read_pcl_file(const std::string& path, bool ply) {
