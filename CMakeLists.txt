@@ -36,6 +36,10 @@ if(PLANE_GROUND_SANITIZE)
   add_compile_options(-fsanitize=${PLANE_GROUND_SANITIZE} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${PLANE_GROUND_SANITIZE})
+  # Eigen stops trusting glibc's malloc alignment when __SANITIZE_ADDRESS__ is set and then frees
+  # with its own aligned_free: memory that (uninstrumented) PCL allocates and we free, or the
+  # reverse, would be a bad free. Keep the layout PCL was built with.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # ---------------------------------------------------------------------------------------------

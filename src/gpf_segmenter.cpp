@@ -88,7 +88,10 @@ std::uint32_t assign_segments(const PointView& points, const EntryMap& map, std:
     std::uint32_t segment = 0;
     if (segments > 1 && width > 0.f) {
       const float s = (p[0] - x_min) / width;
-      segment = std::min(static_cast<std::uint32_t>(std::max(s, 0.f)), segments - 1);
+      // Clamped as a float, NaN to 0: an x extent that overflows (inf / inf) must not reach the
+      // cast, whose result would be undefined.
+      segment =
+          s > 0.f ? static_cast<std::uint32_t>(std::min(s, static_cast<float>(segments - 1))) : 0u;
     }
     region_ids[e] = segment;
   }

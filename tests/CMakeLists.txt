@@ -54,3 +54,18 @@ if(PLANE_GROUND_BUILD_EXAMPLES)  # the tools are defined later (examples/), know
     set_tests_properties(tools_cli_${mode} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: real scans")
   endforeach()
 endif()
+
+# Robustness (issue 7): bad input, bad files, concurrency; the tools on bad files; fuzzers.
+plane_ground_add_test(test_bad_input test_bad_input.cpp)
+plane_ground_add_test(test_bad_files test_bad_files.cpp)
+plane_ground_add_test(test_concurrency test_concurrency.cpp)
+if(PLANE_GROUND_BUILD_EXAMPLES)
+  add_test(NAME tools_bad_files
+           COMMAND ${CMAKE_COMMAND} -DSEGMENT=$<TARGET_FILE:plane_ground_segment>
+                   -DEVAL=$<TARGET_FILE:plane_ground_eval>
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tools_bad_files
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_files_cli.cmake)
+endif()
+if(PLANE_GROUND_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
