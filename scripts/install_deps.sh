@@ -12,6 +12,6 @@ apt-get install -y -qq \
   libpcl-dev libeigen3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libyaml-cpp-dev libpng-dev \
-  clang libclang-rt-14-dev \
+  clang libclang-rt-14-dev libomp-14-dev \
   python3 python3-venv >/dev/null
 echo "plane_ground: dependencies installed"
