@@ -36,8 +36,8 @@ void AreaLayout::validate(const char* prefix_text) const {
     if (zone.sectors == 0) throw std::invalid_argument(name() + ".sectors must be >= 1");
     areas += static_cast<std::uint64_t>(zone.rings) * zone.sectors;
     if (areas > kMaxAreas)
-      throw std::invalid_argument(prefix() + ".zones ask for more than " + std::to_string(kMaxAreas) +
-                                  " areas");
+      throw std::invalid_argument(prefix() + ".zones ask for more than " +
+                                  std::to_string(kMaxAreas) + " areas");
     inner = zone.outer_radius_m;
   }
 }
@@ -62,7 +62,8 @@ AreaGrid::AreaGrid(const AreaLayout& layout) {
   }
   // Slots of half the narrowest ring's width hold at most one ring boundary each.
   float narrowest = rings_.front().outer_radius_m - rings_.front().inner_radius_m;
-  for (const Ring& ring : rings_) narrowest = std::min(narrowest, ring.outer_radius_m - ring.inner_radius_m);
+  for (const Ring& ring : rings_)
+    narrowest = std::min(narrowest, ring.outer_radius_m - ring.inner_radius_m);
   const float max_range = rings_.back().outer_radius_m;
   const float slot_m = std::max(0.5f * narrowest, max_range / 1'000'000.f);
   inverse_slot_m_ = 1.f / slot_m;

@@ -16,7 +16,9 @@ namespace {
 
 constexpr float kDegToRad = static_cast<float>(M_PI / 180.0);
 
-int resolve_thread_count(int requested) { return requested > 0 ? requested : omp_get_num_procs(); }
+int resolve_thread_count(int requested) {
+  return requested > 0 ? requested : omp_get_num_procs();
+}
 
 // Which point an entry refers to.
 struct EntryMap {
@@ -57,8 +59,8 @@ struct ColumnGrid {
   std::uint32_t cell(float range, float azimuth_turns) const {
     // Clamped as a float: a range beyond ~8.6e8 m (or infinite, when hypot overflows) would make
     // the cast to uint32 undefined.
-    const auto radial = static_cast<std::uint32_t>(
-        std::min(range / radial_m, static_cast<float>(radial_bins - 1)));
+    const auto radial =
+        static_cast<std::uint32_t>(std::min(range / radial_m, static_cast<float>(radial_bins - 1)));
     const auto azimuth =
         std::min(static_cast<std::uint32_t>(azimuth_turns * static_cast<float>(azimuth_bins)),
                  azimuth_bins - 1);
@@ -99,7 +101,8 @@ Plane borrowed(const Plane& prior, AreaStatus status, std::uint32_t area_points)
   return plane;
 }
 
-// Mean height (above the prior) of the `count` lowest values: the area's lowest-point representative.
+// Mean height (above the prior) of the `count` lowest values: the area's lowest-point
+// representative.
 float lowest_point_height(float* heights, std::size_t size, std::uint32_t count) {
   const std::size_t n = std::min<std::size_t>(count, size);
   std::nth_element(heights, heights + (n - 1), heights + size);
@@ -108,14 +111,15 @@ float lowest_point_height(float* heights, std::size_t size, std::uint32_t count)
   return sum / static_cast<float>(n);
 }
 
-// Steps 2-4 for one area: screen the fitting points, fit iteratively, screen the normal and the step.
-// `prior` is the ground already found: the nearer neighbour's plane (or the scan's ground prior for
-// the first ring). Pure: returns the area's plane, touches only `scratch`.
+// Steps 2-4 for one area: screen the fitting points, fit iteratively, screen the normal and the
+// step. `prior` is the ground already found: the nearer neighbour's plane (or the scan's ground
+// prior for the first ring). Pure: returns the area's plane, touches only `scratch`.
 Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32_t entry_count,
                const Plane& prior, AreaScratch& scratch) {
   const PlaneFitParams& prm = ctx.params;
   const bool screen = prm.enable_fitting_point_screening;
-  const float prediction_margin = screen ? prm.prediction_margin_m : std::numeric_limits<float>::infinity();
+  const float prediction_margin =
+      screen ? prm.prediction_margin_m : std::numeric_limits<float>::infinity();
 
   // Candidates: points inside the fitting range and, when screening, neither deep below the
   // predicted ground (reflections, DESIGN.md step 2) nor far above it (cue 2: the ground already
@@ -124,8 +128,10 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
   // Height above the prior = signed distance / n.z (n.z > 0: the prior passed normal screening).
   const float nx = prior.normal.x(), ny = prior.normal.y(), nz = prior.normal.z(), nd = prior.d;
   const float inverse_nz = 1.f / std::max(nz, 1e-3f);
-  const float min_r2 = ctx.min_range_m * ctx.min_range_m, max_r2 = ctx.max_range_m * ctx.max_range_m;
-  const float lowest_height = screen ? -prm.reflection_depth_m : -std::numeric_limits<float>::infinity();
+  const float min_r2 = ctx.min_range_m * ctx.min_range_m,
+              max_r2 = ctx.max_range_m * ctx.max_range_m;
+  const float lowest_height =
+      screen ? -prm.reflection_depth_m : -std::numeric_limits<float>::infinity();
   scratch.reserve_points(entry_count);
   std::size_t kept = 0;
   for (std::uint32_t k = 0; k < entry_count; ++k) {
@@ -135,7 +141,8 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
     const float height = (nx * x + ny * y + nz * z + nd) * inverse_nz;
     // Written unconditionally, kept or not: a branch-free compaction.
     scratch.x[kept] = x, scratch.y[kept] = y, scratch.z[kept] = z, scratch.height[kept] = height;
-    kept += (r2 >= min_r2) & (r2 < max_r2) & (height >= lowest_height) & (height <= prediction_margin);
+    kept +=
+        (r2 >= min_r2) & (r2 < max_r2) & (height >= lowest_height) & (height <= prediction_margin);
   }
   scratch.count = kept;
   if (kept < prm.min_fit_points) return borrowed(prior, AreaStatus::kBorrowed, entry_count);
@@ -167,8 +174,8 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
   auto fit_from_seeds = [&](float ceiling) {
     Plane plane = fit(accumulate_below(candidates, scratch.height.data(), ceiling));
     // Step 3: refit to the points within the distance threshold of the current plane (Fig. 11).
-    for (std::uint32_t it = 1; it < prm.fit_iterations && plane.fit_point_count >= prm.min_fit_points;
-         ++it) {
+    for (std::uint32_t it = 1;
+         it < prm.fit_iterations && plane.fit_point_count >= prm.min_fit_points; ++it) {
       const CovarianceAccumulator inliers =
           accumulate_near_plane(candidates, plane, prm.distance_threshold_m);
       if (inliers.count() < prm.min_fit_points) break;
@@ -248,7 +255,8 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
 // The sensor's vertical beam spacing (degrees), read off the scan: the elevation angles of the
 // returns pile up at the beams' elevations, so the histogram's peaks are the beams and their median
 // spacing is the beam spacing. A few thousand returns beyond 5 m suffice (nearer ones are skewed by
-// the lasers' offsets from the sensor origin). 0 when the scan shows no beam structure.
+// the lasers' offsets from the sensor origin). 0 when the scan shows no beam structure (fewer than
+// half of the neighbouring peaks separated by a valley under half their height).
 float estimate_beam_spacing(const PointView& points, const EntryMap& map,
                             std::vector<float>& histogram) {
   constexpr float kBinDeg = 0.1f, kLowestDeg = -45.f;
@@ -279,28 +287,35 @@ float estimate_beam_spacing(const PointView& points, const EntryMap& map,
   const float floor = 0.5f * occupied_sum / static_cast<float>(occupied);
   constexpr int kHalfWindow = 2;
   float spacing[kBins];
-  int peaks = 0, last_peak = -1;
+  int peaks = 0, last_peak = -1, separated = 0;
   for (int i = kHalfWindow; i < kBins - kHalfWindow; ++i) {
     const float h = histogram[i];
     if (h < floor || !(h > histogram[i - 1])) continue;
     bool is_max = true;
     for (int k = -kHalfWindow; k <= kHalfWindow && is_max; ++k) is_max = histogram[i + k] <= h;
     if (!is_max) continue;
-    if (last_peak >= 0) spacing[peaks++] = static_cast<float>(i - last_peak) * kBinDeg;
+    if (last_peak >= 0) {
+      spacing[peaks++] = static_cast<float>(i - last_peak) * kBinDeg;
+      // Beams leave a valley between them; the ripples of a cloud without beams do not.
+      float valley = h;
+      for (int k = last_peak + 1; k < i; ++k) valley = std::min(valley, histogram[k]);
+      separated += valley < 0.9f * std::min(h, histogram[last_peak]);
+    }
     last_peak = i;
   }
-  if (peaks < 3) return 0.f;
+  if (peaks < 3 || 2 * separated < peaks) return 0.f;
   std::nth_element(spacing, spacing + peaks / 2, spacing + peaks);
   return spacing[peaks / 2];
 }
 
 // Step 5: a point is ground when it lies within the distance threshold above its area's plane, not
-// deeper below it than max_depth_below_m, and (column check) not at the foot of a vertical structure:
-// a wall's or a tyre's lowest returns lie within the threshold of the ground too, but in their
-// column the next return above the threshold follows closely.
-void classify(const PointView& points, const EntryMap& map, const std::vector<std::uint32_t>& area_ids,
-              const std::vector<Plane>& planes, const AreaContext& ctx, float beam_spacing_deg,
-              int threads, Workspace& ws, std::vector<std::uint8_t>& ground) {
+// deeper below it than max_depth_below_m, and (column check) not at the foot of a vertical
+// structure: a wall's or a tyre's lowest returns lie within the threshold of the ground too, but in
+// their column the next return above the threshold follows closely.
+void classify(const PointView& points, const EntryMap& map,
+              const std::vector<std::uint32_t>& area_ids, const std::vector<Plane>& planes,
+              const AreaContext& ctx, float beam_spacing_deg, int threads, Workspace& ws,
+              std::vector<std::uint8_t>& ground) {
   const float gap_per_metre = ctx.params.column_gap_beams * beam_spacing_deg * kDegToRad;
   const PlaneFitParams& prm = ctx.params;
   ground.resize(map.entry_count);
@@ -401,12 +416,13 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   ws.groups.build(ws.area_ids, grid.area_count());
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
 
-  // Steps 2-4, ring by ring from the sensor outwards: each area is screened against the plane of its
-  // nearer neighbour, so the rings run in order and the sectors of a ring in parallel.
+  // Steps 2-4, ring by ring from the sensor outwards: each area is screened against the plane of
+  // its nearer neighbour, so the rings run in order and the sectors of a ring in parallel.
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
   AreaContext ctx{points, map, params, reference, grid.min_range_m(), grid.max_range_m()};
   const Plane prior = estimate_ground_prior(ctx, grid, ws.groups, ws.scratch[0], ws.prior_sample);
-  if (params.estimate_reference_normal && prior.status == AreaStatus::kFitted) reference = prior.normal;
+  if (params.estimate_reference_normal && prior.status == AreaStatus::kFitted)
+    reference = prior.normal;
   result.reference_normal = reference;
 
   result.planes.assign(grid.area_count(), Plane{});

@@ -1,9 +1,9 @@
 #include <plane_ground/io.h>
 
+#include <sys/stat.h>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
-#include <sys/stat.h>
 
 namespace plane_ground {
 

@@ -14,9 +14,12 @@ LabelPreset parse_label_preset(const std::string& name) {
 
 const char* to_string(LabelPreset preset) {
   switch (preset) {
-    case LabelPreset::kSemanticKitti: return "semantickitti";
-    case LabelPreset::kNuScenes: return "nuscenes";
-    case LabelPreset::kRellis3d: return "rellis3d";
+    case LabelPreset::kSemanticKitti:
+      return "semantickitti";
+    case LabelPreset::kNuScenes:
+      return "nuscenes";
+    case LabelPreset::kRellis3d:
+      return "rellis3d";
   }
   return "unknown";
 }
@@ -38,9 +41,12 @@ LabelFormat label_format(LabelPreset preset) {
 
 float default_sensor_height(LabelPreset preset) {
   switch (preset) {
-    case LabelPreset::kSemanticKitti: return 1.73f;
-    case LabelPreset::kNuScenes: return 1.84f;
-    case LabelPreset::kRellis3d: return 1.3f;
+    case LabelPreset::kSemanticKitti:
+      return 1.73f;
+    case LabelPreset::kNuScenes:
+      return 1.84f;
+    case LabelPreset::kRellis3d:
+      return 1.3f;
   }
   return 1.73f;
 }
@@ -54,24 +60,53 @@ Kind classify_label(std::uint32_t label, LabelPreset preset) {
   switch (preset) {
     case LabelPreset::kSemanticKitti:
       switch (label) {
-        case 40: case 44: case 48: case 49: case 60: case 72: return Kind::kGround;
-        case 70: return Kind::kVegetation;
-        case 0: case 1: return Kind::kIgnored;
-        default: return Kind::kNonGround;
+        case 40:
+        case 44:
+        case 48:
+        case 49:
+        case 60:
+        case 72:
+          return Kind::kGround;
+        case 70:
+          return Kind::kVegetation;
+        case 0:
+        case 1:
+          return Kind::kIgnored;
+        default:
+          return Kind::kNonGround;
       }
     case LabelPreset::kNuScenes:
       switch (label) {
-        case 24: case 25: case 26: case 27: return Kind::kGround;
-        case 30: return Kind::kVegetation;
-        case 0: case 31: return Kind::kIgnored;
-        default: return Kind::kNonGround;
+        case 24:
+        case 25:
+        case 26:
+        case 27:
+          return Kind::kGround;
+        case 30:
+          return Kind::kVegetation;
+        case 0:
+        case 31:
+          return Kind::kIgnored;
+        default:
+          return Kind::kNonGround;
       }
     case LabelPreset::kRellis3d:
       switch (label) {
-        case 1: case 3: case 10: case 23: case 31: case 33: case 34: return Kind::kGround;
-        case 4: case 19: return Kind::kVegetation;
-        case 0: return Kind::kIgnored;
-        default: return Kind::kNonGround;
+        case 1:
+        case 3:
+        case 10:
+        case 23:
+        case 31:
+        case 33:
+        case 34:
+          return Kind::kGround;
+        case 4:
+        case 19:
+          return Kind::kVegetation;
+        case 0:
+          return Kind::kIgnored;
+        default:
+          return Kind::kNonGround;
       }
   }
   return Kind::kIgnored;
@@ -87,9 +122,12 @@ double ratio(std::uint64_t numerator, std::uint64_t denominator, double if_empty
 Truth ground_truth(std::uint32_t label, LabelPreset preset, EvaluationRule rule, float z,
                    float sensor_height_m) {
   switch (classify_label(label, preset)) {
-    case Kind::kGround: return Truth::kGround;
-    case Kind::kNonGround: return Truth::kNonGround;
-    case Kind::kIgnored: return Truth::kIgnored;
+    case Kind::kGround:
+      return Truth::kGround;
+    case Kind::kNonGround:
+      return Truth::kNonGround;
+    case Kind::kIgnored:
+      return Truth::kIgnored;
     case Kind::kVegetation:
       if (rule == EvaluationRule::kPatchworkPlusPlus) return Truth::kIgnored;
       return z < -0.75f * sensor_height_m ? Truth::kGround : Truth::kNonGround;
@@ -97,8 +135,12 @@ Truth ground_truth(std::uint32_t label, LabelPreset preset, EvaluationRule rule,
   return Truth::kIgnored;
 }
 
-double Confusion::precision() const { return ratio(true_positive, true_positive + false_positive, 1.0); }
-double Confusion::recall() const { return ratio(true_positive, true_positive + false_negative, 1.0); }
+double Confusion::precision() const {
+  return ratio(true_positive, true_positive + false_positive, 1.0);
+}
+double Confusion::recall() const {
+  return ratio(true_positive, true_positive + false_negative, 1.0);
+}
 double Confusion::f1() const {
   const double p = precision(), r = recall();
   return p + r > 0.0 ? 2.0 * p * r / (p + r) : 0.0;

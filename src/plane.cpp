@@ -9,11 +9,16 @@ namespace plane_ground {
 
 const char* to_string(AreaStatus status) {
   switch (status) {
-    case AreaStatus::kEmpty: return "empty";
-    case AreaStatus::kFitted: return "fitted";
-    case AreaStatus::kBorrowed: return "borrowed";
-    case AreaStatus::kRejectedNormal: return "rejected_normal";
-    case AreaStatus::kRejectedHeight: return "rejected_height";
+    case AreaStatus::kEmpty:
+      return "empty";
+    case AreaStatus::kFitted:
+      return "fitted";
+    case AreaStatus::kBorrowed:
+      return "borrowed";
+    case AreaStatus::kRejectedNormal:
+      return "rejected_normal";
+    case AreaStatus::kRejectedHeight:
+      return "rejected_height";
   }
   return "unknown";
 }
@@ -80,7 +85,8 @@ CovarianceAccumulator accumulate_selected(const PointColumns& pts, Select&& sele
 
 }  // namespace
 
-CovarianceAccumulator accumulate_below(const PointColumns& points, const float* key, float ceiling) {
+CovarianceAccumulator accumulate_below(const PointColumns& points, const float* key,
+                                       float ceiling) {
   return accumulate_selected(points, [&](std::size_t i) { return key[i] < ceiling ? 1.f : 0.f; });
 }
 

@@ -9,15 +9,20 @@ namespace {
 void require(bool ok, const char* field, const char* rule) {
   if (!ok) throw std::invalid_argument(std::string("PlaneFitParams.") + field + " " + rule);
 }
-bool finite_positive(float v) { return std::isfinite(v) && v > 0.f; }
-bool finite_non_negative(float v) { return std::isfinite(v) && v >= 0.f; }
+bool finite_positive(float v) {
+  return std::isfinite(v) && v > 0.f;
+}
+bool finite_non_negative(float v) {
+  return std::isfinite(v) && v >= 0.f;
+}
 }  // namespace
 
 void PlaneFitParams::validate() const {
   require(finite_positive(sensor_height_m), "sensor_height_m", "must be finite and > 0");
   layout.validate("PlaneFitParams.layout");
   require(lowest_point_count >= 1, "lowest_point_count", "must be >= 1");
-  require(finite_non_negative(seed_height_margin_m), "seed_height_margin_m", "must be finite and >= 0");
+  require(finite_non_negative(seed_height_margin_m), "seed_height_margin_m",
+          "must be finite and >= 0");
   require(finite_positive(prediction_margin_m), "prediction_margin_m", "must be finite and > 0");
   require(finite_positive(reflection_depth_m), "reflection_depth_m", "must be finite and > 0");
   require(min_fit_points >= 3, "min_fit_points", "must be >= 3 (a plane needs three points)");

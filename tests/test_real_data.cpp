@@ -1,6 +1,6 @@
-// Real labelled scans of ../shared/data: every scan of every labelled sequence is segmented with the
-// default parameters (sensor height per sensor) and scored under the Patchwork++ rule. The floors
-// sit just under what the method reaches, so a regression fails.
+// Real labelled scans of ../shared/data: every scan of every labelled sequence is segmented with
+// the default parameters (sensor height per sensor) and scored under the Patchwork++ rule. The
+// floors sit just under what the method reaches, so a regression fails.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -68,10 +68,12 @@ INSTANTIATE_TEST_SUITE_P(
     Sequences, RealData,
     // Floors in percent, a little under what the defaults reach (P 99.11 R 99.60 F1 99.36 on
     // semantickitti/00, P 99.40 R 97.74 F1 98.57 on spvnas, P 97.80 R 96.90 F1 97.34 on
-    // nuscenes/1072). Patchwork++ / PatchWork reach F1 99.01, 98.42, 95.92 at best on the same scans.
-    ::testing::Values(SequenceCase{"semantickitti/00", LabelPreset::kSemanticKitti, 99.0, 99.5, 99.25},
-                      SequenceCase{"semantickitti/spvnas", LabelPreset::kSemanticKitti, 99.3, 97.6, 98.45},
-                      SequenceCase{"nuscenes/1072", LabelPreset::kNuScenes, 97.7, 96.8, 97.2}),
+    // nuscenes/1072). Patchwork++ / PatchWork reach F1 99.01, 98.42, 95.92 at best on the same
+    // scans.
+    ::testing::Values(
+        SequenceCase{"semantickitti/00", LabelPreset::kSemanticKitti, 99.0, 99.5, 99.25},
+        SequenceCase{"semantickitti/spvnas", LabelPreset::kSemanticKitti, 99.3, 97.6, 98.45},
+        SequenceCase{"nuscenes/1072", LabelPreset::kNuScenes, 97.7, 96.8, 97.2}),
     [](const auto& info) {
       std::string name = info.param.sequence;
       for (char& ch : name)

@@ -21,10 +21,11 @@ struct Zone {
 };
 
 /// The area layout. The default is Patchwork's concentric zone model (4 zones, 2/4/4/4 rings,
-/// 16/32/54/32 sectors over 2.7-80 m), which keeps a few dozen points in most areas of a 64-beam scan.
+/// 16/32/54/32 sectors over 2.7-80 m), which keeps a few dozen points in most areas of a 64-beam
+/// scan.
 struct AreaLayout {
-  float min_range_m = 2.7f;  ///< inner edge of the first zone (metres); nearer points are ego-vehicle
-                             ///< returns or classified against the first ring's plane
+  float min_range_m = 2.7f;  ///< inner edge of the first zone (metres); nearer points are
+                             ///< ego-vehicle returns or classified against the first ring's plane
   std::vector<Zone> zones = {{12.3625f, 2, 16}, {22.025f, 4, 32}, {41.35f, 4, 54}, {80.f, 4, 32}};
 
   /// Outer radius of the last zone (metres).
@@ -42,7 +43,8 @@ struct Ring {
   std::uint32_t first_area = 0;
 };
 
-/// Area ids for points. Built once per layout; looking up an area is O(log zones) and allocation-free.
+/// Area ids for points. Built once per layout; looking up an area is O(log zones) and
+/// allocation-free.
 class AreaGrid {
  public:
   /// Marks points that fall in no area (non-finite coordinates).
@@ -100,14 +102,15 @@ class AreaGrid {
   std::uint32_t area_count_ = 0;
 };
 
-/// Grouping of point entries by area with a counting sort: `entries` lists entry numbers area by area
-/// (ascending within an area, so the order is deterministic), `offsets[a]..offsets[a+1]` is area a.
-/// Buffers are reused, so regrouping a scan of the same size allocates nothing.
+/// Grouping of point entries by area with a counting sort: `entries` lists entry numbers area by
+/// area (ascending within an area, so the order is deterministic), `offsets[a]..offsets[a+1]` is
+/// area a. Buffers are reused, so regrouping a scan of the same size allocates nothing.
 struct AreaGroups {
   std::vector<std::uint32_t> offsets;  ///< area_count + 1 offsets into entries
   std::vector<std::uint32_t> entries;  ///< entry numbers grouped by area
 
-  /// Groups entries 0..area_ids.size()-1 by their area id; ids equal to AreaGrid::kNoArea are left out.
+  /// Groups entries 0..area_ids.size()-1 by their area id; ids equal to AreaGrid::kNoArea are left
+  /// out.
   void build(const std::vector<std::uint32_t>& area_ids, std::uint32_t area_count);
   std::uint32_t begin(std::uint32_t area) const { return offsets[area]; }
   std::uint32_t end(std::uint32_t area) const { return offsets[area + 1]; }

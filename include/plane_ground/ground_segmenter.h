@@ -18,15 +18,16 @@ namespace plane_ground {
 
 /// Output of segment_ground().
 struct SegmentationResult {
-  /// One label per entry (per index of the IndexSpan, or per point of the view when it has no data):
-  /// 1 ground, 0 non-ground.
+  /// One label per entry (per index of the IndexSpan, or per point of the view when it has no
+  /// data): 1 ground, 0 non-ground.
   std::vector<std::uint8_t> ground;
   /// One plane per area, in area id order (see AreaGrid): the plane used to classify its points and
   /// why (AreaStatus).
   std::vector<Plane> planes;
   /// The reference normal the normal screening used (unit).
   Eigen::Vector3f reference_normal{0.f, 0.f, 1.f};
-  /// The beam spacing the column check used (degrees): the parameter, or the estimate from the scan.
+  /// The beam spacing the column check used (degrees): the parameter, or the estimate from the
+  /// scan.
   float beam_spacing_deg = 0.f;
   /// Entries whose coordinates were not finite (never ground).
   std::uint32_t non_finite_count = 0;
@@ -45,16 +46,16 @@ struct AreaScratch {
   }
 };
 
-/// Reusable buffers. A Workspace kept across calls makes the steady state allocation-free: after the
-/// first scan, a scan of the same size and layout allocates nothing. Not shareable between concurrent
-/// calls.
+/// Reusable buffers. A Workspace kept across calls makes the steady state allocation-free: after
+/// the first scan, a scan of the same size and layout allocates nothing. Not shareable between
+/// concurrent calls.
 struct Workspace {
   AreaGrid grid;
   AreaLayout grid_layout;  ///< the layout `grid` was built from (rebuilt when it changes)
   bool grid_valid = false;
   std::vector<std::uint32_t> area_ids;  ///< per entry
   AreaGroups groups;
-  std::vector<AreaScratch> scratch;  ///< per-thread buffers of the area fits
+  std::vector<AreaScratch> scratch;         ///< per-thread buffers of the area fits
   std::vector<float> ranges;                ///< per entry: projection distance (m)
   std::vector<float> heights;               ///< per entry: height above its area's plane (m)
   std::vector<std::uint32_t> column_of;     ///< per entry: column cell of the vertical check
@@ -67,7 +68,8 @@ struct Workspace {
 
 /// Segments ground (DESIGN.md "The method", steps 1-5).
 /// @param points  the cloud, metres, sensor frame, z up
-/// @param indices entries to segment (nullptr data = every point); duplicates are segmented as often
+/// @param indices entries to segment (nullptr data = every point); duplicates are segmented as
+/// often
 ///                as they appear
 /// @param params  validated on entry
 /// @param workspace reusable buffers

@@ -17,7 +17,7 @@ enum class LabelPreset { kSemanticKitti, kNuScenes, kRellis3d };
 /// Which points count, and as what.
 enum class EvaluationRule {
   kPatchworkPlusPlus,  ///< vegetation, unlabeled and outliers are left out of the counts (default)
-  kPatchwork,          ///< vegetation below -0.75 x sensor height counts as ground, above as non-ground
+  kPatchwork,  ///< vegetation below -0.75 x sensor height counts as ground, above as non-ground
 };
 
 /// Ground truth of one labelled point under a rule.
@@ -34,8 +34,8 @@ LabelFormat label_format(LabelPreset preset);
 /// Default sensor height (metres) of a preset's sensor: 1.73, 1.84, 1.3.
 float default_sensor_height(LabelPreset preset);
 
-/// Ground truth of a point with semantic class `label` and height `z` (metres, sensor frame; only the
-/// Patchwork rule reads it, for vegetation).
+/// Ground truth of a point with semantic class `label` and height `z` (metres, sensor frame; only
+/// the Patchwork rule reads it, for vegetation).
 Truth ground_truth(std::uint32_t label, LabelPreset preset, EvaluationRule rule, float z,
                    float sensor_height_m);
 
@@ -64,8 +64,8 @@ Confusion score_frame(const PointView& points, const std::vector<std::uint8_t>& 
                       const std::vector<std::uint32_t>& labels, LabelPreset preset,
                       EvaluationRule rule, float sensor_height_m);
 
-/// Per-frame metrics averaged over frames, the way a sequence's figures are reported. Keeps sums, so
-/// that means over shards of a sequence merge exactly.
+/// Per-frame metrics averaged over frames, the way a sequence's figures are reported. Keeps sums,
+/// so that means over shards of a sequence merge exactly.
 struct MeanMetrics {
   double precision_sum = 0, recall_sum = 0, f1_sum = 0, accuracy_sum = 0;
   std::size_t frames = 0;

@@ -12,26 +12,28 @@ namespace plane_ground {
 
 /// Why an area got the plane it has (DESIGN.md, "The method", steps 2-4).
 enum class AreaStatus : std::uint8_t {
-  kEmpty = 0,        ///< no points in the area: nothing to fit or classify
-  kFitted,           ///< plane fitted to the area's own screened points and accepted
-  kBorrowed,         ///< too few (screened) points: the nearer neighbour's plane is used instead
-  kRejectedNormal,   ///< normal too far from the reference normal (a wall, Fig. 6): neighbour's plane used
-  kRejectedHeight,   ///< plane steps too far from the neighbour's prediction: neighbour's plane used
+  kEmpty = 0,       ///< no points in the area: nothing to fit or classify
+  kFitted,          ///< plane fitted to the area's own screened points and accepted
+  kBorrowed,        ///< too few (screened) points: the nearer neighbour's plane is used instead
+  kRejectedNormal,  ///< normal too far from the reference normal (a wall, Fig. 6): neighbour's
+                    ///< plane used
+  kRejectedHeight,  ///< plane steps too far from the neighbour's prediction: neighbour's plane used
 };
 
 /// Human-readable name of an AreaStatus ("fitted", "borrowed", ...).
 const char* to_string(AreaStatus status);
 
-/// A ground plane n . p + d = 0 with its fitting statistics. The normal is unit length and points up
-/// (n.z >= 0), so signed_distance() is the height of a point above the plane.
+/// A ground plane n . p + d = 0 with its fitting statistics. The normal is unit length and points
+/// up (n.z >= 0), so signed_distance() is the height of a point above the plane.
 struct Plane {
-  Eigen::Vector3f normal{0.f, 0.f, 1.f};  ///< unit normal, oriented up
-  float d = 0.f;                          ///< offset (metres): n . p + d = 0 on the plane
-  Eigen::Vector3f centroid{0.f, 0.f, 0.f};     ///< mean of the fitting points (metres)
-  Eigen::Vector3f eigenvalues{0.f, 0.f, 0.f};  ///< covariance eigenvalues, ascending (square metres)
-  std::uint32_t fit_point_count = 0;           ///< points the plane was fitted to
-  std::uint32_t area_point_count = 0;          ///< points in the area
-  AreaStatus status = AreaStatus::kEmpty;      ///< what happened to the area
+  Eigen::Vector3f normal{0.f, 0.f, 1.f};    ///< unit normal, oriented up
+  float d = 0.f;                            ///< offset (metres): n . p + d = 0 on the plane
+  Eigen::Vector3f centroid{0.f, 0.f, 0.f};  ///< mean of the fitting points (metres)
+  Eigen::Vector3f eigenvalues{0.f, 0.f,
+                              0.f};        ///< covariance eigenvalues, ascending (square metres)
+  std::uint32_t fit_point_count = 0;       ///< points the plane was fitted to
+  std::uint32_t area_point_count = 0;      ///< points in the area
+  AreaStatus status = AreaStatus::kEmpty;  ///< what happened to the area
 
   /// Signed distance (metres) of (x, y, z) from the plane: positive above.
   float signed_distance(float x, float y, float z) const {
@@ -55,8 +57,8 @@ inline Plane horizontal_plane(float height_below_sensor) {
 }
 
 /// One-pass accumulator of a point set's mean and 3x3 covariance. Plain scalar sums in double,
-/// shifted by the first point, so far-away areas (large coordinates, small spread) lose no precision
-/// and the per-point cost stays a dozen multiply-adds.
+/// shifted by the first point, so far-away areas (large coordinates, small spread) lose no
+/// precision and the per-point cost stays a dozen multiply-adds.
 class CovarianceAccumulator {
  public:
   void add(float x, float y, float z) {
@@ -113,7 +115,8 @@ class CovarianceAccumulator {
   std::uint32_t count_ = 0;
 };
 
-/// Points as separate coordinate arrays (metres), the layout the batch kernels below stream through.
+/// Points as separate coordinate arrays (metres), the layout the batch kernels below stream
+/// through.
 struct PointColumns {
   const float* x = nullptr;
   const float* y = nullptr;
@@ -131,10 +134,10 @@ CovarianceAccumulator accumulate_below(const PointColumns& points, const float* 
 CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Plane& plane,
                                             float max_distance_m);
 
-/// Fits a plane to the accumulated points: the normal is the eigenvector of the covariance's smallest
-/// eigenvalue (Eigen's closed-form SelfAdjointEigenSolver::computeDirect), oriented up, and
-/// d = -n . centroid (DESIGN.md step 3). Needs at least 3 points; with fewer, returns a plane whose
-/// fit_point_count says so and whose normal is +z through the mean (or the origin).
+/// Fits a plane to the accumulated points: the normal is the eigenvector of the covariance's
+/// smallest eigenvalue (Eigen's closed-form SelfAdjointEigenSolver::computeDirect), oriented up,
+/// and d = -n . centroid (DESIGN.md step 3). Needs at least 3 points; with fewer, returns a plane
+/// whose fit_point_count says so and whose normal is +z through the mean (or the origin).
 Plane fit_plane(const CovarianceAccumulator& points);
 
 /// Angle (radians) between a plane's normal and a unit reference normal.

@@ -12,8 +12,8 @@
 namespace plane_ground {
 
 /// Points as x, y, z floats (metres, sensor frame, z up) at a fixed byte stride. PCL's point types
-/// store x, y, z as three consecutive floats, so `PointView(&cloud[0].x, cloud.size(), sizeof(PointT))`
-/// views any of them without a copy.
+/// store x, y, z as three consecutive floats, so `PointView(&cloud[0].x, cloud.size(),
+/// sizeof(PointT))` views any of them without a copy.
 class PointView {
  public:
   PointView() = default;
@@ -21,7 +21,9 @@ class PointView {
   /// @param count        number of points
   /// @param stride_bytes distance in bytes from one point's x to the next point's x (>= 12)
   PointView(const float* first_x, std::size_t count, std::size_t stride_bytes)
-      : base_(reinterpret_cast<const std::uint8_t*>(first_x)), count_(count), stride_(stride_bytes) {}
+      : base_(reinterpret_cast<const std::uint8_t*>(first_x)),
+        count_(count),
+        stride_(stride_bytes) {}
 
   /// A view of a packed array of 3 floats per point.
   static PointView packed(const float* xyz, std::size_t count) {

@@ -11,7 +11,8 @@
 
 int main() {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  // Ground: rings every 0.5 m from 3 m to 30 m, a point every 2 degrees, with a deterministic ripple.
+  // Ground: rings every 0.5 m from 3 m to 30 m, a point every 2 degrees, with a deterministic
+  // ripple.
   for (int ring = 0; ring < 55; ++ring) {
     const float r = 3.f + 0.5f * static_cast<float>(ring);
     for (int step = 0; step < 180; ++step) {

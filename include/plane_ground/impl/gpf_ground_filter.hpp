@@ -58,8 +58,8 @@ void GpfGroundFilter<PointT>::applyFilter(pcl::Indices& indices) {
                        result_);
   } catch (const std::exception& error) {
     result_ = SegmentationResult{};
-    detail::fail_filter(getClassName(), error.what(), input_->size(), this->keep_organized_, indices,
-                        *removed_indices_);
+    detail::fail_filter(getClassName(), error.what(), input_->size(), this->keep_organized_,
+                        indices, *removed_indices_);
     return;
   }
   detail::split_indices(*indices_, result_.ground, negative_, extract_removed_indices_, indices,

@@ -6,8 +6,9 @@
 #include <exception>
 
 #include <pcl/console/print.h>
-// PCL precompiles PCLBase and FilterIndices only for its own point types (unless PCL_NO_PRECOMPILE):
-// their definitions are needed here so that a custom PointT links by including this header alone.
+// PCL precompiles PCLBase and FilterIndices only for its own point types (unless
+// PCL_NO_PRECOMPILE): their definitions are needed here so that a custom PointT links by including
+// this header alone.
 #include <pcl/filters/impl/filter_indices.hpp>
 #include <pcl/impl/pcl_base.hpp>
 
@@ -63,8 +64,8 @@ void PlaneFitGroundFilter<PointT>::applyFilter(pcl::Indices& indices) {
                    result_);
   } catch (const std::exception& error) {
     result_ = SegmentationResult{};
-    detail::fail_filter(getClassName(), error.what(), input_->size(), this->keep_organized_, indices,
-                        *removed_indices_);
+    detail::fail_filter(getClassName(), error.what(), input_->size(), this->keep_organized_,
+                        indices, *removed_indices_);
     return;
   }
   detail::split_indices(*indices_, result_.ground, negative_, extract_removed_indices_, indices,

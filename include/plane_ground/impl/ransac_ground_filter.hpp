@@ -150,8 +150,8 @@ void RansacGroundFilter<PointT>::applyFilter(pcl::Indices& indices) {
   } catch (const std::exception& error) {
     plane_ = Plane{};
     result_ = SegmentationResult{};
-    detail::fail_filter(getClassName(), error.what(), input_->size(), this->keep_organized_, indices,
-                        *removed_indices_);
+    detail::fail_filter(getClassName(), error.what(), input_->size(), this->keep_organized_,
+                        indices, *removed_indices_);
     return;
   }
   detail::split_indices(entries, result_.ground, negative_, extract_removed_indices_, indices,
