@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include <pcl/filters/filter_indices.h>
 #include <pcl/point_types.h>
 
 #include <plane_ground/baseline_params.h>
 #include <plane_ground/gpf_segmenter.h>
+#include <plane_ground/ground_filter_base.h>
 
 namespace plane_ground {
 
@@ -36,10 +36,8 @@ namespace plane_ground {
 ///   filter.filter(ground);
 /// @endcode
 template <typename PointT>
-class GpfGroundFilter : public pcl::FilterIndices<PointT> {
- protected:
-  using Base = pcl::FilterIndices<PointT>;
-  using typename Base::PointCloud;
+class GpfGroundFilter : public GroundFilterBase<PointT, GpfParams> {
+  using Base = GroundFilterBase<PointT, GpfParams>;
 
  public:
   using Ptr = std::shared_ptr<GpfGroundFilter<PointT>>;
@@ -50,45 +48,19 @@ class GpfGroundFilter : public pcl::FilterIndices<PointT> {
   /// @throws std::invalid_argument if `params` is invalid (validate())
   explicit GpfGroundFilter(const GpfParams& params, bool extract_removed_indices = false);
 
-  /// Replaces every parameter. @throws std::invalid_argument naming the bad field.
-  void setParams(const GpfParams& params);
-  const GpfParams& getParams() const { return params_; }
+  // setParams / getParams, setSensorHeight, setDistanceThreshold, setNumberOfThreads: see
+  // GroundFilterBase. getPlanes(): every region's plane from the last filter() call, segments
+  // along x in x order (GPF) or areas in AreaGrid id order (R-GPF).
 
-  /// Sensor height above the ground (metres). @throws std::invalid_argument unless finite and > 0.
-  void setSensorHeight(float height_m);
-  float getSensorHeight() const { return params_.sensor_height_m; }
-  /// Classification distance from a region's plane (metres). @throws std::invalid_argument unless >
-  /// 0.
-  void setDistanceThreshold(float distance_m);
-  float getDistanceThreshold() const { return params_.distance_threshold_m; }
-  /// OpenMP threads (0 = all cores). @throws std::invalid_argument if negative.
-  void setNumberOfThreads(int threads);
-  int getNumberOfThreads() const { return params_.num_threads; }
-
-  /// Every region's plane from the last filter() call: segments along x in x order (GPF) or areas
-  /// in AreaGrid id order (R-GPF). Empty before the first call or after a call that failed.
-  const std::vector<Plane>& getPlanes() const { return result_.planes; }
-  /// The whole result of the last call: per-entry ground labels (in `*indices_` order), planes.
-  const SegmentationResult& getResult() const { return result_; }
   /// The area grid the last R-GPF call used (empty for GPF).
   const AreaGrid& getAreaGrid() const { return workspace_.grid; }
 
  protected:
-  using Base::applyFilter;  // keep PCL's applyFilter(PointCloud&), which handles keep-organized
-  void applyFilter(pcl::Indices& indices) override;
-
-  using Base::extract_removed_indices_;
-  using Base::filter_name_;
-  using Base::getClassName;
-  using Base::indices_;
-  using Base::input_;
-  using Base::negative_;
-  using Base::removed_indices_;
+  void segment(const PointView& points, const pcl::Indices& entries,
+               SegmentationResult& result) override;
 
  private:
-  GpfParams params_;
   GpfWorkspace workspace_;
-  SegmentationResult result_;
 };
 
 }  // namespace plane_ground

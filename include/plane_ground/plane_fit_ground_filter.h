@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include <pcl/filters/filter_indices.h>
 #include <pcl/point_types.h>
 
+#include <plane_ground/ground_filter_base.h>
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/plane_fit_params.h>
 
@@ -32,10 +32,8 @@ namespace plane_ground {
 ///   filter.filter(obstacles);                  // everything else
 /// @endcode
 template <typename PointT>
-class PlaneFitGroundFilter : public pcl::FilterIndices<PointT> {
- protected:
-  using Base = pcl::FilterIndices<PointT>;
-  using typename Base::PointCloud;
+class PlaneFitGroundFilter : public GroundFilterBase<PointT, PlaneFitParams> {
+  using Base = GroundFilterBase<PointT, PlaneFitParams>;
 
  public:
   using Ptr = std::shared_ptr<PlaneFitGroundFilter<PointT>>;
@@ -46,46 +44,21 @@ class PlaneFitGroundFilter : public pcl::FilterIndices<PointT> {
   /// @throws std::invalid_argument if `params` is invalid (validate())
   explicit PlaneFitGroundFilter(const PlaneFitParams& params, bool extract_removed_indices = false);
 
-  /// Replaces every parameter. @throws std::invalid_argument naming the bad field.
-  void setParams(const PlaneFitParams& params);
-  const PlaneFitParams& getParams() const { return params_; }
+  // setParams / getParams, setSensorHeight, setDistanceThreshold, setNumberOfThreads: see
+  // GroundFilterBase. getPlanes(): every area's plane from the last filter() call, in area id
+  // order (normal, d, centroid, eigenvalues, point counts, status: fitted, borrowed, or why
+  // rejected). getResult(): per-entry labels in `*indices_` order, planes, reference normal, beam
+  // spacing.
 
-  /// Sensor height above the ground (metres). @throws std::invalid_argument unless finite and > 0.
-  void setSensorHeight(float height_m);
-  float getSensorHeight() const { return params_.sensor_height_m; }
-  /// Classification distance above a plane (metres). @throws std::invalid_argument unless > 0.
-  void setDistanceThreshold(float distance_m);
-  float getDistanceThreshold() const { return params_.distance_threshold_m; }
-  /// OpenMP threads (0 = all cores). @throws std::invalid_argument if negative.
-  void setNumberOfThreads(int threads);
-  int getNumberOfThreads() const { return params_.num_threads; }
-
-  /// Every area's plane from the last filter() call, in area id order: normal, d, centroid,
-  /// eigenvalues, point counts and status (fitted, borrowed, or why rejected). Empty before the
-  /// first call or after a call that failed.
-  const std::vector<Plane>& getPlanes() const { return result_.planes; }
-  /// The whole result of the last call: per-entry ground labels (in `*indices_` order), planes,
-  /// reference normal.
-  const SegmentationResult& getResult() const { return result_; }
   /// The area grid the last call used (to map getPlanes() entries to rings and sectors).
   const AreaGrid& getAreaGrid() const { return workspace_.grid; }
 
  protected:
-  using Base::applyFilter;  // keep PCL's applyFilter(PointCloud&), which handles keep-organized
-  void applyFilter(pcl::Indices& indices) override;
-
-  using Base::extract_removed_indices_;
-  using Base::filter_name_;
-  using Base::getClassName;
-  using Base::indices_;
-  using Base::input_;
-  using Base::negative_;
-  using Base::removed_indices_;
+  void segment(const PointView& points, const pcl::Indices& entries,
+               SegmentationResult& result) override;
 
  private:
-  PlaneFitParams params_;
   Workspace workspace_;
-  SegmentationResult result_;
 };
 
 }  // namespace plane_ground

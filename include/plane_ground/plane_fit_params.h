@@ -27,9 +27,9 @@ struct PlaneFitParams {
   std::uint32_t lowest_point_count = 10;  ///< points averaged for an area's lowest-point height
   float seed_height_margin_m = 0.3f;  ///< fitting points start at most this far above that height
   float prediction_margin_m = 0.6f;   ///< and at most this far from the nearer area's plane (the
-                                     ///< ground already found), so a car roof cannot seed a plane
-  float reflection_depth_m = 1.0f;  ///< points deeper than this below the predicted ground are
-                                    ///< reflections: never fitting points
+                                      ///< ground already found), so a car roof cannot seed a plane
+  float reflection_depth_m = 1.0f;    ///< points deeper than this below the predicted ground are
+                                      ///< reflections: never fitting points
   std::uint32_t min_fit_points =
       8;  ///< fewer screened points than this: borrow the neighbour's plane
 

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include <pcl/filters/filter_indices.h>
 #include <pcl/point_types.h>
 
 #include <plane_ground/baseline_params.h>
+#include <plane_ground/ground_filter_base.h>
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/plane.h>
 
@@ -31,10 +31,8 @@ namespace plane_ground {
 /// ground. No plane found, or a plane further than RansacParams::kMaxHeightErrorM from the expected
 /// ground height: nothing is ground (getPlane().status says kEmpty or kRejectedHeight).
 template <typename PointT>
-class RansacGroundFilter : public pcl::FilterIndices<PointT> {
- protected:
-  using Base = pcl::FilterIndices<PointT>;
-  using typename Base::PointCloud;
+class RansacGroundFilter : public GroundFilterBase<PointT, RansacParams> {
+  using Base = GroundFilterBase<PointT, RansacParams>;
 
  public:
   using Ptr = std::shared_ptr<RansacGroundFilter<PointT>>;
@@ -45,47 +43,22 @@ class RansacGroundFilter : public pcl::FilterIndices<PointT> {
   /// @throws std::invalid_argument if `params` is invalid (validate())
   explicit RansacGroundFilter(const RansacParams& params, bool extract_removed_indices = false);
 
-  /// Replaces every parameter. @throws std::invalid_argument naming the bad field.
-  void setParams(const RansacParams& params);
-  const RansacParams& getParams() const { return params_; }
-
-  /// Sensor height above the ground (metres). @throws std::invalid_argument unless finite and > 0.
-  void setSensorHeight(float height_m);
-  float getSensorHeight() const { return params_.sensor_height_m; }
-  /// Inlier and classification distance (metres). @throws std::invalid_argument unless > 0.
-  void setDistanceThreshold(float distance_m);
-  float getDistanceThreshold() const { return params_.distance_threshold_m; }
-  /// OpenMP threads of the classification pass (0 = all cores). @throws std::invalid_argument if <
-  /// 0.
-  void setNumberOfThreads(int threads);
-  int getNumberOfThreads() const { return params_.num_threads; }
+  // setParams / getParams, setSensorHeight, setDistanceThreshold (inlier and classification
+  // distance), setNumberOfThreads (the classification pass): see GroundFilterBase. getPlanes():
+  // the plane as a one-area list.
 
   /// The ground plane of the last filter() call (status kFitted, or kEmpty / kRejectedHeight when
   /// no plane was accepted); fit_point_count = RANSAC inliers, area_point_count = candidates.
   const Plane& getPlane() const { return plane_; }
-  /// The same plane as a one-area list, like PlaneFitGroundFilter::getPlanes(); empty before the
-  /// first call or after a call that failed.
-  const std::vector<Plane>& getPlanes() const { return result_.planes; }
-  /// The whole result of the last call: per-entry ground labels (in `*indices_` order), the plane.
-  const SegmentationResult& getResult() const { return result_; }
 
  protected:
-  using Base::applyFilter;  // keep PCL's applyFilter(PointCloud&), which handles keep-organized
-  void applyFilter(pcl::Indices& indices) override;
-
-  using Base::extract_removed_indices_;
-  using Base::filter_name_;
-  using Base::getClassName;
-  using Base::indices_;
-  using Base::input_;
-  using Base::negative_;
-  using Base::removed_indices_;
+  void segment(const PointView& points, const pcl::Indices& entries,
+               SegmentationResult& result) override;
+  void clearAfterFailure() override { plane_ = Plane{}; }
 
  private:
-  RansacParams params_;
   pcl::Indices candidates_;  ///< reused across calls
   Plane plane_;
-  SegmentationResult result_;
 };
 
 }  // namespace plane_ground

@@ -25,137 +25,97 @@ namespace plane_ground {
 
 template <typename PointT>
 RansacGroundFilter<PointT>::RansacGroundFilter(bool extract_removed_indices)
-    : Base(extract_removed_indices) {
-  filter_name_ = "RansacGroundFilter";
-}
+    : Base(extract_removed_indices, "RansacGroundFilter") {}
 
 template <typename PointT>
 RansacGroundFilter<PointT>::RansacGroundFilter(const RansacParams& params,
                                                bool extract_removed_indices)
     : RansacGroundFilter(extract_removed_indices) {
-  setParams(params);
+  this->setParams(params);
 }
 
 template <typename PointT>
-void RansacGroundFilter<PointT>::setParams(const RansacParams& params) {
-  params.validate();
-  params_ = params;
-}
+void RansacGroundFilter<PointT>::segment(const PointView& points, const pcl::Indices& entries,
+                                         SegmentationResult& result) {
+  this->params_.validate();
+  const RansacParams& prm = this->params_;
 
-template <typename PointT>
-void RansacGroundFilter<PointT>::setSensorHeight(float height_m) {
-  RansacParams params = params_;
-  params.sensor_height_m = height_m;
-  setParams(params);
-}
+  // Candidates: finite points in a band around the expected ground (RansacParams), so that the
+  // one plane RANSAC returns is the road, not a facade or the roofs of a row of parked cars.
+  const float band_low = -RansacParams::kReflectionFactor * prm.sensor_height_m;
+  const float band_high = -prm.sensor_height_m + RansacParams::kCandidateBandM;
+  candidates_.clear();
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    const pcl::index_t i = entries[e];
+    if (i < 0 || static_cast<std::size_t>(i) >= points.size())
+      throw std::invalid_argument("index " + std::to_string(i) + " at position " +
+                                  std::to_string(e) + " is outside the cloud of " +
+                                  std::to_string(points.size()) + " points");
+    const float* p = points.xyz(static_cast<std::size_t>(i));
+    if (std::isfinite(p[0]) && std::isfinite(p[1]) && p[2] >= band_low && p[2] <= band_high)
+      candidates_.push_back(i);
+  }
 
-template <typename PointT>
-void RansacGroundFilter<PointT>::setDistanceThreshold(float distance_m) {
-  RansacParams params = params_;
-  params.distance_threshold_m = distance_m;
-  setParams(params);
-}
-
-template <typename PointT>
-void RansacGroundFilter<PointT>::setNumberOfThreads(int threads) {
-  RansacParams params = params_;
-  params.num_threads = threads;
-  setParams(params);
-}
-
-template <typename PointT>
-void RansacGroundFilter<PointT>::applyFilter(pcl::Indices& indices) {
-  const PointView points = detail::view_of(*input_);
-  const pcl::Indices& entries = *indices_;
-  try {
-    params_.validate();
-    const RansacParams& prm = params_;
-
-    // Candidates: finite points in a band around the expected ground (RansacParams), so that the
-    // one plane RANSAC returns is the road, not a facade or the roofs of a row of parked cars.
-    const float band_low = -RansacParams::kReflectionFactor * prm.sensor_height_m;
-    const float band_high = -prm.sensor_height_m + RansacParams::kCandidateBandM;
-    candidates_.clear();
-    for (std::size_t e = 0; e < entries.size(); ++e) {
-      const pcl::index_t i = entries[e];
-      if (i < 0 || static_cast<std::size_t>(i) >= points.size())
-        throw std::invalid_argument("index " + std::to_string(i) + " at position " +
-                                    std::to_string(e) + " is outside the cloud of " +
-                                    std::to_string(points.size()) + " points");
-      const float* p = points.xyz(static_cast<std::size_t>(i));
-      if (std::isfinite(p[0]) && std::isfinite(p[1]) && p[2] >= band_low && p[2] <= band_high)
-        candidates_.push_back(i);
-    }
-
-    // The one plane: PCL's RANSAC with its fixed seed (random = false) and on one thread, so the
-    // same scan gives the same plane on every run.
-    plane_ = Plane{};
-    plane_.area_point_count = static_cast<std::uint32_t>(candidates_.size());
-    if (candidates_.size() >= 3) {
-      pcl::SACSegmentation<PointT> sac(/*random=*/false);
-      sac.setOptimizeCoefficients(true);
-      sac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-      sac.setMethodType(pcl::SAC_RANSAC);
-      sac.setAxis(Eigen::Vector3f::UnitZ());
-      sac.setEpsAngle(static_cast<double>(prm.max_angle_deg) * M_PI / 180.0);
-      sac.setDistanceThreshold(prm.distance_threshold_m);
-      sac.setMaxIterations(prm.max_iterations);
-      sac.setInputCloud(input_);
-      // SACSegmentation holds its indices by shared pointer; this one lives only for the call.
-      sac.setIndices(pcl::IndicesPtr(&candidates_, [](pcl::Indices*) {}));
-      pcl::PointIndices inliers;
-      pcl::ModelCoefficients coefficients;
-      sac.segment(inliers, coefficients);
-      if (coefficients.values.size() == 4 && inliers.indices.size() >= 3) {
-        Eigen::Vector4f c(coefficients.values[0], coefficients.values[1], coefficients.values[2],
-                          coefficients.values[3]);
-        const float norm = c.head<3>().norm();
-        if (std::isfinite(norm) && norm > 0.f) {
-          c /= c.z() < 0.f ? -norm : norm;  // unit normal, oriented up
-          CovarianceAccumulator fitted;
-          for (const pcl::index_t i : inliers.indices) {
-            const float* p = points.xyz(static_cast<std::size_t>(i));
-            fitted.add(p[0], p[1], p[2]);
-          }
-          plane_.normal = c.head<3>();
-          plane_.d = c.w();
-          plane_.centroid = fitted.mean().cast<float>();
-          plane_.fit_point_count = fitted.count();
-          plane_.status = std::fabs(plane_.height_at(0.f, 0.f) + prm.sensor_height_m) <=
-                                  RansacParams::kMaxHeightErrorM
-                              ? AreaStatus::kFitted
-                              : AreaStatus::kRejectedHeight;
+  // The one plane: PCL's RANSAC with its fixed seed (random = false) and on one thread, so the
+  // same scan gives the same plane on every run.
+  plane_ = Plane{};
+  plane_.area_point_count = static_cast<std::uint32_t>(candidates_.size());
+  if (candidates_.size() >= 3) {
+    pcl::SACSegmentation<PointT> sac(/*random=*/false);
+    sac.setOptimizeCoefficients(true);
+    sac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+    sac.setMethodType(pcl::SAC_RANSAC);
+    sac.setAxis(Eigen::Vector3f::UnitZ());
+    sac.setEpsAngle(static_cast<double>(prm.max_angle_deg) * M_PI / 180.0);
+    sac.setDistanceThreshold(prm.distance_threshold_m);
+    sac.setMaxIterations(prm.max_iterations);
+    sac.setInputCloud(this->input_);
+    // SACSegmentation holds its indices by shared pointer; this one lives only for the call.
+    sac.setIndices(pcl::IndicesPtr(&candidates_, [](pcl::Indices*) {}));
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coefficients;
+    sac.segment(inliers, coefficients);
+    if (coefficients.values.size() == 4 && inliers.indices.size() >= 3) {
+      Eigen::Vector4f c(coefficients.values[0], coefficients.values[1], coefficients.values[2],
+                        coefficients.values[3]);
+      const float norm = c.head<3>().norm();
+      if (std::isfinite(norm) && norm > 0.f) {
+        c /= c.z() < 0.f ? -norm : norm;  // unit normal, oriented up
+        CovarianceAccumulator fitted;
+        for (const pcl::index_t i : inliers.indices) {
+          const float* p = points.xyz(static_cast<std::size_t>(i));
+          fitted.add(p[0], p[1], p[2]);
         }
+        plane_.normal = c.head<3>();
+        plane_.d = c.w();
+        plane_.centroid = fitted.mean().cast<float>();
+        plane_.fit_point_count = fitted.count();
+        plane_.status = std::fabs(plane_.height_at(0.f, 0.f) + prm.sensor_height_m) <=
+                                RansacParams::kMaxHeightErrorM
+                            ? AreaStatus::kFitted
+                            : AreaStatus::kRejectedHeight;
       }
     }
-
-    // Ground: within the threshold of the plane, on either side (deeper below it is not ground).
-    const bool accepted = plane_.status == AreaStatus::kFitted;
-    const int threads = params_.num_threads > 0 ? params_.num_threads : omp_get_num_procs();
-    result_.ground.resize(entries.size());
-    std::uint32_t non_finite = 0;
-    const auto count = static_cast<std::int64_t>(entries.size());
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : non_finite)
-    for (std::int64_t e = 0; e < count; ++e) {
-      const float* p = points.xyz(static_cast<std::size_t>(entries[e]));
-      const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-      non_finite += finite ? 0u : 1u;
-      result_.ground[e] =
-          finite && accepted &&
-          std::fabs(plane_.signed_distance(p[0], p[1], p[2])) < prm.distance_threshold_m;
-    }
-    result_.planes.assign(1, plane_);
-    result_.reference_normal = Eigen::Vector3f::UnitZ();
-    result_.non_finite_count = non_finite;
-  } catch (const std::exception& error) {
-    plane_ = Plane{};
-    result_ = SegmentationResult{};
-    detail::fail_filter(getClassName(), error.what(), input_->size(), this->keep_organized_,
-                        indices, *removed_indices_);
-    return;
   }
-  detail::split_indices(entries, result_.ground, negative_, extract_removed_indices_, indices,
-                        *removed_indices_);
+
+  // Ground: within the threshold of the plane, on either side (deeper below it is not ground).
+  const bool accepted = plane_.status == AreaStatus::kFitted;
+  const int threads = prm.num_threads > 0 ? prm.num_threads : omp_get_num_procs();
+  result.ground.resize(entries.size());
+  std::uint32_t non_finite = 0;
+  const auto count = static_cast<std::int64_t>(entries.size());
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : non_finite)
+  for (std::int64_t e = 0; e < count; ++e) {
+    const float* p = points.xyz(static_cast<std::size_t>(entries[e]));
+    const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+    non_finite += finite ? 0u : 1u;
+    result.ground[e] =
+        finite && accepted &&
+        std::fabs(plane_.signed_distance(p[0], p[1], p[2])) < prm.distance_threshold_m;
+  }
+  result.planes.assign(1, plane_);
+  result.reference_normal = Eigen::Vector3f::UnitZ();
+  result.non_finite_count = non_finite;
 }
 
 }  // namespace plane_ground
