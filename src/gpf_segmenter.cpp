@@ -8,32 +8,13 @@
 
 #include <omp.h>
 
+#include "core_support.h"
+
 namespace plane_ground {
 
 namespace {
 
-int resolve_thread_count(int requested) {
-  return requested > 0 ? requested : omp_get_num_procs();
-}
-
-// Which point an entry refers to.
-struct EntryMap {
-  IndexSpan indices;
-  std::size_t entry_count;
-  std::size_t point(std::size_t entry) const {
-    return indices.data ? static_cast<std::size_t>(indices.data[entry]) : entry;
-  }
-};
-
-void check_indices(const PointView& points, IndexSpan indices) {
-  if (!indices.data) return;
-  for (std::size_t e = 0; e < indices.size; ++e)
-    if (indices.data[e] < 0 || static_cast<std::size_t>(indices.data[e]) >= points.size())
-      throw std::invalid_argument("segment_ground_gpf: index " + std::to_string(indices.data[e]) +
-                                  " at position " + std::to_string(e) +
-                                  " is outside the cloud of " + std::to_string(points.size()) +
-                                  " points");
-}
+using detail::EntryMap;
 
 bool finite_point(const float* p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
@@ -154,11 +135,10 @@ Plane fit_region(const PointView& points, const EntryMap& map, const GpfParams& 
 void segment_ground_gpf(const PointView& points, IndexSpan indices, const GpfParams& params,
                         GpfWorkspace& ws, SegmentationResult& result) {
   params.validate();
-  const EntryMap map{indices, indices.data ? indices.size : points.size()};
+  const EntryMap map = detail::checked_entries("segment_ground_gpf", points, indices);
   if (map.entry_count > 0xFFFFFFF0u)
     throw std::invalid_argument("segment_ground_gpf: more than 4294967280 entries");
-  check_indices(points, indices);
-  const int threads = resolve_thread_count(params.num_threads);
+  const int threads = detail::resolve_thread_count(params.num_threads);
   if (ws.scratch.size() < static_cast<std::size_t>(threads)) ws.scratch.resize(threads);
 
   // Regions: areas of the polar grid (R-GPF) or slabs along x (GPF); a counting sort groups them.

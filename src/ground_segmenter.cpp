@@ -7,6 +7,7 @@
 
 #include <omp.h>
 
+#include "core_support.h"
 #include "fast_math.h"
 #include "parallel.h"
 
@@ -16,18 +17,7 @@ namespace {
 
 constexpr float kDegToRad = static_cast<float>(M_PI / 180.0);
 
-int resolve_thread_count(int requested) {
-  return requested > 0 ? requested : omp_get_num_procs();
-}
-
-// Which point an entry refers to.
-struct EntryMap {
-  IndexSpan indices;
-  std::size_t entry_count;
-  std::size_t point(std::size_t entry) const {
-    return indices.data ? static_cast<std::size_t>(indices.data[entry]) : entry;
-  }
-};
+using detail::EntryMap;
 
 // Everything one area's fit needs to know, read-only.
 struct AreaContext {
@@ -393,20 +383,12 @@ void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
 void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitParams& params,
                     Workspace& ws, SegmentationResult& result) {
   params.validate();
-  const EntryMap map{indices, indices.data ? indices.size : points.size()};
+  const EntryMap map = detail::checked_entries("segment_ground", points, indices);
   if (map.entry_count > 0xFFFFFFF0u)
     throw std::invalid_argument("segment_ground: more than 4294967280 entries");
-  if (indices.data) {
-    for (std::size_t e = 0; e < indices.size; ++e)
-      if (indices.data[e] < 0 || static_cast<std::size_t>(indices.data[e]) >= points.size())
-        throw std::invalid_argument("segment_ground: index " + std::to_string(indices.data[e]) +
-                                    " at position " + std::to_string(e) +
-                                    " is outside the cloud of " + std::to_string(points.size()) +
-                                    " points");
-  }
   ensure_grid(params, ws);
   const AreaGrid& grid = ws.grid;
-  const int threads = resolve_thread_count(params.num_threads);
+  const int threads = detail::resolve_thread_count(params.num_threads);
   if (ws.scratch.size() < static_cast<std::size_t>(threads)) ws.scratch.resize(threads);
 
   // Step 1: area division, then a counting sort of the entries by area.
