@@ -7,8 +7,11 @@ set(PLANE_GROUND_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder of the real labelled scans (shared/data)")
 
 plane_ground_add_test(test_area_grid test_area_grid.cpp)
+target_link_libraries(test_area_grid PRIVATE plane_ground_sim)  # test_helpers.h
 plane_ground_add_test(test_plane_fit test_plane_fit.cpp)
+target_link_libraries(test_plane_fit PRIVATE plane_ground_sim)  # test_helpers.h
 plane_ground_add_test(test_plane_fit_ground_filter test_plane_fit_ground_filter.cpp)
+target_link_libraries(test_plane_fit_ground_filter PRIVATE plane_ground_sim)
 plane_ground_add_test(test_ground_segmenter test_ground_segmenter.cpp)
 target_link_libraries(test_ground_segmenter PRIVATE plane_ground_sim)
 
@@ -29,7 +32,9 @@ add_test(NAME consumer_installed_package
 set_tests_properties(consumer_installed_package PROPERTIES TIMEOUT 900)
 plane_ground_add_test(test_real_data test_real_data.cpp)
 plane_ground_add_test(test_ransac_ground_filter test_ransac_ground_filter.cpp)
+target_link_libraries(test_ransac_ground_filter PRIVATE plane_ground_sim)
 plane_ground_add_test(test_gpf_ground_filter test_gpf_ground_filter.cpp)
+target_link_libraries(test_gpf_ground_filter PRIVATE plane_ground_sim)
 plane_ground_add_test(test_baselines_real_data test_baselines_real_data.cpp)
 plane_ground_add_test(test_cloud_io test_cloud_io.cpp)
 plane_ground_add_test(test_params_yaml test_params_yaml.cpp)
@@ -57,8 +62,10 @@ endif()
 
 # Robustness (issue 7): bad input, bad files, concurrency; the tools on bad files; fuzzers.
 plane_ground_add_test(test_bad_input test_bad_input.cpp)
+target_link_libraries(test_bad_input PRIVATE plane_ground_sim)
 plane_ground_add_test(test_bad_files test_bad_files.cpp)
 plane_ground_add_test(test_concurrency test_concurrency.cpp)
+target_link_libraries(test_concurrency PRIVATE plane_ground_sim)
 if(PLANE_GROUND_BUILD_EXAMPLES)
   add_test(NAME tools_bad_files
            COMMAND ${CMAKE_COMMAND} -DSEGMENT=$<TARGET_FILE:plane_ground_segment>

@@ -1,6 +1,6 @@
 // GpfGroundFilter and segment_ground_gpf(): the pcl::FilterIndices contract (negative x removed
 // indices x keep-organized, setIndices, NaN, empty, bad parameters) for GPF and R-GPF, determinism
-// over thread counts, and the baselines' known weaknesses on hand-made scenes: GPF's one plane per
+// over thread counts, and the baselines' known weaknesses on simulated scenes: GPF's one plane per
 // segment misses a slope that R-GPF follows; a wall beside the sensor.
 #include <cmath>
 #include <cstdint>
@@ -16,97 +16,52 @@
 
 #include <plane_ground/gpf_ground_filter.h>
 #include <plane_ground/gpf_segmenter.h>
+#include <plane_ground/sim/simulator.h>
 #include <plane_ground/impl/gpf_ground_filter.hpp>  // also for a point type not precompiled
 
 using plane_ground::AreaStatus;
 using plane_ground::GpfGroundFilter;
 using plane_ground::GpfParams;
+namespace sim = plane_ground::sim;
 
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kHeight = 1.73f;
 
-// A hand-made world seen by a 64-beam spinning LiDAR at kHeight: flat ground, optionally rising at
-// slope_deg beyond x = slope_start_m, a box obstacle (a parked van) at (box_x, box_y), and a wall.
-struct Scene {
-  float slope_start_m = std::numeric_limits<float>::infinity();
-  float slope_deg = 0.f;
-  bool box = true;
-  float box_x = 8.f, box_y = -4.f, box_half = 1.5f, box_top = 1.0f;  // box top: z above sensor
-  bool wall = false;  // a building face along x at y = wall_y (> 0), from the ground to wall_top
-  float wall_y = 2.f, wall_x0 = -30.f, wall_x1 = 30.f, wall_top = 1.5f;
-};
+// Scenes come from the project's one scene generator, the LiDAR simulator: a KITTI-like HDL-64 at
+// kHeight over a flat road, with a parked van (a 3 m x 3 m box, 2.73 m tall, its top 1 m above the
+// sensor) at (8, -4) unless a test builds its own scene.
+sim::Scene road_with_van() {
+  sim::Scene scene;
+  scene.flat_ground().box(8.f, -4.f, 3.f, 3.f, kHeight + 1.f, 0.f, sim::label::kCar);
+  return scene;
+}
 
 struct LabelledScan {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  // organized 64 x azimuths, NaN where no return
-  std::vector<std::uint8_t> ground;           // truth per point
+  std::vector<std::uint8_t> ground;           // truth per point: sim::is_ground_label
 };
 
-// Nearest hit of the ray t * d (t > 0): ground (flat or slope), the box or the wall; +inf if none
-// within 80 m.
-float cast(const Scene& s, const Eigen::Vector3f& d, bool& is_ground) {
-  float best = std::numeric_limits<float>::infinity();
-  const float slope = std::tan(s.slope_deg * static_cast<float>(M_PI) / 180.f);
-  if (d.z() < 0.f) {  // flat part
-    const float t = -kHeight / d.z();
-    if (t * d.x() < s.slope_start_m) best = t, is_ground = true;
+// Organized, so that row / column indices below name a beam and an azimuth step, and the sky rays
+// are NaN entries as in a real organized scan.
+LabelledScan simulate(const sim::Scene& scene, std::uint64_t seed, int azimuths = 720) {
+  sim::SensorModel sensor = sim::sensor_model("hdl64");
+  sensor.azimuth_steps = azimuths;
+  sensor.organized = true;
+  sim::Mount mount;
+  mount.height_m = kHeight;
+  const sim::Scan scan = sim::simulate(scene, sensor, mount, seed);
+  LabelledScan out;
+  out.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(scan.width, scan.height);
+  out.ground.resize(scan.size());
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    pcl::PointXYZ& p = (*out.cloud)[i];
+    p.x = scan.xyz[3 * i], p.y = scan.xyz[3 * i + 1], p.z = scan.xyz[3 * i + 2];
+    out.ground[i] = sim::is_ground_label(scan.labels[i]) ? 1 : 0;
   }
-  if (std::isfinite(s.slope_start_m)) {  // sloped part
-    const float denom = d.z() - slope * d.x();
-    if (std::fabs(denom) > 1e-6f) {
-      const float t = (-kHeight - slope * s.slope_start_m) / denom;
-      if (t > 0.f && t * d.x() >= s.slope_start_m && t < best) best = t, is_ground = true;
-    }
-  }
-  if (s.box) {  // axis-aligned box from the ground to box_top: slab test
-    const Eigen::Vector3f lo(s.box_x - s.box_half, s.box_y - s.box_half, -kHeight);
-    const Eigen::Vector3f hi(s.box_x + s.box_half, s.box_y + s.box_half, s.box_top);
-    float t0 = 0.f, t1 = best;
-    for (int k = 0; k < 3; ++k) {
-      const float inv = 1.f / d[k];
-      float a = (lo[k]) * inv, b = (hi[k]) * inv;
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, b);
-    }
-    if (t0 <= t1 && t0 > 0.f && t0 < best) best = t0, is_ground = false;
-  }
-  if (s.wall && d.y() > 0.f) {  // the wall's face towards the sensor (flat ground under it)
-    const float t = s.wall_y / d.y();
-    const float x = t * d.x(), z = t * d.z();
-    if (x >= s.wall_x0 && x <= s.wall_x1 && z >= -kHeight && z <= s.wall_top && t < best)
-      best = t, is_ground = false;
-  }
-  return best < 80.f ? best : std::numeric_limits<float>::infinity();
-}
-
-LabelledScan simulate(const Scene& scene, std::uint32_t seed, int azimuths = 720) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> noise(0.f, 0.02f);
-  LabelledScan scan;
-  scan.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(azimuths, 64);
-  scan.ground.assign(scan.cloud->size(), 0);
-  for (int beam = 0; beam < 64; ++beam) {
-    const float elevation = (2.f - 26.8f * static_cast<float>(beam) / 63.f) * M_PI / 180.f;
-    for (int a = 0; a < azimuths; ++a) {
-      const float azimuth = 2.f * M_PI * static_cast<float>(a) / static_cast<float>(azimuths);
-      const Eigen::Vector3f d(std::cos(elevation) * std::cos(azimuth),
-                              std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
-      bool is_ground = false;
-      const float t = cast(scene, d, is_ground);
-      const float n = noise(rng);  // drawn for every ray, so the noise does not depend on the scene
-      pcl::PointXYZ& p = (*scan.cloud)(a, beam);
-      if (!std::isfinite(t)) {
-        p.x = p.y = p.z = kNaN;
-        continue;
-      }
-      const Eigen::Vector3f q = (t + n) * d;
-      p.x = q.x(), p.y = q.y(), p.z = q.z();
-      scan.ground[static_cast<std::size_t>(beam) * azimuths + a] = is_ground;
-    }
-  }
-  return scan;
+  out.cloud->is_dense = false;
+  return out;
 }
 
 std::set<pcl::index_t> as_set(const pcl::Indices& v) {
@@ -148,7 +103,7 @@ class GpfContract : public ::testing::TestWithParam<std::tuple<bool, bool, bool,
 
 TEST_P(GpfContract, NegativeRemovedOrganizedMatrix) {
   const auto [regionwise, negative, extract_removed, keep_organized] = GetParam();
-  const LabelledScan scan = simulate(Scene{}, 7);
+  const LabelledScan scan = simulate(road_with_van(), 7);
   GpfParams params;
   params.regionwise = regionwise;
   GpfGroundFilter<pcl::PointXYZ> filter(params, extract_removed);
@@ -213,7 +168,7 @@ class GpfBoth : public ::testing::TestWithParam<bool> {
 };
 
 TEST_P(GpfBoth, NegativeIsTheComplement) {
-  const LabelledScan scan = simulate(Scene{}, 8);
+  const LabelledScan scan = simulate(road_with_van(), 8);
   GpfGroundFilter<pcl::PointXYZ> filter(params());
   filter.setInputCloud(scan.cloud);
   pcl::Indices ground, rest;
@@ -226,7 +181,7 @@ TEST_P(GpfBoth, NegativeIsTheComplement) {
 }
 
 TEST_P(GpfBoth, HonoursSetIndices) {
-  const LabelledScan scan = simulate(Scene{}, 9);
+  const LabelledScan scan = simulate(road_with_van(), 9);
   auto subset = std::make_shared<pcl::Indices>();
   for (std::size_t i = 0; i < scan.cloud->size(); i += 3) subset->push_back(static_cast<int>(i));
   GpfGroundFilter<pcl::PointXYZ> full(params()), part(params());
@@ -247,7 +202,7 @@ TEST_P(GpfBoth, HonoursSetIndices) {
 }
 
 TEST_P(GpfBoth, DuplicateIndicesAreSegmentedAsOftenAsTheyAppear) {
-  const LabelledScan scan = simulate(Scene{}, 9);
+  const LabelledScan scan = simulate(road_with_van(), 9);
   auto twice = std::make_shared<pcl::Indices>();
   for (std::size_t i = 0; i < scan.cloud->size(); ++i)
     twice->insert(twice->end(), 2, static_cast<pcl::index_t>(i));
@@ -261,7 +216,7 @@ TEST_P(GpfBoth, DuplicateIndicesAreSegmentedAsOftenAsTheyAppear) {
 }
 
 TEST_P(GpfBoth, NonFinitePointsAreNeverGround) {
-  LabelledScan scan = simulate(Scene{}, 10);
+  LabelledScan scan = simulate(road_with_van(), 10);
   const std::vector<std::size_t> poisoned = {60 * 720 + 3, 61 * 720 + 400, 62 * 720 + 10};
   (*scan.cloud)[poisoned[0]].y = kNaN;
   (*scan.cloud)[poisoned[1]].z = kNaN;
@@ -296,7 +251,7 @@ TEST_P(GpfBoth, EmptyCloudGivesEmptyOutput) {
 }
 
 TEST_P(GpfBoth, OutOfRangeIndicesReportAnErrorAndClearTheOutput) {
-  const LabelledScan scan = simulate(Scene{}, 12);
+  const LabelledScan scan = simulate(road_with_van(), 12);
   auto bad = std::make_shared<pcl::Indices>(pcl::Indices{0, 1, -5});
   GpfGroundFilter<pcl::PointXYZ> filter(params(), true);
   filter.setInputCloud(scan.cloud);
@@ -309,7 +264,7 @@ TEST_P(GpfBoth, OutOfRangeIndicesReportAnErrorAndClearTheOutput) {
 }
 
 TEST_P(GpfBoth, SameOutputForAnyThreadCountAndRepeatedCalls) {
-  const LabelledScan scan = simulate(Scene{}, 13);
+  const LabelledScan scan = simulate(road_with_van(), 13);
   GpfParams p = params();
   GpfGroundFilter<pcl::PointXYZ> one(p);
   p.num_threads = 2;
@@ -333,7 +288,7 @@ TEST_P(GpfBoth, SameOutputForAnyThreadCountAndRepeatedCalls) {
 }
 
 TEST_P(GpfBoth, WorksForOtherPointTypes) {
-  const LabelledScan scan = simulate(Scene{}, 15);
+  const LabelledScan scan = simulate(road_with_van(), 15);
   pcl::PointCloud<pcl::PointXYZI>::Ptr xyzi(new pcl::PointCloud<pcl::PointXYZI>);
   pcl::PointCloud<pcl::PointWithRange>::Ptr ranged(new pcl::PointCloud<pcl::PointWithRange>);
   pcl::copyPointCloud(*scan.cloud, *xyzi);
@@ -391,7 +346,7 @@ TEST(GpfGroundFilter, InvalidParamsThrowNamingTheField) {
 // -------------------------------------------------------------------------------------
 
 TEST(SegmentGroundGpf, OnePlanePerSegmentOrArea) {
-  const LabelledScan scan = simulate(Scene{}, 20);
+  const LabelledScan scan = simulate(road_with_van(), 20);
   const auto view =
       plane_ground::PointView(&(*scan.cloud)[0].x, scan.cloud->size(), sizeof(pcl::PointXYZ));
   GpfParams params;
@@ -443,11 +398,9 @@ TEST(SegmentGroundGpf, AreasWithTooFewPointsAreNonGround) {
 // ---- the baselines' weaknesses
 // --------------------------------------------------------------------
 
-Scene slope_scene() {
-  Scene scene;
-  scene.slope_start_m = 15.f;
-  scene.slope_deg = 10.f;
-  scene.box = false;
+sim::Scene slope_scene() {
+  sim::Scene scene;
+  scene.flat_ground().slope(10.f, 15.f);  // flat, then rising at 10 deg beyond x = 15 m
   return scene;
 }
 
@@ -475,9 +428,10 @@ TEST(GpfWeakness, RegionwiseFollowsASlopeThatOnePlaneMisses) {
 }
 
 TEST(GpfWeakness, WallBesideTheSensor) {
-  Scene scene;
-  scene.box = false;
-  scene.wall = true;
+  // A building face along x, 2 m to the left of the sensor (the wall's centre line is half its
+  // 0.3 m thickness further), from x = -30 to 30 m, its top 1.5 m above the sensor.
+  sim::Scene scene;
+  scene.flat_ground().wall(-30.f, 2.15f, 30.f, 2.15f, kHeight + 1.5f, 0.3f);
   const LabelledScan scan = simulate(scene, 17, 1440);
   GpfGroundFilter<pcl::PointXYZ> gpf, rgpf(rgpf_params());
   gpf.setInputCloud(scan.cloud);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -13,89 +12,52 @@
 #include <gtest/gtest.h>
 
 #include <plane_ground/ransac_ground_filter.h>
+#include <plane_ground/sim/simulator.h>
 #include <plane_ground/impl/ransac_ground_filter.hpp>  // also for a point type not precompiled
 
 using plane_ground::AreaStatus;
 using plane_ground::RansacGroundFilter;
 using plane_ground::RansacParams;
+namespace sim = plane_ground::sim;
 
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kHeight = 1.73f;
 
-// A hand-made world seen by a 64-beam spinning LiDAR at kHeight: flat ground, optionally rising at
-// slope_deg beyond x = slope_start_m, and a box obstacle (a parked van) at (box_x, box_y).
-struct Scene {
-  float slope_start_m = std::numeric_limits<float>::infinity();
-  float slope_deg = 0.f;
-  bool box = true;
-  float box_x = 8.f, box_y = -4.f, box_half = 1.5f, box_top = 1.0f;  // box top: z above sensor
-};
+// Scenes come from the project's one scene generator, the LiDAR simulator: a KITTI-like HDL-64 at
+// kHeight over a flat road, with a parked van (a 3 m x 3 m box, 2.73 m tall, its top 1 m above the
+// sensor) at (8, -4) unless a test builds its own scene.
+sim::Scene road_with_van() {
+  sim::Scene scene;
+  scene.flat_ground().box(8.f, -4.f, 3.f, 3.f, kHeight + 1.f, 0.f, sim::label::kCar);
+  return scene;
+}
 
 struct LabelledScan {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  // organized 64 x azimuths, NaN where no return
-  std::vector<std::uint8_t> ground;           // truth per point
+  std::vector<std::uint8_t> ground;           // truth per point: sim::is_ground_label
 };
 
-// Nearest hit of the ray t * d (t > 0): ground (flat or slope) or the box; +inf if none within 80
-// m.
-float cast(const Scene& s, const Eigen::Vector3f& d, bool& is_ground) {
-  float best = std::numeric_limits<float>::infinity();
-  const float slope = std::tan(s.slope_deg * static_cast<float>(M_PI) / 180.f);
-  if (d.z() < 0.f) {  // flat part
-    const float t = -kHeight / d.z();
-    if (t * d.x() < s.slope_start_m) best = t, is_ground = true;
+// Organized, so that row / column indices below name a beam and an azimuth step, and the sky rays
+// are NaN entries as in a real organized scan.
+LabelledScan simulate(const sim::Scene& scene, std::uint64_t seed, int azimuths = 720) {
+  sim::SensorModel sensor = sim::sensor_model("hdl64");
+  sensor.azimuth_steps = azimuths;
+  sensor.organized = true;
+  sim::Mount mount;
+  mount.height_m = kHeight;
+  const sim::Scan scan = sim::simulate(scene, sensor, mount, seed);
+  LabelledScan out;
+  out.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(scan.width, scan.height);
+  out.ground.resize(scan.size());
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    pcl::PointXYZ& p = (*out.cloud)[i];
+    p.x = scan.xyz[3 * i], p.y = scan.xyz[3 * i + 1], p.z = scan.xyz[3 * i + 2];
+    out.ground[i] = sim::is_ground_label(scan.labels[i]) ? 1 : 0;
   }
-  if (std::isfinite(s.slope_start_m)) {  // sloped part
-    const float denom = d.z() - slope * d.x();
-    if (std::fabs(denom) > 1e-6f) {
-      const float t = (-kHeight - slope * s.slope_start_m) / denom;
-      if (t > 0.f && t * d.x() >= s.slope_start_m && t < best) best = t, is_ground = true;
-    }
-  }
-  if (s.box) {  // axis-aligned box from the ground to box_top: slab test
-    const Eigen::Vector3f lo(s.box_x - s.box_half, s.box_y - s.box_half, -kHeight);
-    const Eigen::Vector3f hi(s.box_x + s.box_half, s.box_y + s.box_half, s.box_top);
-    float t0 = 0.f, t1 = best;
-    for (int k = 0; k < 3; ++k) {
-      const float inv = 1.f / d[k];
-      float a = (lo[k]) * inv, b = (hi[k]) * inv;
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, b);
-    }
-    if (t0 <= t1 && t0 > 0.f && t0 < best) best = t0, is_ground = false;
-  }
-  return best < 80.f ? best : std::numeric_limits<float>::infinity();
-}
-
-LabelledScan simulate(const Scene& scene, std::uint32_t seed, int azimuths = 720) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> noise(0.f, 0.02f);
-  LabelledScan scan;
-  scan.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(azimuths, 64);
-  scan.ground.assign(scan.cloud->size(), 0);
-  for (int beam = 0; beam < 64; ++beam) {
-    const float elevation = (2.f - 26.8f * static_cast<float>(beam) / 63.f) * M_PI / 180.f;
-    for (int a = 0; a < azimuths; ++a) {
-      const float azimuth = 2.f * M_PI * static_cast<float>(a) / static_cast<float>(azimuths);
-      const Eigen::Vector3f d(std::cos(elevation) * std::cos(azimuth),
-                              std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
-      bool is_ground = false;
-      const float t = cast(scene, d, is_ground);
-      const float n = noise(rng);  // drawn for every ray, so the noise does not depend on the scene
-      pcl::PointXYZ& p = (*scan.cloud)(a, beam);
-      if (!std::isfinite(t)) {
-        p.x = p.y = p.z = kNaN;
-        continue;
-      }
-      const Eigen::Vector3f q = (t + n) * d;
-      p.x = q.x(), p.y = q.y(), p.z = q.z();
-      scan.ground[static_cast<std::size_t>(beam) * azimuths + a] = is_ground;
-    }
-  }
-  return scan;
+  out.cloud->is_dense = false;
+  return out;
 }
 
 std::set<pcl::index_t> as_set(const pcl::Indices& v) {
@@ -127,7 +89,7 @@ class RansacContract : public ::testing::TestWithParam<std::tuple<bool, bool, bo
 
 TEST_P(RansacContract, NegativeRemovedOrganizedMatrix) {
   const auto [negative, extract_removed, keep_organized] = GetParam();
-  const LabelledScan scan = simulate(Scene{}, 7);
+  const LabelledScan scan = simulate(road_with_van(), 7);
   RansacGroundFilter<pcl::PointXYZ> filter(extract_removed);
   filter.setInputCloud(scan.cloud);
   filter.setNegative(negative);
@@ -185,7 +147,7 @@ INSTANTIATE_TEST_SUITE_P(Matrix, RansacContract,
                                             ::testing::Bool()));
 
 TEST(RansacGroundFilter, NegativeIsTheComplement) {
-  const LabelledScan scan = simulate(Scene{}, 8);
+  const LabelledScan scan = simulate(road_with_van(), 8);
   RansacGroundFilter<pcl::PointXYZ> filter;
   filter.setInputCloud(scan.cloud);
   pcl::Indices ground, rest;
@@ -198,7 +160,7 @@ TEST(RansacGroundFilter, NegativeIsTheComplement) {
 }
 
 TEST(RansacGroundFilter, HonoursSetIndices) {
-  const LabelledScan scan = simulate(Scene{}, 9);
+  const LabelledScan scan = simulate(road_with_van(), 9);
   auto subset = std::make_shared<pcl::Indices>();
   for (std::size_t i = 0; i < scan.cloud->size(); i += 3) subset->push_back(static_cast<int>(i));
   RansacGroundFilter<pcl::PointXYZ> full, part;
@@ -221,7 +183,7 @@ TEST(RansacGroundFilter, HonoursSetIndices) {
 }
 
 TEST(RansacGroundFilter, NonFinitePointsAreNeverGround) {
-  LabelledScan scan = simulate(Scene{}, 10);
+  LabelledScan scan = simulate(road_with_van(), 10);
   // Poison a few ground points: NaN in each coordinate, and an infinity.
   const std::vector<std::size_t> poisoned = {100 * 720 / 100 + 5, 60 * 720 + 3, 61 * 720 + 400,
                                              62 * 720 + 10};
@@ -293,7 +255,7 @@ TEST(RansacGroundFilter, RejectsAPlaneFarFromTheExpectedGround) {
 }
 
 TEST(RansacGroundFilter, OutOfRangeIndicesReportAnErrorAndClearTheOutput) {
-  const LabelledScan scan = simulate(Scene{}, 12);
+  const LabelledScan scan = simulate(road_with_van(), 12);
   auto bad =
       std::make_shared<pcl::Indices>(pcl::Indices{0, 1, static_cast<int>(scan.cloud->size())});
   RansacGroundFilter<pcl::PointXYZ> filter(true);
@@ -335,7 +297,7 @@ TEST(RansacGroundFilter, InvalidParamsThrowNamingTheField) {
 }
 
 TEST(RansacGroundFilter, RepeatsExactlyAndForAnyThreadCount) {
-  const LabelledScan scan = simulate(Scene{}, 13);
+  const LabelledScan scan = simulate(road_with_van(), 13);
   pcl::Indices first, second, threaded;
   RansacGroundFilter<pcl::PointXYZ> a, b;
   a.setInputCloud(scan.cloud);
@@ -353,7 +315,7 @@ TEST(RansacGroundFilter, RepeatsExactlyAndForAnyThreadCount) {
 }
 
 TEST(RansacGroundFilter, FindsTheRoadPlane) {
-  const LabelledScan scan = simulate(Scene{}, 14);
+  const LabelledScan scan = simulate(road_with_van(), 14);
   RansacGroundFilter<pcl::PointXYZ> filter;
   filter.setInputCloud(scan.cloud);
   pcl::Indices kept;
@@ -366,7 +328,7 @@ TEST(RansacGroundFilter, FindsTheRoadPlane) {
 }
 
 TEST(RansacGroundFilter, WorksForOtherPointTypes) {
-  const LabelledScan scan = simulate(Scene{}, 15);
+  const LabelledScan scan = simulate(road_with_van(), 15);
   pcl::PointCloud<pcl::PointXYZI>::Ptr xyzi(new pcl::PointCloud<pcl::PointXYZI>);
   pcl::PointCloud<pcl::PointWithRange>::Ptr ranged(new pcl::PointCloud<pcl::PointWithRange>);
   pcl::copyPointCloud(*scan.cloud, *xyzi);
@@ -390,10 +352,8 @@ TEST(RansacGroundFilter, WorksForOtherPointTypes) {
 // ---------------------------------------------------------------------
 
 TEST(RansacGroundFilter, OnePlaneMissesTheGroundBeyondASlopeChange) {
-  Scene scene;
-  scene.slope_start_m = 15.f;
-  scene.slope_deg = 10.f;
-  scene.box = false;
+  sim::Scene scene;
+  scene.flat_ground().slope(10.f, 15.f);  // flat, then rising at 10 deg beyond x = 15 m
   const LabelledScan scan = simulate(scene, 16, 1440);
   RansacGroundFilter<pcl::PointXYZ> filter;
   filter.setInputCloud(scan.cloud);
