@@ -1,14 +1,18 @@
-// Shared by the test files: a portable seeded generator, tiny hand-made clouds for the contract
-// tests, and the path of the real scans. Scene-level tests use the LiDAR simulator instead
-// (plane_ground/sim/simulator.h): the project has one scene generator.
+// Shared by the test files: a portable seeded generator, a small simulated scan for the contract
+// tests, and the path of the real scans. Every scene comes from the LiDAR simulator
+// (plane_ground/sim/simulator.h): the project has one scene generator. Tests that include this
+// file link plane_ground_sim.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <plane_ground/sim/simulator.h>
 
 namespace plane_ground::test {
 
@@ -55,33 +59,35 @@ struct TinyCloud {
   }
 };
 
-/// Flat ground at z = -ground_depth_m (1 cm noise) sampled uniformly over the annulus 3-40 m, plus
-/// four 2 m x 2 m x 1.5 m boxes (their faces and tops) standing on it. Small enough for the
-/// contract tests, realistic enough that the default parameters find the ground.
+/// A small simulated scan (the project's one scene generator, plane_ground/sim/simulator.h): an
+/// HDL-64 mounted ground_depth_m (metres) above a flat road, so the road lies at z =
+/// -ground_depth_m in the sensor frame, with four 2 m x 2 m x 1.5 m boxes standing on it, seen to
+/// 40 m. The azimuth steps are chosen for about ground_points ground returns (within a few per
+/// cent: dropout is seeded), so callers can ask for clouds of different sizes. Every return lies
+/// within 3.7-37.2 m of the sensor (the lowest and the highest beam that reach the road), inside
+/// the default 2.7-80 m area grid. Truth: 1 where sim::is_ground_label(label). Small enough for
+/// the contract tests, realistic enough that the default parameters find the ground.
 inline TinyCloud ground_with_boxes(std::uint64_t seed, std::size_t ground_points = 6000,
                                    double ground_depth_m = 1.73) {
-  Rng rng(seed);
+  namespace sim = plane_ground::sim;
+  sim::Scene scene;
+  scene.flat_ground();
+  const float centres[4][2] = {{8, 3}, {-10, -6}, {15, -12}, {-5, 14}};
+  for (const auto& c : centres) scene.box(c[0], c[1], 2.f, 2.f, 1.5f, 0.f, sim::label::kCar);
+  sim::SensorModel sensor = sim::sensor_model("hdl64");
+  sensor.max_range_m = 40.f;
+  // Ground returns per azimuth step of an HDL-64 at KITTI's height seen to 40 m (measured: the
+  // ~49 beams below -2.5 deg, less dropout and the boxes' shadows).
+  constexpr double kGroundPerColumn = 46.0;
+  sensor.azimuth_steps = std::max(
+      1, static_cast<int>(std::lround(static_cast<double>(ground_points) / kGroundPerColumn)));
+  sim::Mount mount;
+  mount.height_m = static_cast<float>(ground_depth_m);
+  const sim::Scan scan = sim::simulate(scene, sensor, mount, seed);
   TinyCloud cloud;
-  for (std::size_t i = 0; i < ground_points; ++i) {
-    // Uniform in r gives the near-dense, far-sparse density of a spinning sensor.
-    const double r = rng.uniform(3.0, 40.0), a = rng.uniform(0.0, 2.0 * M_PI);
-    cloud.add(r * std::cos(a), r * std::sin(a), -ground_depth_m + 0.01 * rng.normal(), true);
-  }
-  const double centres[4][2] = {{8, 3}, {-10, -6}, {15, -12}, {-5, 14}};
-  for (const auto& c : centres) {
-    for (int i = 0; i < 250; ++i) {
-      // Side faces (x or y fixed at the box's edge) and the top.
-      const double u = rng.uniform(-1, 1), v = rng.uniform(0.2, 1.5);
-      const int face = static_cast<int>(rng.next() % 5);
-      double x = c[0], y = c[1], z = -ground_depth_m + v;
-      if (face == 0) x += -1, y += u;
-      if (face == 1) x += 1, y += u;
-      if (face == 2) y += -1, x += u;
-      if (face == 3) y += 1, x += u;
-      if (face == 4) x += u, y += rng.uniform(-1, 1), z = -ground_depth_m + 1.5;
-      cloud.add(x, y, z, false);
-    }
-  }
+  cloud.xyz = scan.xyz;
+  cloud.truth.reserve(scan.size());
+  for (const std::uint32_t label : scan.labels) cloud.truth.push_back(sim::is_ground_label(label));
   return cloud;
 }
 

@@ -361,10 +361,11 @@ TEST(PlaneFitGroundFilter, PlanesCoverTheGridWithSensibleStatuses) {
   const auto& planes = filter.getPlanes();
   ASSERT_EQ(planes.size(), filter.getAreaGrid().area_count());
   ASSERT_EQ(planes.size(), AreaGrid(AreaLayout{}).area_count());
-  std::uint32_t counted = 0, fitted = 0, level = 0;
+  std::uint32_t counted = 0, fitted = 0, level = 0, enough = 0;
   for (std::size_t a = 0; a < planes.size(); ++a) {
     const Plane& p = planes[a];
     counted += p.area_point_count;
+    enough += p.area_point_count >= filter.getParams().min_fit_points;
     EXPECT_EQ(p.status == AreaStatus::kEmpty, p.area_point_count == 0) << "area " << a;
     EXPECT_TRUE(p.normal.allFinite());
     EXPECT_NEAR(p.normal.norm(), 1.f, 1e-4f);
@@ -377,15 +378,19 @@ TEST(PlaneFitGroundFilter, PlanesCoverTheGridWithSensibleStatuses) {
       EXPECT_LE(normal_angle(p, filter.getResult().reference_normal),
                 filter.getParams().max_normal_angle_deg * static_cast<float>(M_PI) / 180.f);
       // The ground is flat at -1.73: accepted planes say so where their points are. A few areas
-      // that a box dominates (250 box points against ~12 ground points) may tilt.
+      // that a box dominates (~100 box points against a few ground points) may tilt.
       level += std::fabs(p.height_at(p.centroid.x(), p.centroid.y()) + 1.73f) < 0.05f &&
                normal_angle(p, Eigen::Vector3f::UnitZ()) < 0.1f;
     }
   }
   EXPECT_GT(level, 0.95 * fitted);
-  // Every point lies in the 3-40 m annulus, inside the grid.
+  // Every point lies in the 3.7-37.2 m annulus, inside the grid.
   EXPECT_EQ(counted, tiny.size());
-  EXPECT_GT(fitted, planes.size() / 3);
+  // The simulated scan has ~2 azimuth steps per sector beyond 22 m, so the areas there hold fewer
+  // than min_fit_points points and borrow; the areas nearer (a quarter of the grid) are fitted, and
+  // so is nearly every area that holds enough points.
+  EXPECT_GT(fitted, planes.size() / 4);
+  EXPECT_GE(fitted, 0.95 * enough);
   EXPECT_LT(normal_angle(Plane{filter.getResult().reference_normal}, Eigen::Vector3f::UnitZ()),
             0.05f);
 }
