@@ -24,9 +24,27 @@
 #include "test_helpers.h"
 
 // ---- a counting allocator: every heap allocation of this test binary goes through here ----------
+// ThreadSanitizer's runtime defines operator new itself (a second definition does not link), so
+// under TSan the allocation count is not taken and the steady-state check is skipped.
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define PLANE_GROUND_TEST_UNDER_TSAN 1
+#endif
+#endif
+#if defined(__SANITIZE_THREAD__)
+#define PLANE_GROUND_TEST_UNDER_TSAN 1
+#endif
+
 namespace {
 std::atomic<std::size_t> g_allocations{0};
+#ifdef PLANE_GROUND_TEST_UNDER_TSAN
+constexpr bool kCountsAllocations = false;
+#else
+constexpr bool kCountsAllocations = true;
+#endif
 }  // namespace
+
+#ifndef PLANE_GROUND_TEST_UNDER_TSAN
 void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size ? size : 1)) return p;
@@ -47,6 +65,7 @@ void operator delete(void* p, std::size_t) noexcept {
 void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
 }
+#endif
 
 namespace plane_ground {
 namespace {
@@ -153,7 +172,7 @@ TEST(GroundSegmenter, WorkspaceReuseGivesIdenticalResultsAndStopsAllocating) {
   const std::size_t before = g_allocations.load();
   segment_ground(view_of(a), {}, params, ws, result);
   const std::size_t allocations = g_allocations.load() - before;
-  EXPECT_EQ(allocations, 0u) << "heap allocations in a steady-state call";
+  if (kCountsAllocations) EXPECT_EQ(allocations, 0u) << "heap allocations in a steady-state call";
   expect_identical(fresh, result, "steady state");
 
   // A changed layout is picked up (the grid is rebuilt, not reused stale).
