@@ -6,8 +6,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <stdexcept>
 #include <string>
+
+#include <pcl/console/print.h>
 
 namespace plane_ground::tools {
 
@@ -41,6 +44,31 @@ inline long parse_int(const std::string& option, const std::string& text, long l
     throw UsageError(option + ": '" + text + "' is not an integer in [" + std::to_string(lo) +
                      ", " + std::to_string(hi) + "]");
   return v;
+}
+
+/// The tools' main(): `-h` / `--help` anywhere prints `usage(std::cout)` and exits 0; otherwise
+/// `run(parse(argc, argv))`, where a bad command line (UsageError) exits 2 and any other error 1,
+/// each with one line "NAME: message" on stderr.
+template <typename Usage, typename Parse, typename Run>
+int run_tool(const char* name, int argc, char** argv, Usage&& usage, Parse&& parse, Run&& run) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      usage(std::cout);
+      return 0;
+    }
+  }
+  // PCL's readers log warnings for ordinary files (e.g. unknown fields); errors still show.
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+  try {
+    return run(parse(argc, argv));
+  } catch (const UsageError& e) {
+    std::cerr << name << ": " << e.what() << "\n(see " << name << " --help)\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << '\n';
+    return 1;
+  }
 }
 
 }  // namespace plane_ground::tools

@@ -286,22 +286,8 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      usage(std::cout);
-      return 0;
-    }
-  }
-  // PCL's readers log warnings for ordinary files (e.g. unknown fields); errors still show.
-  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  try {
-    return run(parse(argc, argv));
-  } catch (const UsageError& e) {
-    std::cerr << "plane_ground_segment: " << e.what() << "\n(see plane_ground_segment --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "plane_ground_segment: " << e.what() << '\n';
-    return 1;
-  }
+  return plane_ground::tools::run_tool(
+      "plane_ground_segment", argc, argv, [](std::ostream& out) { usage(out); },
+      [](int c, char** v) { return parse(c, v); },
+      [](const auto& options) { return run(options); });
 }
