@@ -32,7 +32,9 @@ for f in "${fuzzers[@]}"; do
   mkdir -p "$work"
   echo "== $f: ${per} s"
   # -rss_limit_mb: a reader that trusts a size field and allocates gigabytes is a finding too.
-  if ! "$dir/bin/$f" -max_total_time="$per" -rss_limit_mb=2048 -timeout=20 \
+  # -seed: the same mutations on every run (FUZZ_SEED=0 asks libFuzzer for a random one), so a
+  # CI run repeats what was checked before it; a longer local run with another seed explores more.
+  if ! "$dir/bin/$f" -seed="${FUZZ_SEED:-1}" -max_total_time="$per" -rss_limit_mb=2048 -timeout=20 \
         -max_len=8192 -print_final_stats=1 -artifact_prefix="$dir/artifacts/$f-" \
         "$work" "tests/fuzz/corpus/$f"; then
     failed+=("$f")

@@ -72,6 +72,11 @@ void precheck_pcd_text(const std::string& path, std::size_t file_size) {
   std::string line, kind;
   std::uint64_t width = 1, height = 1, points = 0, step = 0;
   std::vector<std::uint64_t> sizes, counts;
+  // Entries on the FIELDS, SIZE, TYPE, COUNT lines (-1: line absent). readHeader() indexes the
+  // others by the FIELDS count and corrupts the heap when a line is missing or shorter
+  // (fuzz_pcd: a FIELDS line that swallowed the SIZE line).
+  long entries[4] = {-1, -1, -1, -1};
+  static const char* const kFieldLines[4] = {"FIELDS", "SIZE", "TYPE", "COUNT"};
   auto numbers = [](std::istringstream& words) {
     std::vector<std::uint64_t> out;
     for (std::string w; words >> w;) out.push_back(std::strtoull(w.c_str(), nullptr, 10));
@@ -83,6 +88,14 @@ void precheck_pcd_text(const std::string& path, std::size_t file_size) {
     std::istringstream words(line);
     std::string key;
     words >> key;
+    for (int k = 0; k < 4; ++k)
+      if (key == kFieldLines[k]) {
+        std::istringstream tokens(line);
+        std::string token;
+        long n = -1;  // the key itself
+        while (tokens >> token) ++n;
+        entries[k] = n;
+      }
     if (key == "DATA") words >> kind;
     if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
       const auto v = numbers(words);
@@ -91,13 +104,23 @@ void precheck_pcd_text(const std::string& path, std::size_t file_size) {
     if (key == "SIZE") sizes = numbers(words);
     if (key == "COUNT") counts = numbers(words);
   }
-  if (kind.empty()) return;  // readHeader() says what is wrong
-  if (kind != "ascii" && kind != "binary" && kind != "binary_compressed")
-    throw std::runtime_error(path + ": not a valid PCD file (DATA '" + kind +
-                             "' is not ascii, binary or binary_compressed)");
+  const bool counts_agree = entries[1] == entries[0] && entries[2] == entries[0] &&
+                            (entries[3] < 0 || entries[3] == entries[0]);
+  if (entries[0] >= 0 && !counts_agree)
+    throw std::runtime_error(path + ": not a valid PCD file (FIELDS, SIZE, TYPE and COUNT list " +
+                             std::to_string(entries[0]) + ", " + std::to_string(entries[1]) + ", " +
+                             std::to_string(entries[2]) + ", " + std::to_string(entries[3]) +
+                             " entries)");
   for (std::size_t f = 0; f < sizes.size(); ++f) {
     const std::uint64_t count = f < counts.size() ? counts[f] : 1;
-    if (sizes[f] > 8 || count > 1'000'000) return;  // readHeader() rejects these
+    // readHeader() does not reject every such value: it allocated 4 GB for a SIZE of 33 digits
+    // (fuzz_pcd).
+    if (sizes[f] != 1 && sizes[f] != 2 && sizes[f] != 4 && sizes[f] != 8)
+      throw std::runtime_error(path + ": not a valid PCD file (SIZE of field " + std::to_string(f) +
+                               " is not 1, 2, 4 or 8 bytes)");
+    if (count == 0 || count > 1'000'000)
+      throw std::runtime_error(path + ": not a valid PCD file (COUNT of field " +
+                               std::to_string(f) + " is not in [1, 1000000])");
     step += sizes[f] * count;
   }
   // PCL takes the larger of POINTS and WIDTH x HEIGHT in places; bound both. 64-bit safe: each
@@ -112,6 +135,12 @@ void precheck_pcd_text(const std::string& path, std::size_t file_size) {
     throw std::runtime_error(path + ": not a valid PCD file (" + std::to_string(n) +
                              " points cannot fit in a file of " + std::to_string(file_size) +
                              " bytes)");
+  // The DATA kind last: the field sizes and the point budget above are checked with or without a
+  // DATA line, since readHeader() allocates from them before it looks for one (fuzz_pcd).
+  if (kind.empty()) return;  // readHeader() says what is missing
+  if (kind != "ascii" && kind != "binary" && kind != "binary_compressed")
+    throw std::runtime_error(path + ": not a valid PCD file (DATA '" + kind +
+                             "' is not ascii, binary or binary_compressed)");
 }
 
 void check_pcd_header(pcl::PCDReader& reader, const std::string& path) {
