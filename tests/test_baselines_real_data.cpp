@@ -13,15 +13,12 @@
 
 #include <plane_ground/plane_ground.h>
 
+#include "test_helpers.h"
+
 namespace fs = std::filesystem;
 using namespace plane_ground;
 
 namespace {
-
-fs::path data_dir() {
-  const char* env = std::getenv("PLANE_GROUND_DATA_DIR");
-  return env && *env ? fs::path(env) : fs::path("../shared/data");
-}
 
 struct Floors {
   double precision, f1, recall;  // percent
@@ -50,9 +47,7 @@ pcl::PointCloud<pcl::PointXYZI>::Ptr to_cloud(const KittiScan& scan) {
 template <typename Filter>
 MeanMetrics run_sequence(const fs::path& dir, LabelPreset preset, float sensor_height_m,
                          Filter& filter) {
-  std::vector<fs::path> scans;
-  for (const auto& entry : fs::directory_iterator(dir / "velodyne")) scans.push_back(entry.path());
-  std::sort(scans.begin(), scans.end());
+  const std::vector<fs::path> scans = test::sorted_scans(dir);
   MeanMetrics metrics;
   for (const fs::path& scan_path : scans) {
     const KittiScan scan = read_kitti_bin(scan_path.string());
@@ -84,7 +79,7 @@ class BaselinesRealData : public ::testing::TestWithParam<SequenceCase> {};
 
 TEST_P(BaselinesRealData, MeetFloorsUnderPatchworkPlusPlusRule) {
   const SequenceCase& c = GetParam();
-  const fs::path dir = data_dir() / c.sequence;
+  const fs::path dir = test::data_dir() / c.sequence;
   if (!fs::exists(dir / "velodyne"))
     GTEST_SKIP() << "real scans not found at " << dir
                  << " (set PLANE_GROUND_DATA_DIR to the shared/data folder to run this test)";

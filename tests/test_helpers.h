@@ -22,6 +22,15 @@ inline std::filesystem::path data_dir() {
   return env && *env ? std::filesystem::path(env) : std::filesystem::path();
 }
 
+/// The `.bin` scans of a sequence folder (`<dir>/velodyne/*.bin`), sorted by name (= frame order).
+inline std::vector<std::filesystem::path> sorted_scans(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> scans;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "velodyne"))
+    scans.push_back(entry.path());
+  std::sort(scans.begin(), scans.end());
+  return scans;
+}
+
 /// SplitMix64 with hand-rolled uniform / normal draws: unlike std::*_distribution, the same seed
 /// gives the same numbers with every standard library, so the figures in the tests are portable.
 class Rng {

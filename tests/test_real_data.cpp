@@ -11,15 +11,12 @@
 
 #include <plane_ground/plane_ground.h>
 
+#include "test_helpers.h"
+
 namespace fs = std::filesystem;
 using namespace plane_ground;
 
 namespace {
-
-fs::path data_dir() {
-  const char* env = std::getenv("PLANE_GROUND_DATA_DIR");
-  return env && *env ? fs::path(env) : fs::path("../shared/data");
-}
 
 struct SequenceCase {
   std::string sequence;  // relative to the data folder
@@ -33,9 +30,7 @@ MeanMetrics run_sequence(const fs::path& dir, LabelPreset preset) {
   Workspace workspace;
   SegmentationResult result;
   MeanMetrics metrics;
-  std::vector<fs::path> scans;
-  for (const auto& entry : fs::directory_iterator(dir / "velodyne")) scans.push_back(entry.path());
-  std::sort(scans.begin(), scans.end());
+  const std::vector<fs::path> scans = test::sorted_scans(dir);
   for (const fs::path& scan_path : scans) {
     const KittiScan scan = read_kitti_bin(scan_path.string());
     const fs::path label_path = dir / "labels" / (scan_path.stem().string() + ".label");
@@ -51,7 +46,7 @@ class RealData : public ::testing::TestWithParam<SequenceCase> {};
 
 TEST_P(RealData, MeetsFloorsUnderPatchworkPlusPlusRule) {
   const SequenceCase& c = GetParam();
-  const fs::path dir = data_dir() / c.sequence;
+  const fs::path dir = test::data_dir() / c.sequence;
   if (!fs::exists(dir / "velodyne"))
     GTEST_SKIP() << "real scans not found at " << dir
                  << " (set PLANE_GROUND_DATA_DIR to the shared/data folder to run this test)";
