@@ -94,6 +94,11 @@ void precheck_pcd_text(const std::string& path, std::size_t file_size) {
         std::string token;
         long n = -1;  // the key itself
         while (tokens >> token) ++n;
+        // A second FIELDS / SIZE / TYPE / COUNT line: which one PCL uses is not ours to guess
+        // (fuzz_pcd: a second COUNT line hid a first of 111111111).
+        if (entries[k] >= 0)
+          throw std::runtime_error(path + ": not a valid PCD file (two " + kFieldLines[k] +
+                                   " lines)");
         entries[k] = n;
       }
     if (key == "DATA") words >> kind;

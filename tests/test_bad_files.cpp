@@ -314,4 +314,13 @@ TEST_F(BadFiles, PcdWithBadFieldSizesAndNoData) {
                "not a valid PCD file");
 }
 
+// fuzz_pcd: a second COUNT line hid a first COUNT of 111111111, which PCL allocated for.
+TEST_F(BadFiles, PcdWithARepeatedFieldLine) {
+  write("two_counts.pcd",
+        "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 111111111 1 1\n"
+        "COUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  expect_error([&] { plane_ground::read_cloud(path("two_counts.pcd")); }, "two_counts.pcd",
+               "two COUNT lines");
+}
+
 }  // namespace
