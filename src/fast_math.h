@@ -1,4 +1,8 @@
 // Internal helpers shared by the core's translation units; not installed.
+//
+// Written without branches (selects only, and no division that could trap on a lane the result
+// does not use), so that the compiler vectorises the loops that call them; a scalar call gives the
+// same bits as a vector lane.
 #pragma once
 
 #include <cmath>
@@ -17,23 +21,27 @@ inline float atan_unit(float t) {
 /// atan(t) for any finite t (radians), same accuracy: atan(t) = pi/2 - atan(1/t) beyond 1.
 inline float atan_fast(float t) {
   const float a = std::fabs(t);
-  const float result = a <= 1.f ? atan_unit(a) : 1.57079633f - atan_unit(1.f / a);
+  const bool beyond_one = a > 1.f;
+  const float unit = atan_unit(beyond_one ? 1.f / a : a);  // 1 / a only where a > 1
+  const float result = beyond_one ? 1.57079633f - unit : unit;
   return t < 0.f ? -result : result;
 }
 
-/// Azimuth of (x, y) as a fraction of a full turn, in [0, 1). A polynomial arctangent (max error
-/// 1.7e-6 rad, 0.13 mm at 80 m) instead of std::atan2: the area lookup runs once per point and
-/// atan2 alone would cost more than the rest of it. Deterministic: pure float arithmetic.
+/// Azimuth of (x, y) as a fraction of a full turn, in [0, 1); 0 at the origin. A polynomial
+/// arctangent (max error 1.7e-6 rad, 0.13 mm at 80 m) instead of std::atan2: the area lookup runs
+/// once per point and atan2 alone would cost more than the rest of it. Deterministic: pure float
+/// arithmetic.
 inline float azimuth_turns(float x, float y) {
   const float ax = std::fabs(x), ay = std::fabs(y);
-  const float big = ax > ay ? ax : ay;
-  if (big == 0.f) return 0.f;
-  const float small = ax > ay ? ay : ax;
-  const float t = small / big;           // in [0, 1]
-  float a = atan_unit(t) * 0.15915494f;  // in turns: 1 / (2 pi)
-  if (ay > ax) a = 0.25f - a;
-  if (x < 0.f) a = 0.5f - a;
-  if (y < 0.f) a = 1.f - a;
+  const bool steep = ay > ax;
+  const float big = steep ? ay : ax;
+  const float small = steep ? ax : ay;
+  // At the origin small = big = 0: divide by 1 rather than 0, giving t = 0.
+  const float t = small / (big > 0.f ? big : 1.f);  // in [0, 1]
+  float a = atan_unit(t) * 0.15915494f;             // in turns: 1 / (2 pi)
+  a = steep ? 0.25f - a : a;
+  a = x < 0.f ? 0.5f - a : a;
+  a = y < 0.f ? 1.f - a : a;
   return a >= 1.f ? 0.f : a;
 }
 

@@ -21,18 +21,11 @@ using detail::EntryMap;
 
 // Everything one area's fit needs to know, read-only.
 struct AreaContext {
-  const PointView& points;
-  const EntryMap& map;
   const PlaneFitParams& params;
   const Eigen::Vector3f& reference_normal;
   float min_range_m;
   float max_range_m;
 };
-
-bool in_fitting_range(const float* p, const AreaContext& ctx) {
-  const float r2 = p[0] * p[0] + p[1] * p[1];
-  return r2 >= ctx.min_range_m * ctx.min_range_m && r2 < ctx.max_range_m * ctx.max_range_m;
-}
 
 // Column of a point for the vertical-structure check (step 5): a thin polar cell (azimuth x range),
 // so that the points of one vertical surface seen by successive beams share it.
@@ -46,40 +39,126 @@ struct ColumnGrid {
     return {azimuth_bins, radial_bins, prm.column_radial_m};
   }
   std::size_t size() const { return static_cast<std::size_t>(azimuth_bins) * radial_bins; }
+  /// The cell of a range (m, >= 0, finite or +infinity) and an azimuth in [0, 1) turns.
+  /// Branch-free and in 32-bit integers (validate() caps the grid at 5e7 cells), so a loop over
+  /// points vectorises. The range is clamped as a float: beyond ~8.6e8 m (or infinite, when hypot
+  /// overflows) the cast would be undefined.
   std::uint32_t cell(float range, float azimuth_turns) const {
-    // Clamped as a float: a range beyond ~8.6e8 m (or infinite, when hypot overflows) would make
-    // the cast to uint32 undefined.
     const auto radial =
-        static_cast<std::uint32_t>(std::min(range / radial_m, static_cast<float>(radial_bins - 1)));
+        static_cast<std::int32_t>(std::min(range / radial_m, static_cast<float>(radial_bins - 1)));
     const auto azimuth =
-        std::min(static_cast<std::uint32_t>(azimuth_turns * static_cast<float>(azimuth_bins)),
-                 azimuth_bins - 1);
-    return azimuth * radial_bins + radial;
+        std::min(static_cast<std::int32_t>(azimuth_turns * static_cast<float>(azimuth_bins)),
+                 static_cast<std::int32_t>(azimuth_bins - 1));
+    // Azimuth-major within a range ring: a beam sweeping an area at one range walks along
+    // adjacent cells, a few cache lines per area rather than one line per azimuth bin.
+    return static_cast<std::uint32_t>(radial * static_cast<std::int32_t>(azimuth_bins) + azimuth);
   }
 };
 
-// Step 1: each entry's area id (kNoArea for non-finite coordinates: never ground), its range and
-// its column, from one polar conversion per point.
-void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
-                  const ColumnGrid& columns, int threads, Workspace& ws) {
-  ws.area_ids.resize(map.entry_count);
-  ws.ranges.resize(map.entry_count);
-  ws.column_of.resize(map.entry_count);
+// Step 0: the entries' coordinates, gathered once into columns in entry order. Every later pass
+// reads these (or their area-ordered copy) contiguously, whatever the cloud's point stride or
+// index list.
+void gather_points(const PointView& points, const EntryMap& map, int threads, Workspace& ws) {
+  CoordinateColumns& out = ws.entry_points;
+  out.resize(map.entry_count);
+  float *x = out.x.data(), *y = out.y.data(), *z = out.z.data();
   detail::parallel_for(static_cast<std::int64_t>(map.entry_count), threads, [&](std::int64_t e) {
     const float* p = points.xyz(map.point(static_cast<std::size_t>(e)));
-    const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-    std::uint32_t area = AreaGrid::kNoArea, column = 0;
-    float range = 0.f;
-    if (finite) {
-      range = std::sqrt(p[0] * p[0] + p[1] * p[1]);
-      const float turns = detail::azimuth_turns(p[0], p[1]);
-      area = grid.area_of_polar(range, turns);
-      column = columns.cell(range, turns);
-    }
-    ws.area_ids[e] = area;
-    ws.ranges[e] = range;
-    ws.column_of[e] = column;
+    x[e] = p[0], y[e] = p[1], z[e] = p[2];
   });
+}
+
+// Step 1: each entry's area id (kNoArea for non-finite coordinates: never ground) and its column,
+// from one polar conversion per point. In blocks: the polar conversion runs as a vector loop over
+// the block, the table lookups of the area follow from the block's ranges and azimuths.
+void assign_areas(const EntryMap& map, const AreaGrid& grid, const ColumnGrid& columns, int threads,
+                  Workspace& ws) {
+  ws.area_ids.resize(map.entry_count);
+  ws.column_of.resize(map.entry_count);
+  constexpr std::int64_t kBlock = 256;
+  const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
+  const float* x = ws.entry_points.x.data();
+  const float* y = ws.entry_points.y.data();
+  const float* z = ws.entry_points.z.data();
+  std::uint32_t* area_ids = ws.area_ids.data();
+  std::uint32_t* column_of = ws.column_of.data();
+  detail::parallel_for(blocks, threads, [&](std::int64_t block) {
+    const std::size_t first = static_cast<std::size_t>(block * kBlock);
+    const std::size_t n = std::min<std::size_t>(kBlock, map.entry_count - first);
+    float range[kBlock], turns[kBlock];
+    std::uint8_t finite[kBlock];
+    for (std::size_t i = 0; i < n; ++i) {
+      const float px = x[first + i], py = y[first + i], pz = z[first + i];
+      // |v| <= max finds NaN and infinity in one comparison per coordinate.
+      constexpr float kMax = std::numeric_limits<float>::max();
+      const bool ok = (std::fabs(px) <= kMax) & (std::fabs(py) <= kMax) & (std::fabs(pz) <= kMax);
+      // Non-finite entries take the origin's area and column (valid ones), then are marked
+      // kNoArea below; so no lane converts a NaN to an integer.
+      const float r = ok ? std::sqrt(px * px + py * py) : 0.f;
+      const float t = ok ? detail::azimuth_turns(px, py) : 0.f;
+      range[i] = r, turns[i] = t, finite[i] = ok;
+      column_of[first + i] = columns.cell(r, t);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t area = grid.area_of_polar(range[i], turns[i]);
+      area_ids[first + i] = finite[i] ? area : AreaGrid::kNoArea;
+    }
+  });
+}
+
+// The entries grouped by area (a stable counting sort: ascending within an area, so the order is
+// deterministic), with their coordinates and columns moved into the same area order.
+void sort_into_areas(std::uint32_t area_count, Workspace& ws) {
+  AreaGroups& groups = ws.groups;
+  const std::vector<std::uint32_t>& area_ids = ws.area_ids;
+  const auto n = static_cast<std::uint32_t>(area_ids.size());
+  groups.offsets.assign(static_cast<std::size_t>(area_count) + 1, 0);
+  std::uint32_t* counts = groups.offsets.data() + 1;
+  // Counted run by run: scans come beam by beam in azimuth order, so successive entries mostly
+  // share an area, and a run's length is added once instead of one increment per entry (each of
+  // which would wait for the previous one's store).
+  for (std::uint32_t e = 0; e < n;) {
+    const std::uint32_t area = area_ids[e];
+    const std::uint32_t run_start = e;
+    while (++e < n && area_ids[e] == area) {
+    }
+    if (area != AreaGrid::kNoArea) counts[area] += e - run_start;
+  }
+  // Exclusive prefix sums into offsets[1..]: offsets[a + 1] is area a's start for now, advanced
+  // as its entries are placed, and so ends as area a's end (= area a + 1's start).
+  std::uint32_t total = 0;
+  for (std::uint32_t a = 0; a < area_count; ++a) {
+    const std::uint32_t c = counts[a];
+    counts[a] = total;
+    total += c;
+  }
+  groups.entries.resize(total);
+  ws.area_points.resize(total);
+  if (ws.area_column.size() < total) ws.area_column.resize(total);
+  const float *x = ws.entry_points.x.data(), *y = ws.entry_points.y.data(),
+              *z = ws.entry_points.z.data();
+  float *sx = ws.area_points.x.data(), *sy = ws.area_points.y.data(), *sz = ws.area_points.z.data();
+  std::uint32_t* entries = groups.entries.data();
+  std::uint32_t* sorted_column = ws.area_column.data();
+  const std::uint32_t* column_of = ws.column_of.data();
+  // The same runs: the cursor of the current run stays in a register.
+  std::uint32_t run_area = AreaGrid::kNoArea, cursor = 0;
+  for (std::uint32_t e = 0; e < n; ++e) {
+    const std::uint32_t area = area_ids[e];
+    if (area != run_area) {
+      if (run_area != AreaGrid::kNoArea) counts[run_area] = cursor;
+      run_area = area;
+      if (area == AreaGrid::kNoArea) continue;
+      cursor = counts[area];
+    } else if (area == AreaGrid::kNoArea) {
+      continue;
+    }
+    entries[cursor] = e;
+    sx[cursor] = x[e], sy[cursor] = y[e], sz[cursor] = z[e];
+    sorted_column[cursor] = column_of[e];
+    ++cursor;
+  }
+  if (run_area != AreaGrid::kNoArea) counts[run_area] = cursor;
 }
 
 // The plane an area inherits when it cannot (or may not) use its own fit.
@@ -91,21 +170,50 @@ Plane borrowed(const Plane& prior, AreaStatus status, std::uint32_t area_points)
   return plane;
 }
 
-// Mean height (above the prior) of the `count` lowest values: the area's lowest-point
-// representative.
-float lowest_point_height(float* heights, std::size_t size, std::uint32_t count) {
+// Mean of the `count` lowest of `size` heights (above the prior): the area's lowest-point
+// representative, summed lowest first. The count is small next to an area's points, so rather than
+// partially sorting all of them: split the heights into chunks and take each chunk's minimum; the
+// count-th lowest of those minima bounds the count-th lowest height from above (count chunks each
+// hold a height at or under it). Only heights at or under the bound (usually not many more than
+// the count) are copied out and sorted. The chunk minima and the copy are branch-free loops.
+// `spare` has room for `size` values.
+float lowest_point_height(const float* heights, std::size_t size, std::uint32_t count,
+                          float* spare) {
   const std::size_t n = std::min<std::size_t>(count, size);
-  std::nth_element(heights, heights + (n - 1), heights + size);
+  // Four chunks per wanted height: a tight bound, and chunks still long enough to stream.
+  constexpr std::size_t kChunksPerHeight = 4, kMaxChunks = 256;
+  const std::size_t chunks = std::min({size, kChunksPerHeight * n, kMaxChunks});
+  float bound = std::numeric_limits<float>::infinity();
+  if (chunks > n) {  // else every height is a candidate
+    float minima[kMaxChunks];
+    const std::size_t chunk = size / chunks;  // >= 1; the last chunk takes the remainder
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t begin = c * chunk, end = c + 1 == chunks ? size : begin + chunk;
+      float lowest = heights[begin];
+      for (std::size_t i = begin + 1; i < end; ++i) lowest = std::min(lowest, heights[i]);
+      minima[c] = lowest;
+    }
+    std::nth_element(minima, minima + (n - 1), minima + chunks);
+    bound = minima[n - 1];
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < size; ++i) {
+    spare[kept] = heights[i];
+    kept += heights[i] <= bound;
+  }
+  std::nth_element(spare, spare + (n - 1), spare + kept);
+  std::sort(spare, spare + n);
   float sum = 0.f;
-  for (std::size_t i = 0; i < n; ++i) sum += heights[i];
+  for (std::size_t i = 0; i < n; ++i) sum += spare[i];
   return sum / static_cast<float>(n);
 }
 
 // Steps 2-4 for one area: screen the fitting points, fit iteratively, screen the normal and the
 // step. `prior` is the ground already found: the nearer neighbour's plane (or the scan's ground
 // prior for the first ring). Pure: returns the area's plane, touches only `scratch`.
-Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32_t entry_count,
-               const Plane& prior, AreaScratch& scratch) {
+Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& prior,
+               AreaScratch& scratch) {
+  const auto entry_count = static_cast<std::uint32_t>(area.size);
   const PlaneFitParams& prm = ctx.params;
   const bool screen = prm.enable_fitting_point_screening;
   const float prediction_margin =
@@ -125,8 +233,7 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
   scratch.reserve_points(entry_count);
   std::size_t kept = 0;
   for (std::uint32_t k = 0; k < entry_count; ++k) {
-    const float* p = ctx.points.xyz(ctx.map.point(entries[k]));
-    const float x = p[0], y = p[1], z = p[2];
+    const float x = area.x[k], y = area.y[k], z = area.z[k];
     const float r2 = x * x + y * y;
     const float height = (nx * x + ny * y + nz * z + nd) * inverse_nz;
     // Written unconditionally, kept or not: a branch-free compaction.
@@ -141,8 +248,8 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
   // Cue 1: the average height of the lowest points.
   float seed_ceiling = std::numeric_limits<float>::infinity();
   if (screen) {
-    std::copy_n(scratch.height.begin(), kept, scratch.lowest.begin());
-    seed_ceiling = lowest_point_height(scratch.lowest.data(), kept, prm.lowest_point_count) +
+    seed_ceiling = lowest_point_height(scratch.height.data(), kept, prm.lowest_point_count,
+                                       scratch.lowest.data()) +
                    prm.seed_height_margin_m;
   }
 
@@ -206,11 +313,16 @@ Plane fit_area(const AreaContext& ctx, const std::uint32_t* entries, std::uint32
   return plane;
 }
 
+bool in_fitting_range(float x, float y, const AreaContext& ctx) {
+  const float r2 = x * x + y * y;
+  return r2 >= ctx.min_range_m * ctx.min_range_m && r2 < ctx.max_range_m * ctx.max_range_m;
+}
+
 // The scan's ground prior for the first ring: a plane fitted to the lowest points all around the
 // sensor in the first ring, so that a tilted mount or a sensor height a little off still starts the
 // ring-to-ring chain on the real ground. Falls back to z = -sensor_height.
-Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const AreaGroups& groups,
-                            AreaScratch& scratch, std::vector<std::uint32_t>& sample) {
+Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const Workspace& ws,
+                            AreaScratch& scratch, CoordinateColumns& sample) {
   const PlaneFitParams& prm = ctx.params;
   const Plane horizontal = horizontal_plane(prm.sensor_height_m);
   if (!prm.enable_fitting_point_screening) return horizontal;
@@ -218,19 +330,22 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
   // first ring holds a third of a scan's points.
   constexpr std::uint32_t kStride = 4;
   const Ring& ring = grid.rings().front();
+  const AreaGroups& groups = ws.groups;
+  const CoordinateColumns& points = ws.area_points;
+  sample.resize((groups.end(ring.first_area + ring.sectors - 1) + kStride - 1) / kStride +
+                ring.sectors);
   CovarianceAccumulator acc;
   for (std::uint32_t a = ring.first_area; a < ring.first_area + ring.sectors; ++a) {
-    sample.clear();
-    for (std::uint32_t k = groups.begin(a); k < groups.end(a); k += kStride)
-      sample.push_back(groups.entries[k]);
-    const Plane local = fit_area(ctx, sample.data(), static_cast<std::uint32_t>(sample.size()),
-                                 horizontal, scratch);
+    std::size_t n = 0;
+    for (std::uint32_t k = groups.begin(a); k < groups.end(a); k += kStride, ++n)
+      sample.x[n] = points.x[k], sample.y[n] = points.y[k], sample.z[n] = points.z[k];
+    const Plane local = fit_area(ctx, sample.view(0, n), horizontal, scratch);
     if (local.status != AreaStatus::kFitted) continue;
-    for (const std::uint32_t entry : sample) {
-      const float* p = ctx.points.xyz(ctx.map.point(entry));
-      if (in_fitting_range(p, ctx) &&
-          std::fabs(local.signed_distance(p[0], p[1], p[2])) < prm.distance_threshold_m)
-        acc.add(p[0], p[1], p[2]);
+    for (std::size_t k = 0; k < n; ++k) {
+      const float x = sample.x[k], y = sample.y[k], z = sample.z[k];
+      if (in_fitting_range(x, y, ctx) &&
+          std::fabs(local.signed_distance(x, y, z)) < prm.distance_threshold_m)
+        acc.add(x, y, z);
     }
   }
   Plane prior = fit_plane(acc);
@@ -247,31 +362,44 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
 // spacing is the beam spacing. A few thousand returns beyond 5 m suffice (nearer ones are skewed by
 // the lasers' offsets from the sensor origin). 0 when the scan shows no beam structure (fewer than
 // half of the neighbouring peaks separated by a valley under half their height).
-float estimate_beam_spacing(const PointView& points, const EntryMap& map,
-                            std::vector<float>& histogram) {
+float estimate_beam_spacing(const CoordinateColumns& points, std::size_t entry_count,
+                            std::vector<std::uint32_t>& histogram) {
   constexpr float kBinDeg = 0.1f, kLowestDeg = -45.f;
   constexpr int kBins = 900;  // -45 .. +45 degrees
   constexpr std::size_t kSamples = 16384;
-  histogram.assign(kBins, 0.f);
+  histogram.assign(kBins, 0);
   // An odd stride: scans are often stored firing by firing, beams interleaved in groups of a power
   // of two, and an even stride would see only every other beam (and double the spacing).
-  const std::size_t stride = std::max<std::size_t>(1, map.entry_count / kSamples) | 1u;
-  for (std::size_t e = 0; e < map.entry_count; e += stride) {
-    const float* p = points.xyz(map.point(e));
-    const float r = std::sqrt(p[0] * p[0] + p[1] * p[1]);
-    if (!(r > 5.f) || !std::isfinite(p[2])) continue;
-    const float elevation_deg = detail::atan_fast(p[2] / r) * (1.f / kDegToRad);
-    const int bin = static_cast<int>((elevation_deg - kLowestDeg) / kBinDeg);
-    if (bin >= 0 && bin < kBins) histogram[bin] += 1.f;
+  const std::size_t stride = std::max<std::size_t>(1, entry_count / kSamples) | 1u;
+  // The elevations in blocks, as a vector loop; the histogram's increments follow per block.
+  constexpr std::size_t kBlock = 256;
+  int bins[kBlock];
+  for (std::size_t first = 0; first < entry_count; first += kBlock * stride) {
+    const std::size_t n = std::min(kBlock, (entry_count - first + stride - 1) / stride);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t e = first + i * stride;
+      const float x = points.x[e], y = points.y[e], z = points.z[e];
+      const float r = std::sqrt(x * x + y * y);
+      // Only beyond 5 m (and finite): others get bin -1. The ratio is taken on 1 elsewhere, so no
+      // lane divides by zero or overflows the cast.
+      const bool use = (r > 5.f) & (std::fabs(z) <= std::numeric_limits<float>::max()) &
+                       (r <= std::numeric_limits<float>::max());
+      const float elevation_deg = detail::atan_fast(use ? z / r : 0.f) * (1.f / kDegToRad);
+      const float bin = (elevation_deg - kLowestDeg) / kBinDeg;
+      bins[i] = use ? static_cast<int>(bin) : -1;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (bins[i] >= 0 && bins[i] < kBins) ++histogram[bins[i]];
   }
   // Smooth with [1 2 1] so that a beam whose returns straddle two bins makes one peak.
-  float previous = 0.f, occupied_sum = 0.f;
+  float smooth[kBins];
+  float occupied_sum = 0.f;
   int occupied = 0;
   for (int i = 0; i < kBins; ++i) {
-    const float here = histogram[i], next = i + 1 < kBins ? histogram[i + 1] : 0.f;
-    histogram[i] = previous + 2.f * here + next;
-    previous = here;
-    if (histogram[i] > 0.f) occupied_sum += histogram[i], ++occupied;
+    const float previous = i > 0 ? static_cast<float>(histogram[i - 1]) : 0.f;
+    const float next = i + 1 < kBins ? static_cast<float>(histogram[i + 1]) : 0.f;
+    smooth[i] = previous + 2.f * static_cast<float>(histogram[i]) + next;
+    if (smooth[i] > 0.f) occupied_sum += smooth[i], ++occupied;
   }
   if (occupied == 0) return 0.f;
   const float floor = 0.5f * occupied_sum / static_cast<float>(occupied);
@@ -279,17 +407,17 @@ float estimate_beam_spacing(const PointView& points, const EntryMap& map,
   float spacing[kBins];
   int peaks = 0, last_peak = -1, separated = 0;
   for (int i = kHalfWindow; i < kBins - kHalfWindow; ++i) {
-    const float h = histogram[i];
-    if (h < floor || !(h > histogram[i - 1])) continue;
+    const float h = smooth[i];
+    if (h < floor || !(h > smooth[i - 1])) continue;
     bool is_max = true;
-    for (int k = -kHalfWindow; k <= kHalfWindow && is_max; ++k) is_max = histogram[i + k] <= h;
+    for (int k = -kHalfWindow; k <= kHalfWindow && is_max; ++k) is_max = smooth[i + k] <= h;
     if (!is_max) continue;
     if (last_peak >= 0) {
       spacing[peaks++] = static_cast<float>(i - last_peak) * kBinDeg;
       // Beams leave a valley between them; the ripples of a cloud without beams do not.
       float valley = h;
-      for (int k = last_peak + 1; k < i; ++k) valley = std::min(valley, histogram[k]);
-      separated += valley < 0.9f * std::min(h, histogram[last_peak]);
+      for (int k = last_peak + 1; k < i; ++k) valley = std::min(valley, smooth[k]);
+      separated += valley < 0.9f * std::min(h, smooth[last_peak]);
     }
     last_peak = i;
   }
@@ -301,62 +429,82 @@ float estimate_beam_spacing(const PointView& points, const EntryMap& map,
 // Step 5: a point is ground when it lies within the distance threshold above its area's plane, not
 // deeper below it than max_depth_below_m, and (column check) not at the foot of a vertical
 // structure: a wall's or a tyre's lowest returns lie within the threshold of the ground too, but in
-// their column the next return above the threshold follows closely.
-void classify(const PointView& points, const EntryMap& map,
-              const std::vector<std::uint32_t>& area_ids, const std::vector<Plane>& planes,
-              const AreaContext& ctx, float beam_spacing_deg, int threads, Workspace& ws,
+// their column the next return above the threshold follows closely. Runs in area order, so each
+// area's plane stays in registers and its points stream; the labels go back to entry order.
+void classify(const AreaGrid& grid, const std::vector<Plane>& planes, const AreaContext& ctx,
+              float beam_spacing_deg, int threads, Workspace& ws,
               std::vector<std::uint8_t>& ground) {
   const float gap_per_metre = ctx.params.column_gap_beams * beam_spacing_deg * kDegToRad;
   const PlaneFitParams& prm = ctx.params;
-  ground.resize(map.entry_count);
-  ws.heights.resize(map.entry_count);
-  const auto count = static_cast<std::int64_t>(map.entry_count);
+  const AreaGroups& groups = ws.groups;
+  const auto positions = static_cast<std::int64_t>(groups.entries.size());
+  ground.assign(ws.area_ids.size(), 0);  // non-finite entries are in no area: never ground
+  if (ws.heights.size() < groups.entries.size()) ws.heights.resize(groups.entries.size());
+  const float* x = ws.area_points.x.data();
+  const float* y = ws.area_points.y.data();
+  const float* z = ws.area_points.z.data();
+  float* heights = ws.heights.data();
+  const float min_r2 = ctx.min_range_m * ctx.min_range_m;
+  const float max_r2 = ctx.max_range_m * ctx.max_range_m;
   constexpr float kNoHeight = std::numeric_limits<float>::quiet_NaN();
-  detail::parallel_for(count, threads, [&](std::int64_t e) {
-    const std::uint32_t area = area_ids[e];
-    float height = kNoHeight;
-    if (area != AreaGrid::kNoArea && planes[area].usable()) {
-      const float* p = points.xyz(map.point(static_cast<std::size_t>(e)));
-      if (prm.classify_out_of_range || in_fitting_range(p, ctx))
-        height = planes[area].signed_distance(p[0], p[1], p[2]);
+  const auto areas = static_cast<std::int64_t>(grid.area_count());
+  detail::parallel_for_dynamic(areas, threads, [&](std::int64_t a) {
+    const auto area = static_cast<std::uint32_t>(a);
+    const std::uint32_t begin = groups.begin(area), end = groups.end(area);
+    const Plane& plane = planes[area];
+    if (!plane.usable()) {
+      std::fill(heights + begin, heights + end, kNoHeight);
+      return;
     }
-    ws.heights[e] = height;
+    const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
+    const bool everywhere = prm.classify_out_of_range;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const float r2 = x[k] * x[k] + y[k] * y[k];
+      const bool in_range = everywhere | ((r2 >= min_r2) & (r2 < max_r2));
+      const float height = nx * x[k] + ny * y[k] + nz * z[k] + d;
+      heights[k] = in_range ? height : kNoHeight;
+    }
   });
 
   const bool columns = prm.enable_column_check;
+  const std::uint32_t* column_of = ws.area_column.data();
+  float* column_floor = ws.column_floor.data();
   if (columns) {
-    // Cells are reset lazily by a generation stamp, not by clearing the whole grid every scan.
-    if (ws.column_stamp.size() != ws.column_floor.size() || ++ws.column_generation == 0) {
-      ws.column_stamp.assign(ws.column_floor.size(), 0);
-      ws.column_generation = 1;
-    }
-    const std::uint32_t generation = ws.column_generation;
+    const float threshold = prm.distance_threshold_m, cap = prm.column_cap_m;
+    constexpr float kNone = std::numeric_limits<float>::infinity();
     // Serial on purpose: a scatter of minima, memory-bound, and the result is order-free anyway.
-    for (std::int64_t e = 0; e < count; ++e) {
-      const float height = ws.heights[e];
-      if (!(height < prm.column_cap_m)) continue;  // NaN too
-      const std::uint32_t cell = ws.column_of[e];
-      if (ws.column_stamp[cell] != generation) {
-        ws.column_stamp[cell] = generation;
-        ws.column_floor[cell] = std::numeric_limits<float>::infinity();
-      }
-      float& floor = ws.column_floor[cell];
-      if (height >= prm.distance_threshold_m && height < floor) floor = height;
+    // Branch-free: which heights count follows the scene, not a pattern a branch predictor
+    // learns. Every cell holds +infinity on entry (see the reset below).
+    for (std::int64_t k = 0; k < positions; ++k) {
+      const float height = heights[k];
+      const bool counts = (height >= threshold) & (height < cap);  // false for NaN
+      float& floor = column_floor[column_of[k]];
+      floor = std::min(floor, counts ? height : kNone);
     }
   }
-  detail::parallel_for(count, threads, [&](std::int64_t e) {
-    const float height = ws.heights[e];
-    bool is_ground = height < prm.distance_threshold_m && height > -prm.max_depth_below_m;
-    if (is_ground && columns) {
+  const std::uint32_t* entries = groups.entries.data();
+  std::uint8_t* labels = ground.data();
+  const float threshold = prm.distance_threshold_m, depth = -prm.max_depth_below_m;
+  const float min_gap = prm.column_gap_m;
+  detail::parallel_for(positions, threads, [&](std::int64_t k) {
+    const float height = heights[k];
+    bool is_ground = (height < threshold) & (height > depth);
+    if (columns) {
       // The lowest non-ground return of the column right above the candidate: a surface rising
       // from it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The
       // gap a rising surface leaves grows with range: successive beams hit it range x beam
       // spacing apart.
-      const float gap = std::max(prm.column_gap_m, gap_per_metre * ws.ranges[e]);
-      is_ground = ws.column_floor[ws.column_of[e]] - height >= gap;
+      const float range = std::sqrt(x[k] * x[k] + y[k] * y[k]);
+      const float gap = std::max(min_gap, gap_per_metre * range);
+      is_ground &= column_floor[column_of[k]] - height >= gap;
     }
-    ground[e] = is_ground;
+    labels[entries[k]] = is_ground;
   });
+  // Back to +infinity, only the cells this scan touched: cheaper than clearing the whole grid
+  // (several times the points' count) on every scan. Serial: positions share cells.
+  if (columns)
+    for (std::int64_t k = 0; k < positions; ++k)
+      column_floor[column_of[k]] = std::numeric_limits<float>::infinity();
 }
 
 void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
@@ -391,18 +539,21 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   const int threads = detail::resolve_thread_count(params.num_threads);
   if (ws.scratch.size() < static_cast<std::size_t>(threads)) ws.scratch.resize(threads);
 
-  // Step 1: area division, then a counting sort of the entries by area.
+  // Steps 0-1: the coordinates into columns, area division, then a counting sort by area.
   const ColumnGrid columns = ColumnGrid::make(params, grid.max_range_m());
-  if (ws.column_floor.size() != columns.size()) ws.column_floor.resize(columns.size());
-  assign_areas(points, map, grid, columns, threads, ws);
-  ws.groups.build(ws.area_ids, grid.area_count());
+  // Every cell +infinity between calls (classify() restores the cells it touches).
+  if (ws.column_floor.size() != columns.size())
+    ws.column_floor.assign(columns.size(), std::numeric_limits<float>::infinity());
+  gather_points(points, map, threads, ws);
+  assign_areas(map, grid, columns, threads, ws);
+  sort_into_areas(grid.area_count(), ws);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
 
   // Steps 2-4, ring by ring from the sensor outwards: each area is screened against the plane of
   // its nearer neighbour, so the rings run in order and the sectors of a ring in parallel.
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
-  AreaContext ctx{points, map, params, reference, grid.min_range_m(), grid.max_range_m()};
-  const Plane prior = estimate_ground_prior(ctx, grid, ws.groups, ws.scratch[0], ws.prior_sample);
+  AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m()};
+  const Plane prior = estimate_ground_prior(ctx, grid, ws, ws.scratch[0], ws.prior_sample);
   if (params.estimate_reference_normal && prior.status == AreaStatus::kFitted)
     reference = prior.normal;
   result.reference_normal = reference;
@@ -418,19 +569,19 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
       // ground already found is never cut by a gap in the scan.
       const Plane& neighbour =
           r == 0 ? prior : result.planes[grid.area_at(r - 1, grid.area_azimuth(area))];
-      result.planes[area] =
-          begin == end ? borrowed(neighbour, AreaStatus::kEmpty, 0)
-                       : fit_area(ctx, ws.groups.entries.data() + begin, end - begin, neighbour,
-                                  ws.scratch[threads > 1 ? omp_get_thread_num() : 0]);
+      result.planes[area] = begin == end
+                                ? borrowed(neighbour, AreaStatus::kEmpty, 0)
+                                : fit_area(ctx, ws.area_points.view(begin, end - begin), neighbour,
+                                           ws.scratch[threads > 1 ? omp_get_thread_num() : 0]);
     });
   }
 
   // Step 5.
-  result.beam_spacing_deg = params.beam_spacing_deg > 0.f
-                                ? params.beam_spacing_deg
-                                : estimate_beam_spacing(points, map, ws.elevation_histogram);
-  classify(points, map, ws.area_ids, result.planes, ctx, result.beam_spacing_deg, threads, ws,
-           result.ground);
+  result.beam_spacing_deg =
+      params.beam_spacing_deg > 0.f
+          ? params.beam_spacing_deg
+          : estimate_beam_spacing(ws.entry_points, map.entry_count, ws.elevation_histogram);
+  classify(grid, result.planes, ctx, result.beam_spacing_deg, threads, ws, result.ground);
 }
 
 SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params,

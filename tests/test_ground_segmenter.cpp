@@ -172,7 +172,9 @@ TEST(GroundSegmenter, WorkspaceReuseGivesIdenticalResultsAndStopsAllocating) {
   const std::size_t before = g_allocations.load();
   segment_ground(view_of(a), {}, params, ws, result);
   const std::size_t allocations = g_allocations.load() - before;
-  if (kCountsAllocations) EXPECT_EQ(allocations, 0u) << "heap allocations in a steady-state call";
+  if (kCountsAllocations) {
+    EXPECT_EQ(allocations, 0u) << "heap allocations in a steady-state call";
+  }
   expect_identical(fresh, result, "steady state");
 
   // A changed layout is picked up (the grid is rebuilt, not reused stale).

@@ -33,12 +33,25 @@ struct SegmentationResult {
   std::uint32_t non_finite_count = 0;
 };
 
+/// Points as three coordinate arrays (metres) that only grow: `resize()` keeps the capacity, so
+/// reusing one allocates nothing once it has held the largest scan.
+struct CoordinateColumns {
+  std::vector<float> x, y, z;
+  void resize(std::size_t n) {
+    if (x.size() < n) x.resize(n), y.resize(n), z.resize(n);
+  }
+  /// Points first .. first + n - 1 as PointColumns (no copy).
+  PointColumns view(std::size_t first, std::size_t n) const {
+    return {x.data() + first, y.data() + first, z.data() + first, n};
+  }
+};
+
 /// Per-thread buffers of the area fits: the area's candidate fitting points as columns. The
 /// buffers only grow (`count` says how much is in use), so steady state allocates nothing.
 struct AreaScratch {
   std::vector<float> x, y, z;  ///< coordinates (m)
   std::vector<float> height;   ///< height above the predicted ground (m)
-  std::vector<float> lowest;   ///< copy of `height` for the lowest-point selection
+  std::vector<float> lowest;   ///< copy of `height` for a large lowest-point selection
   std::size_t count = 0;       ///< candidates in use
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
@@ -49,21 +62,28 @@ struct AreaScratch {
 /// Reusable buffers. A Workspace kept across calls makes the steady state allocation-free: after
 /// the first scan, a scan of the same size and layout allocates nothing. Not shareable between
 /// concurrent calls.
+///
+/// The pipeline's data layout: the entries' coordinates are gathered once into columns (entry
+/// order), then a counting sort by area moves them into area order, where every later pass (fits,
+/// classification) reads its area's points contiguously.
 struct Workspace {
   AreaGrid grid;
   AreaLayout grid_layout;  ///< the layout `grid` was built from (rebuilt when it changes)
   bool grid_valid = false;
-  std::vector<std::uint32_t> area_ids;  ///< per entry
-  AreaGroups groups;
-  std::vector<AreaScratch> scratch;         ///< per-thread buffers of the area fits
-  std::vector<float> ranges;                ///< per entry: projection distance (m)
-  std::vector<float> heights;               ///< per entry: height above its area's plane (m)
-  std::vector<std::uint32_t> column_of;     ///< per entry: column cell of the vertical check
-  std::vector<float> column_floor;          ///< per column cell: lowest non-ground height (m)
-  std::vector<std::uint32_t> column_stamp;  ///< per column cell: generation of column_floor
-  std::uint32_t column_generation = 0;      ///< bumped every scan (lazy reset of the cells)
-  std::vector<float> elevation_histogram;   ///< beam spacing estimate
-  std::vector<std::uint32_t> prior_sample;  ///< first-ring entries the ground prior is fitted to
+  CoordinateColumns entry_points;          ///< per entry, entry order (m)
+  std::vector<std::uint32_t> area_ids;     ///< per entry: area id, or AreaGrid::kNoArea
+  std::vector<std::uint32_t> column_of;    ///< per entry: column cell of the vertical check
+  AreaGroups groups;                       ///< entries by area (`groups.entries`: area order)
+  CoordinateColumns area_points;           ///< per position in area order (m)
+  std::vector<std::uint32_t> area_column;  ///< per position in area order: column cell
+  std::vector<float> heights;              ///< per position in area order: height above the
+                                           ///< area's plane (m), NaN when not classified
+  std::vector<AreaScratch> scratch;        ///< per-thread buffers of the area fits
+  /// Per cell of the vertical check's column grid: the lowest height above the distance threshold
+  /// this scan (m). +infinity between calls: a call resets the cells it touched.
+  std::vector<float> column_floor;
+  std::vector<std::uint32_t> elevation_histogram;  ///< beam spacing estimate
+  CoordinateColumns prior_sample;  ///< first-ring points the ground prior is fitted to
 };
 
 /// Segments ground (DESIGN.md "The method", steps 1-5).

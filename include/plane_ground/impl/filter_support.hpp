@@ -35,15 +35,26 @@ inline IndexSpan span_of(const pcl::Indices& indices) {
 inline void split_indices(const pcl::Indices& entries, const std::vector<std::uint8_t>& ground,
                           bool negative, bool extract_removed, pcl::Indices& kept,
                           pcl::Indices& removed) {
-  kept.clear();
-  removed.clear();
-  for (std::size_t e = 0; e < entries.size(); ++e) {
-    if ((ground[e] != 0) != negative) {
-      kept.push_back(entries[e]);
-    } else if (extract_removed) {
-      removed.push_back(entries[e]);
+  // Sized for the worst case, written without branches (every entry is stored, the cursor of the
+  // list it belongs to advances), then cut to length: ground and non-ground interleave as the
+  // scene does, which a branch predictor cannot learn. The lists keep their capacity across calls.
+  const std::size_t n = entries.size();
+  kept.resize(n);
+  removed.resize(extract_removed ? n : 0);
+  pcl::index_t* kept_out = kept.data();
+  pcl::index_t* removed_out = extract_removed ? removed.data() : nullptr;
+  std::size_t kept_count = 0, removed_count = 0;
+  for (std::size_t e = 0; e < n; ++e) {
+    const bool keep = (ground[e] != 0) != negative;
+    kept_out[kept_count] = entries[e];
+    kept_count += keep;
+    if (removed_out) {
+      removed_out[removed_count] = entries[e];
+      removed_count += !keep;
     }
   }
+  kept.resize(kept_count);
+  removed.resize(removed_count);
 }
 
 /// What a filter's applyFilter does when segmentation fails: report it the PCL way, then clear the
