@@ -53,6 +53,7 @@ add_library(plane_ground
   src/metrics.cpp
   src/plane_fit_ground_filter.cpp
   src/cloud_io.cpp
+  src/pcd_reader.cpp
   src/params_yaml.cpp
   src/bev.cpp
   src/baseline_params.cpp

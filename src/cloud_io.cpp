@@ -2,19 +2,13 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
 
 #include <pcl/PCLPointField.h>
-#include <pcl/conversions.h>
 #include <pcl/exceptions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -22,6 +16,8 @@
 #include <unistd.h>
 
 #include <plane_ground/io.h>
+
+#include "pcd_reader.h"
 
 namespace plane_ground {
 
@@ -63,177 +59,26 @@ void require_data_size(const pcl::PCLPointCloud2& cloud, const std::string& what
                              std::to_string(cloud.data.size()));
 }
 
-// PCL 1.13's PCDReader::read() dereferences a header without FIELDS or points (it crashes on a
-// text file named .pcd): check the header first, and that the body can hold what it promises.
-// PCL's readHeader() itself allocates WIDTH x HEIGHT x point_step bytes, and reads any DATA kind
-// other than binary / binary_compressed as ascii: look at the header text first (fuzz_pcd).
-void precheck_pcd_text(const std::string& path, std::size_t file_size) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line, kind;
-  std::uint64_t width = 1, height = 1, points = 0, step = 0;
-  std::vector<std::uint64_t> sizes, counts;
-  // Entries on the FIELDS, SIZE, TYPE, COUNT lines (-1: line absent). readHeader() indexes the
-  // others by the FIELDS count and corrupts the heap when a line is missing or shorter
-  // (fuzz_pcd: a FIELDS line that swallowed the SIZE line).
-  long entries[4] = {-1, -1, -1, -1};
-  static const char* const kFieldLines[4] = {"FIELDS", "SIZE", "TYPE", "COUNT"};
-  auto numbers = [](std::istringstream& words) {
-    std::vector<std::uint64_t> out;
-    for (std::string w; words >> w;) out.push_back(std::strtoull(w.c_str(), nullptr, 10));
-    return out;
-  };
-  // The header is a few hundred bytes; 64 KiB bounds the scan of a file that has no DATA line.
-  for (std::size_t read = 0; kind.empty() && read < 65536 && std::getline(in, line);
-       read += line.size() + 1) {
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    for (int k = 0; k < 4; ++k)
-      if (key == kFieldLines[k]) {
-        std::istringstream tokens(line);
-        std::string token;
-        long n = -1;  // the key itself
-        while (tokens >> token) ++n;
-        // A second FIELDS / SIZE / TYPE / COUNT line: which one PCL uses is not ours to guess
-        // (fuzz_pcd: a second COUNT line hid a first of 111111111).
-        if (entries[k] >= 0)
-          throw std::runtime_error(path + ": not a valid PCD file (two " + kFieldLines[k] +
-                                   " lines)");
-        entries[k] = n;
-      }
-    if (key == "DATA") words >> kind;
-    if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
-      const auto v = numbers(words);
-      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v.empty() ? 0 : v[0];
-    }
-    if (key == "SIZE") sizes = numbers(words);
-    if (key == "COUNT") counts = numbers(words);
-  }
-  const bool counts_agree = entries[1] == entries[0] && entries[2] == entries[0] &&
-                            (entries[3] < 0 || entries[3] == entries[0]);
-  if (entries[0] >= 0 && !counts_agree)
-    throw std::runtime_error(path + ": not a valid PCD file (FIELDS, SIZE, TYPE and COUNT list " +
-                             std::to_string(entries[0]) + ", " + std::to_string(entries[1]) + ", " +
-                             std::to_string(entries[2]) + ", " + std::to_string(entries[3]) +
-                             " entries)");
-  for (std::size_t f = 0; f < sizes.size(); ++f) {
-    const std::uint64_t count = f < counts.size() ? counts[f] : 1;
-    // readHeader() does not reject every such value: it allocated 4 GB for a SIZE of 33 digits
-    // (fuzz_pcd).
-    if (sizes[f] != 1 && sizes[f] != 2 && sizes[f] != 4 && sizes[f] != 8)
-      throw std::runtime_error(path + ": not a valid PCD file (SIZE of field " + std::to_string(f) +
-                               " is not 1, 2, 4 or 8 bytes)");
-    if (count == 0 || count > 1'000'000)
-      throw std::runtime_error(path + ": not a valid PCD file (COUNT of field " +
-                               std::to_string(f) + " is not in [1, 1000000])");
-    step += sizes[f] * count;
-  }
-  // PCL takes the larger of POINTS and WIDTH x HEIGHT in places; bound both. 64-bit safe: each
-  // factor is capped before multiplying.
-  const std::uint64_t cap = std::uint64_t{1} << 31;
-  const std::uint64_t n = std::max(points, std::min(width, cap) * std::min(height, cap));
-  // Only a bound against absurd allocations (the exact checks follow readHeader()): no encoding
-  // packs points into much less than their size (LZF expands at most ~88 times).
-  const std::uint64_t budget =
-      (100 * static_cast<std::uint64_t>(file_size) + (1u << 20)) / std::max<std::uint64_t>(step, 1);
-  if (n > budget)
-    throw std::runtime_error(path + ": not a valid PCD file (" + std::to_string(n) +
-                             " points cannot fit in a file of " + std::to_string(file_size) +
-                             " bytes)");
-  // The DATA kind last: the field sizes and the point budget above are checked with or without a
-  // DATA line, since readHeader() allocates from them before it looks for one (fuzz_pcd).
-  if (kind.empty()) return;  // readHeader() says what is missing
-  if (kind != "ascii" && kind != "binary" && kind != "binary_compressed")
-    throw std::runtime_error(path + ": not a valid PCD file (DATA '" + kind +
-                             "' is not ascii, binary or binary_compressed)");
-}
-
-void check_pcd_header(pcl::PCDReader& reader, const std::string& path) {
-  std::error_code size_error;
-  precheck_pcd_text(path, static_cast<std::size_t>(fs::file_size(path, size_error)));
-  pcl::PCLPointCloud2 header;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0, data_type = 0;
-  unsigned int data_idx = 0;
-  int status = -1;
-  try {
-    status = reader.readHeader(path, header, origin, orientation, version, data_type, data_idx);
-  } catch (const std::exception& e) {
-    // PCL 1.13 lets std::out_of_range escape on some malformed lines (fuzz_pcd): name the file.
-    throw std::runtime_error(path + ": not a valid PCD file (" + e.what() + ")");
-  }
-  if (status < 0)
-    throw std::runtime_error(path + ": not a valid PCD file (bad or incomplete header)");
-  if (header.fields.empty() || header.point_step == 0)
-    throw std::runtime_error(path + ": not a valid PCD file (no FIELDS / SIZE / TYPE / COUNT)");
-  const std::size_t n = point_count(header);
-  if (n == 0) throw std::runtime_error(path + ": holds no points");
-  std::error_code ec;
-  const auto file_size = static_cast<std::size_t>(fs::file_size(path, ec));
-  if (data_type == 1 &&
-      (data_idx > file_size || (file_size - data_idx) / header.point_step < n))  // no overflow
-    throw std::runtime_error(path + ": truncated: " + std::to_string(n) + " binary points of " +
-                             std::to_string(header.point_step) + " bytes need " +
-                             std::to_string(n * header.point_step) + " bytes after the header");
-  if (data_type == 2 && (data_idx > file_size || file_size - data_idx < 8))
-    throw std::runtime_error(path + ": truncated: no compressed block after the header");
-  // An ascii value takes at least one byte.
-  std::size_t values = 0;
-  for (const pcl::PCLPointField& f : header.fields) values += f.count;
-  if (data_type == 0 && n > file_size / std::max<std::size_t>(values, 1))
-    throw std::runtime_error(path + ": POINTS " + std::to_string(n) + " of " +
-                             std::to_string(values) + " values cannot fit in a file of " +
-                             std::to_string(file_size) + " bytes");
-  if (data_type == 2) {
-    // PCL maps and allocates the sizes the block declares before it checks them (fuzz_pcd): a
-    // compressed size past the end of the file, or an uncompressed size other than the points'
-    // (LZF expands at most ~88 times), must be caught here.
-    std::uint32_t sizes[2] = {0, 0};
-    std::ifstream in(path, std::ios::binary);
-    in.seekg(static_cast<std::streamoff>(data_idx));
-    if (!in.read(reinterpret_cast<char*>(sizes), sizeof(sizes)))
-      throw std::runtime_error(path + ": truncated: no compressed block after the header");
-    const std::uint64_t compressed = sizes[0], uncompressed = sizes[1];
-    // n x point_step can overflow 64 bits for a lying WIDTH x HEIGHT; it never fits 32 then.
-    const bool small = n <= 0xFFFFFFFFull / header.point_step;
-    const std::uint64_t needed = small ? static_cast<std::uint64_t>(n) * header.point_step : 0;
-    if (!small || compressed > file_size - data_idx - 8 || uncompressed != needed ||
-        uncompressed > 100 * compressed + 1024)
-      throw std::runtime_error(path + ": corrupt compressed block (" + std::to_string(compressed) +
-                               " bytes declared, " + std::to_string(file_size - data_idx - 8) +
-                               " in the file; " + std::to_string(uncompressed) +
-                               " bytes uncompressed declared, " + std::to_string(needed) +
-                               " needed by the header)");
-  }
-}
-
-pcl::PCLPointCloud2 read_pcl_file(const std::string& path, bool ply) {
+// .pcd files go through our own reader (src/pcd_reader.h): PCL 1.13's PCDReader corrupts memory
+// on lying headers (fuzz_pcd). PLY stays with PCL's PLYReader.
+pcl::PCLPointCloud2 read_ply_file(const std::string& path) {
   pcl::PCLPointCloud2 cloud;
-  if (!ply) {
-    pcl::PCDReader reader;
-    check_pcd_header(reader, path);
-  }
   int status = 0;
   try {
-    if (ply) {
-      pcl::PLYReader reader;
-      Eigen::Vector4f origin;
-      Eigen::Quaternionf orientation;
-      int version = 0;
-      status = reader.read(path, cloud, origin, orientation, version);
-    } else {
-      pcl::PCDReader reader;
-      status = reader.read(path, cloud);
-    }
+    pcl::PLYReader reader;
+    Eigen::Vector4f origin;
+    Eigen::Quaternionf orientation;
+    int version = 0;
+    status = reader.read(path, cloud, origin, orientation, version);
   } catch (const pcl::PCLException& e) {
     throw std::runtime_error(path + ": " + e.detailedMessage());
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
   if (status < 0)
-    throw std::runtime_error(path + ": not a valid " + std::string(ply ? "PLY" : "PCD") +
-                             " file (truncated or malformed; PCL's reader returned " +
+    throw std::runtime_error(path +
+                             ": not a valid PLY file (truncated or malformed; PCL's reader "
+                             "returned " +
                              std::to_string(status) + ")");
   return cloud;
 }
@@ -319,7 +164,7 @@ LoadedCloud read_cloud(const std::string& path) {
     loaded.fields = packed_float_cloud({"x", "y", "z", "intensity"}, scan.xyzi.data(), scan.size(),
                                        static_cast<std::uint32_t>(scan.size()), 1);
   } else {
-    loaded.fields = read_pcl_file(path, ext == ".ply");
+    loaded.fields = ext == ".ply" ? read_ply_file(path) : pcd::read_pcd(path);
   }
   if (point_count(loaded.fields) == 0) throw std::runtime_error(path + ": holds no points");
   loaded.xyz = xyz_of(loaded.fields, path);

@@ -12,12 +12,15 @@
 // | PCD whose POINTS exceed the binary data      | "truncated"                                   |
 // | PCD whose POINTS exceed the ascii lines      | "not a valid PCD file"                        |
 // | PCD whose points could not fit in the file   | "cannot fit in a file of" (checked before     |
-// | (a billion ascii POINTS, WIDTH x HEIGHT      | PCL's readHeader() allocates them)            |
+// | (a billion ascii POINTS, WIDTH x HEIGHT      | anything is allocated)                        |
 // | overflowing 64 bits)                         |                                               |
+// | PCD with POINTS other than WIDTH x HEIGHT    | "is not WIDTH x HEIGHT"                       |
 // | PCD with DATA of an unknown kind             | "not a valid PCD file"                        |
+// | PCD header lines that disagree, repeat, or   | "not a valid PCD file" and what is wrong      |
+// | hold bad numbers (fuzz_pcd's findings)       | (every check: tests/test_pcd_reader.cpp)      |
 // | binary_compressed PCD, corrupt LZF stream    | "not a valid PCD file"                        |
-// | binary_compressed PCD, sizes larger than the | "compressed block" (checked before PCL's      |
-// | file or the cloud                            | reader maps or allocates them)                |
+// | binary_compressed PCD, sizes larger than the | "compressed block" (checked before anything   |
+// | file or the cloud                            | is allocated)                                 |
 // | PLY without an x property                    | "has no 'x' field"                            |
 // | a directory                                  | "is a directory"                              |
 // | a missing file, a path under a regular file  | "no such file" / "cannot open"                |
@@ -156,9 +159,15 @@ TEST_F(BadFiles, PcdWithALyingHeader) {
   // WIDTH x HEIGHT x point_step overflows 64 bits: rejected, not a wrapped product.
   std::string overflow = pcd_header("binary", 1);
   overflow.replace(overflow.find("WIDTH 1\nHEIGHT 1"), 16, "WIDTH 4294967295\nHEIGHT 4294967295");
+  overflow.replace(overflow.find("POINTS 1\n"), 9, "POINTS 18446744065119617025\n");
   write("overflow.pcd", overflow + floats({1, 2, 3}));
   expect_error([&] { plane_ground::read_cloud(path("overflow.pcd")); }, "overflow.pcd",
                "cannot fit in a file of");
+  // The same WIDTH and HEIGHT with a POINTS that is not their product.
+  overflow.replace(overflow.find("POINTS 18446744065119617025\n"), 28, "POINTS 1\n");
+  write("mismatch.pcd", overflow + floats({1, 2, 3}));
+  expect_error([&] { plane_ground::read_cloud(path("mismatch.pcd")); }, "mismatch.pcd",
+               "is not WIDTH x HEIGHT");
   write("weird.pcd", pcd_header("weird", 2) + "1 2 3\n4 5 6\n");
   expect_error([&] { plane_ground::read_cloud(path("weird.pcd")); }, "weird.pcd",
                "not a valid PCD file");
@@ -252,7 +261,7 @@ TEST_F(BadFiles, PcdHeaderThatMadePclThrow) {
 }
 
 // fuzz_pcd (CI): the FIELDS line swallowed the SIZE line, and PCL's readHeader() corrupted the
-// heap indexing SIZE entries by the FIELDS count. Caught before PCL reads the header.
+// heap indexing SIZE entries by the FIELDS count. Our reader checks the entries agree.
 TEST_F(BadFiles, PcdWhoseFieldLinesDisagree) {
   const std::string bytes(
       "\x23\x20\x2e\x50\x43\x44\x20\x76\x30\x2e\x37\x20\x2d\x20\x50\x6f\x69\x6e\x74\x20\x43\x6c\x6f"
@@ -314,13 +323,19 @@ TEST_F(BadFiles, PcdWithBadFieldSizesAndNoData) {
                "not a valid PCD file");
 }
 
-// fuzz_pcd: a second COUNT line hid a first COUNT of 111111111, which PCL allocated for.
+// fuzz_pcd: a second COUNT line hid a first COUNT of 111111111, which PCL allocated for. That
+// COUNT is out of range on its own now; two COUNT lines of good values are rejected too.
 TEST_F(BadFiles, PcdWithARepeatedFieldLine) {
   write("two_counts.pcd",
         "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 111111111 1 1\n"
         "COUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n");
   expect_error([&] { plane_ground::read_cloud(path("two_counts.pcd")); }, "two_counts.pcd",
-               "two COUNT lines");
+               "COUNT of field 0 ('111111111') is not in [1, 1000000]");
+  write("two_good_counts.pcd",
+        "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+        "COUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  expect_error([&] { plane_ground::read_cloud(path("two_good_counts.pcd")); },
+               "two_good_counts.pcd", "two COUNT lines");
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ file(WRITE ${WORK}/short.pcd "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4
            "0123456789ab")
 file(WRITE ${WORK}/kind.pcd "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
            "COUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA weird\n1 2 3\n")
-# ascii, POINTS 10 but two lines: passes the header checks, fails in PCL's reader (late).
+# ascii, POINTS 10 but two lines: a well-formed header whose body cannot hold its points (late).
 file(WRITE ${WORK}/late.pcd "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
            "COUNT 1 1 1\nWIDTH 10\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 10\nDATA ascii\n"
            "1 2 3\n4 5 6\n")

@@ -3,8 +3,8 @@
 /// KITTI `.bin` in; labelled binary `.pcd` out, keeping every field of the input.
 ///
 /// Every function throws std::runtime_error whose message names the file and the problem; none
-/// prints. PCL's own readers may still log through PCL_ERROR: a tool that wants silence lowers
-/// pcl::console's verbosity.
+/// prints. `.pcd` files are read by the library's own checked reader; PCL's PLY reader may still
+/// log through PCL_ERROR: a tool that wants silence lowers pcl::console's verbosity.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +24,8 @@ struct LoadedCloud {
   /// x, y, z (metres, as stored; float32 or float64 in the file), point for point in file order;
   /// width and height as in the file (organized clouds stay organized, invalid returns stay NaN).
   pcl::PointCloud<pcl::PointXYZ> xyz;
-  /// Every field of the file as PCL decoded it (KITTI `.bin`: x, y, z, intensity float32).
+  /// Every field of the file as PCL's readers decode it (KITTI `.bin`: x, y, z, intensity
+  /// float32).
   pcl::PCLPointCloud2 fields;
 };
 
