@@ -55,36 +55,30 @@ struct ColumnGrid {
   }
 };
 
-// Step 0: the entries' coordinates, gathered once into columns in entry order. Every later pass
-// reads these (or their area-ordered copy) contiguously, whatever the cloud's point stride or
-// index list.
-void gather_points(const PointView& points, const EntryMap& map, int threads, Workspace& ws) {
-  CoordinateColumns& out = ws.entry_points;
-  out.resize(map.entry_count);
-  float *x = out.x.data(), *y = out.y.data(), *z = out.z.data();
-  detail::parallel_for(static_cast<std::int64_t>(map.entry_count), threads, [&](std::int64_t e) {
-    const float* p = points.xyz(map.point(static_cast<std::size_t>(e)));
-    x[e] = p[0], y[e] = p[1], z[e] = p[2];
-  });
-}
-
-// Step 1: each entry's area id (kNoArea for non-finite coordinates: never ground) and its column,
-// from one polar conversion per point. In blocks: the polar conversion runs as a vector loop over
-// the block, the table lookups of the area follow from the block's ranges and azimuths.
-void assign_areas(const EntryMap& map, const AreaGrid& grid, const ColumnGrid& columns, int threads,
-                  Workspace& ws) {
+// Steps 0-1, block by block: the entries' coordinates gathered into columns in entry order (every
+// later pass reads these, or their area-ordered copy, contiguously, whatever the cloud's point
+// stride or index list); then each entry's area id (kNoArea for non-finite coordinates: never
+// ground) and its column, from one polar conversion per point, as a vector loop over the block;
+// the table lookups of the area follow from the block's ranges and azimuths.
+void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
+                  const ColumnGrid& columns, int threads, Workspace& ws) {
+  ws.entry_points.resize(map.entry_count);
   ws.area_ids.resize(map.entry_count);
   ws.column_of.resize(map.entry_count);
   constexpr std::int64_t kBlock = 256;
   const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
-  const float* x = ws.entry_points.x.data();
-  const float* y = ws.entry_points.y.data();
-  const float* z = ws.entry_points.z.data();
+  float* x = ws.entry_points.x.data();
+  float* y = ws.entry_points.y.data();
+  float* z = ws.entry_points.z.data();
   std::uint32_t* area_ids = ws.area_ids.data();
   std::uint32_t* column_of = ws.column_of.data();
   detail::parallel_for(blocks, threads, [&](std::int64_t block) {
     const std::size_t first = static_cast<std::size_t>(block * kBlock);
     const std::size_t n = std::min<std::size_t>(kBlock, map.entry_count - first);
+    for (std::size_t e = first; e < first + n; ++e) {
+      const float* p = points.xyz(map.point(e));
+      x[e] = p[0], y[e] = p[1], z[e] = p[2];
+    }
     float range[kBlock], turns[kBlock];
     std::uint8_t finite[kBlock];
     for (std::size_t i = 0; i < n; ++i) {
@@ -107,31 +101,48 @@ void assign_areas(const EntryMap& map, const AreaGrid& grid, const ColumnGrid& c
 }
 
 // The entries grouped by area (a stable counting sort: ascending within an area, so the order is
-// deterministic), with their coordinates and columns moved into the same area order.
-void sort_into_areas(std::uint32_t area_count, Workspace& ws) {
+// deterministic), with their coordinates and columns moved into the same area order. With several
+// threads each takes a contiguous slice of the entries, counts it, and places it after the slices
+// before it within every area: the same order as one thread's.
+void sort_into_areas(std::uint32_t area_count, int threads, Workspace& ws) {
   AreaGroups& groups = ws.groups;
-  const std::vector<std::uint32_t>& area_ids = ws.area_ids;
-  const auto n = static_cast<std::uint32_t>(area_ids.size());
-  groups.offsets.assign(static_cast<std::size_t>(area_count) + 1, 0);
-  std::uint32_t* counts = groups.offsets.data() + 1;
+  const std::uint32_t* area_ids = ws.area_ids.data();
+  const auto n = static_cast<std::uint32_t>(ws.area_ids.size());
+  const auto slices = static_cast<std::uint32_t>(std::max(1, threads));
+  // counts[slice * area_count + a]: the slice's entries in area a; then where they go.
+  ws.slice_counts.assign(static_cast<std::size_t>(slices) * area_count, 0);
+  std::uint32_t* counts = ws.slice_counts.data();
+  auto slice_begin = [&](std::uint32_t slice) {
+    return static_cast<std::uint32_t>(static_cast<std::uint64_t>(n) * slice / slices);
+  };
   // Counted run by run: scans come beam by beam in azimuth order, so successive entries mostly
   // share an area, and a run's length is added once instead of one increment per entry (each of
   // which would wait for the previous one's store).
-  for (std::uint32_t e = 0; e < n;) {
-    const std::uint32_t area = area_ids[e];
-    const std::uint32_t run_start = e;
-    while (++e < n && area_ids[e] == area) {
+  detail::parallel_for(slices, threads, [&](std::int64_t s) {
+    const auto slice = static_cast<std::uint32_t>(s);
+    std::uint32_t* slice_counts = counts + static_cast<std::size_t>(slice) * area_count;
+    const std::uint32_t end = slice_begin(slice + 1);
+    for (std::uint32_t e = slice_begin(slice); e < end;) {
+      const std::uint32_t area = area_ids[e];
+      const std::uint32_t run_start = e;
+      while (++e < end && area_ids[e] == area) {
+      }
+      if (area != AreaGrid::kNoArea) slice_counts[area] += e - run_start;
     }
-    if (area != AreaGrid::kNoArea) counts[area] += e - run_start;
-  }
-  // Exclusive prefix sums into offsets[1..]: offsets[a + 1] is area a's start for now, advanced
-  // as its entries are placed, and so ends as area a's end (= area a + 1's start).
+  });
+  // Exclusive prefix sums, area by area and within an area slice by slice.
+  groups.offsets.resize(static_cast<std::size_t>(area_count) + 1);
   std::uint32_t total = 0;
   for (std::uint32_t a = 0; a < area_count; ++a) {
-    const std::uint32_t c = counts[a];
-    counts[a] = total;
-    total += c;
+    groups.offsets[a] = total;
+    for (std::uint32_t slice = 0; slice < slices; ++slice) {
+      std::uint32_t& count = counts[static_cast<std::size_t>(slice) * area_count + a];
+      const std::uint32_t here = count;
+      count = total;
+      total += here;
+    }
   }
+  groups.offsets[area_count] = total;
   groups.entries.resize(total);
   ws.area_points.resize(total);
   if (ws.area_column.size() < total) ws.area_column.resize(total);
@@ -141,24 +152,28 @@ void sort_into_areas(std::uint32_t area_count, Workspace& ws) {
   std::uint32_t* entries = groups.entries.data();
   std::uint32_t* sorted_column = ws.area_column.data();
   const std::uint32_t* column_of = ws.column_of.data();
-  // The same runs: the cursor of the current run stays in a register.
-  std::uint32_t run_area = AreaGrid::kNoArea, cursor = 0;
-  for (std::uint32_t e = 0; e < n; ++e) {
-    const std::uint32_t area = area_ids[e];
-    if (area != run_area) {
-      if (run_area != AreaGrid::kNoArea) counts[run_area] = cursor;
-      run_area = area;
-      if (area == AreaGrid::kNoArea) continue;
-      cursor = counts[area];
-    } else if (area == AreaGrid::kNoArea) {
-      continue;
+  detail::parallel_for(slices, threads, [&](std::int64_t s) {
+    const auto slice = static_cast<std::uint32_t>(s);
+    std::uint32_t* cursors = counts + static_cast<std::size_t>(slice) * area_count;
+    const std::uint32_t end = slice_begin(slice + 1);
+    // The same runs: the cursor of the current run stays in a register.
+    std::uint32_t run_area = AreaGrid::kNoArea, cursor = 0;
+    for (std::uint32_t e = slice_begin(slice); e < end; ++e) {
+      const std::uint32_t area = area_ids[e];
+      if (area != run_area) {
+        if (run_area != AreaGrid::kNoArea) cursors[run_area] = cursor;
+        run_area = area;
+        if (area == AreaGrid::kNoArea) continue;
+        cursor = cursors[area];
+      } else if (area == AreaGrid::kNoArea) {
+        continue;
+      }
+      entries[cursor] = e;
+      sx[cursor] = x[e], sy[cursor] = y[e], sz[cursor] = z[e];
+      sorted_column[cursor] = column_of[e];
+      ++cursor;
     }
-    entries[cursor] = e;
-    sx[cursor] = x[e], sy[cursor] = y[e], sz[cursor] = z[e];
-    sorted_column[cursor] = column_of[e];
-    ++cursor;
-  }
-  if (run_area != AreaGrid::kNoArea) counts[run_area] = cursor;
+  });
 }
 
 // The plane an area inherits when it cannot (or may not) use its own fit.
@@ -170,18 +185,33 @@ Plane borrowed(const Plane& prior, AreaStatus status, std::uint32_t area_points)
   return plane;
 }
 
+// The `n` lowest of values[0..size) into `lowest`, ascending (n <= size), by insertion: cheap for
+// the few dozen values it is given here.
+void insert_lowest(const float* values, std::size_t size, std::size_t n, float* lowest) {
+  std::size_t held = 0;
+  for (std::size_t k = 0; k < size; ++k) {
+    const float v = values[k];
+    if (held == n && !(v < lowest[n - 1])) continue;
+    std::size_t i = held < n ? held++ : n - 1;  // a full buffer drops its highest
+    for (; i > 0 && lowest[i - 1] > v; --i) lowest[i] = lowest[i - 1];
+    lowest[i] = v;
+  }
+}
+
 // Mean of the `count` lowest of `size` heights (above the prior): the area's lowest-point
 // representative, summed lowest first. The count is small next to an area's points, so rather than
 // partially sorting all of them: split the heights into chunks and take each chunk's minimum; the
 // count-th lowest of those minima bounds the count-th lowest height from above (count chunks each
 // hold a height at or under it). Only heights at or under the bound (usually not many more than
-// the count) are copied out and sorted. The chunk minima and the copy are branch-free loops.
-// `spare` has room for `size` values.
+// the count) are copied out and selected from. The chunk minima and the copy are branch-free
+// loops. `spare` has room for `size` values.
 float lowest_point_height(const float* heights, std::size_t size, std::uint32_t count,
                           float* spare) {
   const std::size_t n = std::min<std::size_t>(count, size);
   // Four chunks per wanted height: a tight bound, and chunks still long enough to stream.
   constexpr std::size_t kChunksPerHeight = 4, kMaxChunks = 256;
+  // The insertion selection is for small counts; a large one sorts its candidates instead.
+  constexpr std::size_t kMaxInserted = 32;
   const std::size_t chunks = std::min({size, kChunksPerHeight * n, kMaxChunks});
   float bound = std::numeric_limits<float>::infinity();
   if (chunks > n) {  // else every height is a candidate
@@ -193,18 +223,30 @@ float lowest_point_height(const float* heights, std::size_t size, std::uint32_t 
       for (std::size_t i = begin + 1; i < end; ++i) lowest = std::min(lowest, heights[i]);
       minima[c] = lowest;
     }
-    std::nth_element(minima, minima + (n - 1), minima + chunks);
-    bound = minima[n - 1];
+    if (n <= kMaxInserted) {
+      float lowest_minima[kMaxInserted];
+      insert_lowest(minima, chunks, n, lowest_minima);
+      bound = lowest_minima[n - 1];
+    } else {
+      std::nth_element(minima, minima + (n - 1), minima + chunks);
+      bound = minima[n - 1];
+    }
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < size; ++i) {
     spare[kept] = heights[i];
     kept += heights[i] <= bound;
   }
-  std::nth_element(spare, spare + (n - 1), spare + kept);
-  std::sort(spare, spare + n);
   float sum = 0.f;
-  for (std::size_t i = 0; i < n; ++i) sum += spare[i];
+  if (n <= kMaxInserted) {
+    float lowest[kMaxInserted];
+    insert_lowest(spare, kept, n, lowest);
+    for (std::size_t i = 0; i < n; ++i) sum += lowest[i];
+  } else {
+    std::nth_element(spare, spare + (n - 1), spare + kept);
+    std::sort(spare, spare + n);
+    for (std::size_t i = 0; i < n; ++i) sum += spare[i];
+  }
   return sum / static_cast<float>(n);
 }
 
@@ -524,6 +566,28 @@ void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
   ws.grid = AreaGrid(layout);
   ws.grid_layout = layout;
   ws.grid_valid = true;
+  // Each area's neighbour in the nearer ring: the area holding its centre azimuth.
+  const AreaGrid& grid = ws.grid;
+  ws.nearer_neighbour.assign(grid.area_count(), AreaGrid::kNoArea);
+  for (std::uint32_t area = grid.rings().front().sectors; area < grid.area_count(); ++area)
+    ws.nearer_neighbour[area] = grid.area_at(grid.ring_of_area(area) - 1, grid.area_azimuth(area));
+}
+
+// Whether `threads` equal wedges of azimuth can be fitted independently: every ring's sectors
+// split evenly into the wedges, and every area's nearer neighbour lies in its own wedge (true for
+// the default layout and 2 threads: every zone has an even number of sectors).
+bool wedges_are_independent(const AreaGrid& grid, const std::vector<std::uint32_t>& neighbour,
+                            int threads) {
+  const auto t = static_cast<std::uint32_t>(threads);
+  for (const Ring& ring : grid.rings())
+    if (ring.sectors % t != 0) return false;
+  auto wedge = [&](std::uint32_t area) {
+    const Ring& ring = grid.rings()[grid.ring_of_area(area)];
+    return (area - ring.first_area) / (ring.sectors / t);
+  };
+  for (std::uint32_t area = grid.rings().front().sectors; area < grid.area_count(); ++area)
+    if (wedge(area) != wedge(neighbour[area])) return false;
+  return true;
 }
 
 }  // namespace
@@ -544,9 +608,8 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   // Every cell +infinity between calls (classify() restores the cells it touches).
   if (ws.column_floor.size() != columns.size())
     ws.column_floor.assign(columns.size(), std::numeric_limits<float>::infinity());
-  gather_points(points, map, threads, ws);
-  assign_areas(map, grid, columns, threads, ws);
-  sort_into_areas(grid.area_count(), ws);
+  assign_areas(points, map, grid, columns, threads, ws);
+  sort_into_areas(grid.area_count(), threads, ws);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
 
   // Steps 2-4, ring by ring from the sensor outwards: each area is screened against the plane of
@@ -559,21 +622,38 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   result.reference_normal = reference;
 
   result.planes.assign(grid.area_count(), Plane{});
-  for (std::uint32_t r = 0; r < grid.rings().size(); ++r) {
-    const Ring& ring = grid.rings()[r];
-    const auto sectors = static_cast<std::int64_t>(ring.sectors);
-    detail::parallel_for_dynamic(sectors, threads, [&](std::int64_t s) {
-      const auto area = ring.first_area + static_cast<std::uint32_t>(s);
-      const std::uint32_t begin = ws.groups.begin(area), end = ws.groups.end(area);
-      // An empty area still passes its neighbour's plane on outwards (as kEmpty), so the chain of
-      // ground already found is never cut by a gap in the scan.
-      const Plane& neighbour =
-          r == 0 ? prior : result.planes[grid.area_at(r - 1, grid.area_azimuth(area))];
-      result.planes[area] = begin == end
-                                ? borrowed(neighbour, AreaStatus::kEmpty, 0)
-                                : fit_area(ctx, ws.area_points.view(begin, end - begin), neighbour,
-                                           ws.scratch[threads > 1 ? omp_get_thread_num() : 0]);
+  auto fit_one = [&](std::uint32_t ring, std::uint32_t area, AreaScratch& scratch) {
+    const std::uint32_t begin = ws.groups.begin(area), end = ws.groups.end(area);
+    // An empty area still passes its neighbour's plane on outwards (as kEmpty), so the chain of
+    // ground already found is never cut by a gap in the scan.
+    const Plane& neighbour = ring == 0 ? prior : result.planes[ws.nearer_neighbour[area]];
+    result.planes[area] =
+        begin == end ? borrowed(neighbour, AreaStatus::kEmpty, 0)
+                     : fit_area(ctx, ws.area_points.view(begin, end - begin), neighbour, scratch);
+  };
+  const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());
+  if (threads > 1 && wedges_are_independent(grid, ws.nearer_neighbour, threads)) {
+    // One wedge of azimuth per thread, each from the sensor outwards without waiting for the
+    // others: an area's neighbour lies in its own wedge.
+    detail::parallel_for(threads, threads, [&](std::int64_t wedge) {
+      AreaScratch& scratch = ws.scratch[omp_get_thread_num()];
+      for (std::uint32_t r = 0; r < ring_count; ++r) {
+        const Ring& ring = grid.rings()[r];
+        const std::uint32_t per_wedge = ring.sectors / static_cast<std::uint32_t>(threads);
+        const std::uint32_t first = ring.first_area + static_cast<std::uint32_t>(wedge) * per_wedge;
+        for (std::uint32_t area = first; area < first + per_wedge; ++area)
+          fit_one(r, area, scratch);
+      }
     });
+  } else {
+    // Ring by ring: the sectors of a ring in parallel, the rings in order.
+    for (std::uint32_t r = 0; r < ring_count; ++r) {
+      const Ring& ring = grid.rings()[r];
+      detail::parallel_for_dynamic(ring.sectors, threads, [&](std::int64_t s) {
+        fit_one(r, ring.first_area + static_cast<std::uint32_t>(s),
+                ws.scratch[threads > 1 ? omp_get_thread_num() : 0]);
+      });
+    }
   }
 
   // Step 5.

@@ -28,7 +28,10 @@ PlaneFitGroundFilter<PointT>::PlaneFitGroundFilter(const PlaneFitParams& params,
 template <typename PointT>
 void PlaneFitGroundFilter<PointT>::segment(const PointView& points, const pcl::Indices& entries,
                                            SegmentationResult& result) {
-  segment_ground(points, detail::span_of(entries), this->params_, workspace_, result);
+  // PCL's own 0..n-1 list when the caller set no indices: the core then reads the cloud in order
+  // and skips checking every index (same labels).
+  const IndexSpan span = this->fake_indices_ ? IndexSpan{} : detail::span_of(entries);
+  segment_ground(points, span, this->params_, workspace_, result);
 }
 
 }  // namespace plane_ground
