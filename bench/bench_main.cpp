@@ -83,6 +83,24 @@ class RatioReporter : public benchmark::ConsoleReporter {
     }
     out << "(ms/scan: median over repetitions when there are several; x floor: ratio to "
            "floor/<same input> of this run)\n";
+    // Where the time goes in the plane-fitting core (its own per-step clock).
+    bool header = false;
+    for (const Entry& e : entries_) {
+      const Run& run = e.representative();
+      if (run.counters.find("step_fits_ms") == run.counters.end()) continue;
+      if (!header) {
+        std::snprintf(line, sizeof line, "\n%-44s %7s %7s %7s %7s %7s %8s   (ms per scan)\n",
+                      "planefit_core steps", "areas", "sort", "prior", "fits", "beam", "classify");
+        out << line;
+        header = true;
+      }
+      std::snprintf(line, sizeof line, "%-44s %7.3f %7.3f %7.3f %7.3f %7.3f %8.3f\n",
+                    display_name(e.name).c_str(), counter(run, "step_areas_ms"),
+                    counter(run, "step_sort_ms"), counter(run, "step_prior_ms"),
+                    counter(run, "step_fits_ms"), counter(run, "step_beam_ms"),
+                    counter(run, "step_classify_ms"));
+      out << line;
+    }
   }
 
  private:

@@ -34,12 +34,25 @@ void planefit_core(benchmark::State& state, const Input& input, int threads) {
   SegmentationResult result;
   segment_ground(view, {}, params, workspace, result);  // warm-up: buffers sized, threads started
   AllocationWindow window;
+  SegmentationResult::StepTimes total;
   for (auto _ : state) {
     segment_ground(view, {}, params, workspace, result);
     benchmark::DoNotOptimize(result.ground.data());
     benchmark::ClobberMemory();
+    const SegmentationResult::StepTimes& t = result.step_ms;
+    total.areas_ms += t.areas_ms, total.sort_ms += t.sort_ms, total.prior_ms += t.prior_ms;
+    total.fits_ms += t.fits_ms, total.beam_ms += t.beam_ms, total.classify_ms += t.classify_ms;
   }
   window.finish(state);
+  // Where the time goes: each step's mean wall time per scan (ms), from the core's own clock.
+  const double calls =
+      static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["step_areas_ms"] = total.areas_ms / calls;
+  state.counters["step_sort_ms"] = total.sort_ms / calls;
+  state.counters["step_prior_ms"] = total.prior_ms / calls;
+  state.counters["step_fits_ms"] = total.fits_ms / calls;
+  state.counters["step_beam_ms"] = total.beam_ms / calls;
+  state.counters["step_classify_ms"] = total.classify_ms / calls;
   set_scan_counters(state, input, points->size());
   set_ground_fraction(state, std::count(result.ground.begin(), result.ground.end(), 1),
                       points->size());

@@ -1,6 +1,7 @@
 #include <plane_ground/ground_segmenter.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -29,14 +30,24 @@ struct AreaContext {
 
 // Column of a point for the vertical-structure check (step 5): a thin polar cell (azimuth x range),
 // so that the points of one vertical surface seen by successive beams share it.
+//
+// With an even number of azimuth bins the cells are stored as two halves of the azimuth, [0, 180)
+// degrees then [180, 360): two threads then each update the cells of their own half without
+// sharing one (classify()). Within a half, azimuth-major by range: a beam sweeping an area at one
+// range walks along adjacent cells, a few cache lines per area rather than one per azimuth bin.
 struct ColumnGrid {
   std::uint32_t azimuth_bins, radial_bins;
   float radial_m;
+  std::uint32_t halves;          // 2 when azimuth_bins is even, else 1
+  std::uint32_t bins_per_half;   // azimuth_bins / halves
+  std::uint32_t cells_per_half;  // bins_per_half * radial_bins
   static ColumnGrid make(const PlaneFitParams& prm, float max_range_m) {
     const auto azimuth_bins = static_cast<std::uint32_t>(std::ceil(360.f / prm.column_azimuth_deg));
     const auto radial_bins =
         static_cast<std::uint32_t>(std::ceil(max_range_m / prm.column_radial_m)) + 1;
-    return {azimuth_bins, radial_bins, prm.column_radial_m};
+    const std::uint32_t halves = azimuth_bins % 2 == 0 ? 2 : 1;
+    return {azimuth_bins, radial_bins,           prm.column_radial_m,
+            halves,       azimuth_bins / halves, azimuth_bins / halves * radial_bins};
   }
   std::size_t size() const { return static_cast<std::size_t>(azimuth_bins) * radial_bins; }
   /// The cell of a range (m, >= 0, finite or +infinity) and an azimuth in [0, 1) turns.
@@ -49,9 +60,10 @@ struct ColumnGrid {
     const auto azimuth =
         std::min(static_cast<std::int32_t>(azimuth_turns * static_cast<float>(azimuth_bins)),
                  static_cast<std::int32_t>(azimuth_bins - 1));
-    // Azimuth-major within a range ring: a beam sweeping an area at one range walks along
-    // adjacent cells, a few cache lines per area rather than one line per azimuth bin.
-    return static_cast<std::uint32_t>(radial * static_cast<std::int32_t>(azimuth_bins) + azimuth);
+    const auto per_half = static_cast<std::int32_t>(bins_per_half);
+    const bool second = halves == 2 && azimuth >= per_half;
+    const std::int32_t in_half = second ? azimuth - per_half : azimuth;
+    return (second ? cells_per_half : 0u) + static_cast<std::uint32_t>(radial * per_half + in_half);
   }
 };
 
@@ -474,7 +486,7 @@ float estimate_beam_spacing(const CoordinateColumns& points, std::size_t entry_c
 // their column the next return above the threshold follows closely. Runs in area order, so each
 // area's plane stays in registers and its points stream; the labels go back to entry order.
 void classify(const AreaGrid& grid, const std::vector<Plane>& planes, const AreaContext& ctx,
-              float beam_spacing_deg, int threads, Workspace& ws,
+              const ColumnGrid& column_grid, float beam_spacing_deg, int threads, Workspace& ws,
               std::vector<std::uint8_t>& ground) {
   const float gap_per_metre = ctx.params.column_gap_beams * beam_spacing_deg * kDegToRad;
   const PlaneFitParams& prm = ctx.params;
@@ -511,18 +523,32 @@ void classify(const AreaGrid& grid, const std::vector<Plane>& planes, const Area
   const bool columns = prm.enable_column_check;
   const std::uint32_t* column_of = ws.area_column.data();
   float* column_floor = ws.column_floor.data();
+  // The column scatters below update cells shared between positions: one thread per half of the
+  // grid (ColumnGrid), each skipping the positions whose cell is in the other half. Positions come
+  // area by area, so the halves alternate in long runs and the skip is well predicted. The result
+  // is order-free (a minimum), so it does not depend on the split.
+  const int column_threads = threads > 1 && column_grid.halves == 2 ? 2 : 1;
+  auto for_own_cells = [&](auto&& body) {
+    detail::parallel_for(column_threads, column_threads, [&](std::int64_t half) {
+      const std::uint32_t low = column_threads == 1 ? 0u : half * column_grid.cells_per_half;
+      const std::uint32_t high =
+          column_threads == 1 || half == 1 ? ~0u : column_grid.cells_per_half;
+      for (std::int64_t k = 0; k < positions; ++k) {
+        const std::uint32_t cell = column_of[k];
+        if (cell >= low && cell < high) body(k, cell);
+      }
+    });
+  };
   if (columns) {
     const float threshold = prm.distance_threshold_m, cap = prm.column_cap_m;
     constexpr float kNone = std::numeric_limits<float>::infinity();
-    // Serial on purpose: a scatter of minima, memory-bound, and the result is order-free anyway.
-    // Branch-free: which heights count follows the scene, not a pattern a branch predictor
-    // learns. Every cell holds +infinity on entry (see the reset below).
-    for (std::int64_t k = 0; k < positions; ++k) {
+    // Branch-free within a half: which heights count follows the scene, not a pattern a branch
+    // predictor learns. Every cell holds +infinity on entry (see the reset below).
+    for_own_cells([&](std::int64_t k, std::uint32_t cell) {
       const float height = heights[k];
       const bool counts = (height >= threshold) & (height < cap);  // false for NaN
-      float& floor = column_floor[column_of[k]];
-      floor = std::min(floor, counts ? height : kNone);
-    }
+      column_floor[cell] = std::min(column_floor[cell], counts ? height : kNone);
+    });
   }
   const std::uint32_t* entries = groups.entries.data();
   std::uint8_t* labels = ground.data();
@@ -543,10 +569,11 @@ void classify(const AreaGrid& grid, const std::vector<Plane>& planes, const Area
     labels[entries[k]] = is_ground;
   });
   // Back to +infinity, only the cells this scan touched: cheaper than clearing the whole grid
-  // (several times the points' count) on every scan. Serial: positions share cells.
+  // (several times the points' count) on every scan.
   if (columns)
-    for (std::int64_t k = 0; k < positions; ++k)
-      column_floor[column_of[k]] = std::numeric_limits<float>::infinity();
+    for_own_cells([&](std::int64_t, std::uint32_t cell) {
+      column_floor[cell] = std::numeric_limits<float>::infinity();
+    });
 }
 
 void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
@@ -608,8 +635,20 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   // Every cell +infinity between calls (classify() restores the cells it touches).
   if (ws.column_floor.size() != columns.size())
     ws.column_floor.assign(columns.size(), std::numeric_limits<float>::infinity());
+  // steady_clock: a few tens of nanoseconds per reading, six readings per call.
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point& start) {
+    const Clock::time_point now = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - start).count();
+    start = now;
+    return ms;
+  };
+  Clock::time_point mark = Clock::now();
+  SegmentationResult::StepTimes& step_ms = result.step_ms;
   assign_areas(points, map, grid, columns, threads, ws);
+  step_ms.areas_ms = since(mark);
   sort_into_areas(grid.area_count(), threads, ws);
+  step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
 
   // Steps 2-4, ring by ring from the sensor outwards: each area is screened against the plane of
@@ -617,6 +656,7 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
   AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m()};
   const Plane prior = estimate_ground_prior(ctx, grid, ws, ws.scratch[0], ws.prior_sample);
+  step_ms.prior_ms = since(mark);
   if (params.estimate_reference_normal && prior.status == AreaStatus::kFitted)
     reference = prior.normal;
   result.reference_normal = reference;
@@ -656,12 +696,16 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
     }
   }
 
+  step_ms.fits_ms = since(mark);
+
   // Step 5.
   result.beam_spacing_deg =
       params.beam_spacing_deg > 0.f
           ? params.beam_spacing_deg
           : estimate_beam_spacing(ws.entry_points, map.entry_count, ws.elevation_histogram);
-  classify(grid, result.planes, ctx, result.beam_spacing_deg, threads, ws, result.ground);
+  step_ms.beam_ms = since(mark);
+  classify(grid, result.planes, ctx, columns, result.beam_spacing_deg, threads, ws, result.ground);
+  step_ms.classify_ms = since(mark);
 }
 
 SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params,

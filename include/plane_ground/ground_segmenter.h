@@ -31,6 +31,16 @@ struct SegmentationResult {
   float beam_spacing_deg = 0.f;
   /// Entries whose coordinates were not finite (never ground).
   std::uint32_t non_finite_count = 0;
+  /// Wall time of each step of the call (milliseconds): where the time goes, for profiling
+  /// (plane_ground_bench reports it). The only part of a result that varies from call to call.
+  struct StepTimes {
+    double areas_ms = 0;     ///< steps 0-1: coordinates gathered, polar conversion, area, column
+    double sort_ms = 0;      ///< counting sort of the points into area order
+    double prior_ms = 0;     ///< the first ring's ground prior
+    double fits_ms = 0;      ///< steps 2-4: every area's screened, iterated fit
+    double beam_ms = 0;      ///< beam spacing estimate (0 when the parameter gives it)
+    double classify_ms = 0;  ///< step 5: heights, column check, labels
+  } step_ms;
 };
 
 /// Points as three coordinate arrays (metres) that only grow: `resize()` keeps the capacity, so
