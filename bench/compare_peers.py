@@ -2,7 +2,7 @@
 """Side-by-side comparison of plane_ground with Patchwork++, PatchWork and linefit, on real scans.
 
     python3 bench/compare_peers.py [--data ../shared/data] [--build build] [--venv .venv-peers]
-                                   [--threads 1] [--repeat 3] [--min-scans 20] [--all-methods]
+                                   [--threads 1,2] [--repeat 3] [--min-scans 20] [--all-methods]
                                    [--json OUT.json]
 
 What it does, in one run so that speed ratios mean something on a shared, noisy machine:
@@ -17,6 +17,8 @@ What it does, in one run so that speed ratios mean something on a shared, noisy 
      recall, F1 and accuracy, mean over a sequence's frames), prints per sequence F1 and ms/scan of
      every method, the ratio Patchwork++ ms / planefit ms, and checks the peers' F1 against the
      figures of ../shared/data/README.md.
+  With --threads 1,2 (the default) planefit is timed at each thread count in the same run
+  ("planefit 2t"), with its own ratio; its labels must not change with the thread count.
 
 Timing: the peers' objects are built, and their input arrays laid out the way their bindings take
 them, outside the timed call. Scores come from one pass over a sequence through a fresh object (the
@@ -97,6 +99,9 @@ PATCHWORK_DEFAULT_HEIGHT_M = 1.723
 PEERS = ("patchworkpp", "patchwork", "linefit")
 LABEL = {
     "planefit": "planefit",
+    "planefit_t2": "planefit 2t",
+    "planefit_t3": "planefit 3t",
+    "planefit_t4": "planefit 4t",
     "ransac": "RANSAC",
     "gpf": "GPF",
     "rgpf": "R-GPF",
@@ -462,7 +467,7 @@ def print_report(report):
     print(
         "peers: "
         + ", ".join(f"{k} {v[k]}" for k in ("pypatchworkpp", "linefit", "numpy") if k in v)
-        + f"; python {report['python']}; plane_ground_eval --threads {report['threads']}; "
+        + f"; python {report['python']}; plane_ground_eval --threads {','.join(map(str, report['threads']))}; "
         f"{report['rounds']} round(s), ms/scan = smallest round mean over >= "
         f"{report['min_scans']} calls"
     )
@@ -497,8 +502,13 @@ def print_report(report):
         ratio_text = f"{ratio:.2f}x" if ratio else "n/a"
         own = seq.get("speed_ratio_patchworkpp_own_timer_over_planefit")
         own_text = f" (by Patchwork++'s own timer {own:.2f}x)" if own else ""
+        extra = "".join(
+            f", with {t} threads {seq[f'speed_ratio_patchworkpp_over_planefit_t{t}']:.2f}x"
+            for t in report["threads"][1:]
+            if f"speed_ratio_patchworkpp_over_planefit_t{t}" in seq
+        )
         print(
-            f"{'':<22} Patchwork++ ms / planefit ms = {ratio_text}{own_text}; "
+            f"{'':<22} Patchwork++ ms / planefit ms = {ratio_text}{own_text}{extra}; "
             f"{pts:,.0f} points/scan, sensor height {seq['sensor_height_m']} m"
         )
         print()
@@ -557,8 +567,9 @@ def main(argv=None):
                         help="build folder holding bin/plane_ground_eval (default: build)")
     parser.add_argument("--venv", default=str(REPO / ".venv-peers"),
                         help="virtual environment for the peers (default: .venv-peers)")
-    parser.add_argument("--threads", type=int, default=1,
-                        help="plane_ground_eval --threads (0 = all cores; default 1)")
+    parser.add_argument("--threads", default="1,2",
+                        help="plane_ground_eval --threads, a comma-separated list timed in the "
+                        "same run; the first also scores (0 = all cores; default 1,2)")
     parser.add_argument("--repeat", type=int, default=3,
                         help="rounds; ms/scan is the smallest round mean (default 3)")
     parser.add_argument("--min-scans", type=int, default=20,
@@ -589,8 +600,13 @@ def main(argv=None):
 
 
 def drive(args):
-    if args.threads < 0:
-        raise Failure("--threads must be >= 0 (0 = all cores)")
+    try:
+        thread_counts = [int(t) for t in str(args.threads).split(",")]
+    except ValueError:
+        raise Failure(f"--threads {args.threads!r}: expected counts like 1 or 1,2") from None
+    if not thread_counts or any(t < 0 for t in thread_counts) or len(set(thread_counts)) != len(
+            thread_counts):
+        raise Failure("--threads must list distinct counts >= 0 (0 = all cores)")
     if args.repeat < 1:
         raise Failure("--repeat must be >= 1")
     if args.min_scans < 1:
@@ -613,7 +629,7 @@ def drive(args):
         "machine": machine_info(),
         "load_start": load_average(),
         "python": platform.python_version(),
-        "threads": args.threads,
+        "threads": thread_counts,
         "rounds": args.repeat,
         "min_scans": args.min_scans,
         "rule": "patchwork++",
@@ -645,12 +661,18 @@ def drive(args):
                 # from one pass (round 1), times from `passes` passes through one object each.
                 if k == 0:
                     scores.update({(name, m): r for m, r in run_eval(
-                        binary, seq_dir, args.threads, args.all_methods, tmp).items()})
+                        binary, seq_dir, thread_counts[0], args.all_methods, tmp).items()})
                 timed_dir = repeated_sequence(tmp, name, seq_dir, passes)
-                for method, r in run_eval(binary, timed_dir, args.threads, args.all_methods,
-                                          tmp).items():
-                    r["timed_calls"] = r["frames"]
-                    rounds.setdefault((name, method), []).append(r)
+                for i, t in enumerate(thread_counts):
+                    # Baselines once, at the first count; planefit at every count.
+                    for method, r in run_eval(binary, timed_dir, t, args.all_methods and i == 0,
+                                              tmp).items():
+                        if i > 0:
+                            if method != "planefit":
+                                continue
+                            method = f"planefit_t{t}"
+                        r["timed_calls"] = r["frames"]
+                        rounds.setdefault((name, method), []).append(r)
                 if peers:
                     w = run_peers(python, seq_dir, preset, height, peers, passes, tmp)
                     report["versions"].update(w["versions"])
@@ -661,7 +683,7 @@ def drive(args):
                         rounds.setdefault((name, method), []).append({"error": err})
     report["load_end"] = load_average()
 
-    order = ["planefit", "ransac", "gpf", "rgpf", "patchworkpp", "patchwork", "linefit", "height"]
+    order = ["planefit"] + [f"planefit_t{t}" for t in thread_counts[1:]] + ["ransac", "gpf", "rgpf", "patchworkpp", "patchwork", "linefit", "height"]
     for name, seq_dir, preset in sequences:
         seq = {"name": name, "sensor_height_m": PRESETS[preset][0], "methods": {}}
         if name in alt_f1:
@@ -679,6 +701,10 @@ def drive(args):
             first = runs[0]
             if any(abs(r["f1"] - first["f1"]) > 1e-12 for r in runs):
                 report["notes"].append(f"{name} {method}: F1 differs between rounds")
+            if method.startswith("planefit_t") and (name, "planefit") in scores:
+                # The same labels whatever the thread count (deterministic by design).
+                if abs(scores[(name, "planefit")]["f1"] - first["f1"]) > 1e-12:
+                    report["notes"].append(f"{name} {method}: F1 differs from 1 thread's")
             if (name, method) in scores:
                 # plane_ground's filters keep no state between scans: the repeated passes must
                 # score exactly as one pass does.
@@ -703,6 +729,11 @@ def drive(args):
                 )
             seq["points_per_frame"] = first["points_per_frame"]
         pf, pp = seq["methods"].get("planefit"), seq["methods"].get("patchworkpp")
+        for t in thread_counts[1:]:
+            pft = seq["methods"].get(f"planefit_t{t}")
+            if pft and pp and "error" not in pft and "error" not in pp and pft["ms_per_frame"] > 0:
+                seq[f"speed_ratio_patchworkpp_over_planefit_t{t}"] = (
+                    pp["ms_per_frame"] / pft["ms_per_frame"])
         if pf and pp and "error" not in pf and "error" not in pp and pf["ms_per_frame"] > 0:
             seq["speed_ratio_patchworkpp_over_planefit"] = pp["ms_per_frame"] / pf["ms_per_frame"]
             if "self_reported_ms_per_frame" in pp:

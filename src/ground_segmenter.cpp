@@ -67,34 +67,32 @@ struct ColumnGrid {
   }
 };
 
-// Steps 0-1, block by block: the entries' coordinates gathered into columns in entry order (every
-// later pass reads these, or their area-ordered copy, contiguously, whatever the cloud's point
-// stride or index list); then each entry's area id (kNoArea for non-finite coordinates: never
+// Step 1, block by block: the block's coordinates gathered into columns (whatever the cloud's point
+// stride or index list), then each entry's area id (kNoArea for non-finite coordinates: never
 // ground) and its column, from one polar conversion per point, as a vector loop over the block;
-// the table lookups of the area follow from the block's ranges and azimuths.
+// the table lookups of the area follow from the block's ranges and azimuths. Only the ids are
+// stored: the counting sort reads the cloud once more, which costs less memory traffic than a
+// copy of every coordinate.
 void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
                   const ColumnGrid& columns, int threads, Workspace& ws) {
-  ws.entry_points.resize(map.entry_count);
   ws.area_ids.resize(map.entry_count);
   ws.column_of.resize(map.entry_count);
   constexpr std::int64_t kBlock = 256;
   const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
-  float* x = ws.entry_points.x.data();
-  float* y = ws.entry_points.y.data();
-  float* z = ws.entry_points.z.data();
   std::uint32_t* area_ids = ws.area_ids.data();
   std::uint32_t* column_of = ws.column_of.data();
   detail::parallel_for(blocks, threads, [&](std::int64_t block) {
     const std::size_t first = static_cast<std::size_t>(block * kBlock);
     const std::size_t n = std::min<std::size_t>(kBlock, map.entry_count - first);
-    for (std::size_t e = first; e < first + n; ++e) {
-      const float* p = points.xyz(map.point(e));
-      x[e] = p[0], y[e] = p[1], z[e] = p[2];
+    float x[kBlock], y[kBlock], z[kBlock];
+    for (std::size_t i = 0; i < n; ++i) {
+      const float* p = points.xyz(map.point(first + i));
+      x[i] = p[0], y[i] = p[1], z[i] = p[2];
     }
     float range[kBlock], turns[kBlock];
     std::uint8_t finite[kBlock];
     for (std::size_t i = 0; i < n; ++i) {
-      const float px = x[first + i], py = y[first + i], pz = z[first + i];
+      const float px = x[i], py = y[i], pz = z[i];
       // |v| <= max finds NaN and infinity in one comparison per coordinate.
       constexpr float kMax = std::numeric_limits<float>::max();
       const bool ok = (std::fabs(px) <= kMax) & (std::fabs(py) <= kMax) & (std::fabs(pz) <= kMax);
@@ -116,7 +114,8 @@ void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& 
 // deterministic), with their coordinates and columns moved into the same area order. With several
 // threads each takes a contiguous slice of the entries, counts it, and places it after the slices
 // before it within every area: the same order as one thread's.
-void sort_into_areas(std::uint32_t area_count, int threads, Workspace& ws) {
+void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t area_count,
+                     int threads, Workspace& ws) {
   AreaGroups& groups = ws.groups;
   const std::uint32_t* area_ids = ws.area_ids.data();
   const auto n = static_cast<std::uint32_t>(ws.area_ids.size());
@@ -158,8 +157,6 @@ void sort_into_areas(std::uint32_t area_count, int threads, Workspace& ws) {
   groups.entries.resize(total);
   ws.area_points.resize(total);
   if (ws.area_column.size() < total) ws.area_column.resize(total);
-  const float *x = ws.entry_points.x.data(), *y = ws.entry_points.y.data(),
-              *z = ws.entry_points.z.data();
   float *sx = ws.area_points.x.data(), *sy = ws.area_points.y.data(), *sz = ws.area_points.z.data();
   std::uint32_t* entries = groups.entries.data();
   std::uint32_t* sorted_column = ws.area_column.data();
@@ -181,7 +178,8 @@ void sort_into_areas(std::uint32_t area_count, int threads, Workspace& ws) {
         continue;
       }
       entries[cursor] = e;
-      sx[cursor] = x[e], sy[cursor] = y[e], sz[cursor] = z[e];
+      const float* p = points.xyz(map.point(e));
+      sx[cursor] = p[0], sy[cursor] = p[1], sz[cursor] = p[2];
       sorted_column[cursor] = column_of[e];
       ++cursor;
     }
@@ -416,8 +414,9 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
 // spacing is the beam spacing. A few thousand returns beyond 5 m suffice (nearer ones are skewed by
 // the lasers' offsets from the sensor origin). 0 when the scan shows no beam structure (fewer than
 // half of the neighbouring peaks separated by a valley under half their height).
-float estimate_beam_spacing(const CoordinateColumns& points, std::size_t entry_count,
+float estimate_beam_spacing(const PointView& points, const EntryMap& map,
                             std::vector<std::uint32_t>& histogram) {
+  const std::size_t entry_count = map.entry_count;
   constexpr float kBinDeg = 0.1f, kLowestDeg = -45.f;
   constexpr int kBins = 900;  // -45 .. +45 degrees
   constexpr std::size_t kSamples = 16384;
@@ -431,8 +430,8 @@ float estimate_beam_spacing(const CoordinateColumns& points, std::size_t entry_c
   for (std::size_t first = 0; first < entry_count; first += kBlock * stride) {
     const std::size_t n = std::min(kBlock, (entry_count - first + stride - 1) / stride);
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t e = first + i * stride;
-      const float x = points.x[e], y = points.y[e], z = points.z[e];
+      const float* p = points.xyz(map.point(first + i * stride));
+      const float x = p[0], y = p[1], z = p[2];
       const float r = std::sqrt(x * x + y * y);
       // Only beyond 5 m (and finite): others get bin -1. The ratio is taken on 1 elsewhere, so no
       // lane divides by zero or overflows the cast.
@@ -480,45 +479,43 @@ float estimate_beam_spacing(const CoordinateColumns& points, std::size_t entry_c
   return spacing[peaks / 2];
 }
 
-// Step 5: a point is ground when it lies within the distance threshold above its area's plane, not
-// deeper below it than max_depth_below_m, and (column check) not at the foot of a vertical
-// structure: a wall's or a tyre's lowest returns lie within the threshold of the ground too, but in
-// their column the next return above the threshold follows closely. Runs in area order, so each
-// area's plane stays in registers and its points stream; the labels go back to entry order.
-void classify(const AreaGrid& grid, const std::vector<Plane>& planes, const AreaContext& ctx,
-              const ColumnGrid& column_grid, float beam_spacing_deg, int threads, Workspace& ws,
-              std::vector<std::uint8_t>& ground) {
-  const float gap_per_metre = ctx.params.column_gap_beams * beam_spacing_deg * kDegToRad;
-  const PlaneFitParams& prm = ctx.params;
-  const AreaGroups& groups = ws.groups;
-  const auto positions = static_cast<std::int64_t>(groups.entries.size());
-  ground.assign(ws.area_ids.size(), 0);  // non-finite entries are in no area: never ground
-  if (ws.heights.size() < groups.entries.size()) ws.heights.resize(groups.entries.size());
+// Step 5's first part, for one area right after its fit (while its points are in cache): each
+// point's height above the area's plane, NaN when it is not classified (out of the fitting range
+// with classify_out_of_range off).
+void area_heights(const AreaContext& ctx, const Plane& plane, std::uint32_t begin,
+                  std::uint32_t end, Workspace& ws) {
   const float* x = ws.area_points.x.data();
   const float* y = ws.area_points.y.data();
   const float* z = ws.area_points.z.data();
   float* heights = ws.heights.data();
   const float min_r2 = ctx.min_range_m * ctx.min_range_m;
   const float max_r2 = ctx.max_range_m * ctx.max_range_m;
+  const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
+  const bool everywhere = ctx.params.classify_out_of_range;
   constexpr float kNoHeight = std::numeric_limits<float>::quiet_NaN();
-  const auto areas = static_cast<std::int64_t>(grid.area_count());
-  detail::parallel_for_dynamic(areas, threads, [&](std::int64_t a) {
-    const auto area = static_cast<std::uint32_t>(a);
-    const std::uint32_t begin = groups.begin(area), end = groups.end(area);
-    const Plane& plane = planes[area];
-    if (!plane.usable()) {
-      std::fill(heights + begin, heights + end, kNoHeight);
-      return;
-    }
-    const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
-    const bool everywhere = prm.classify_out_of_range;
-    for (std::uint32_t k = begin; k < end; ++k) {
-      const float r2 = x[k] * x[k] + y[k] * y[k];
-      const bool in_range = everywhere | ((r2 >= min_r2) & (r2 < max_r2));
-      const float height = nx * x[k] + ny * y[k] + nz * z[k] + d;
-      heights[k] = in_range ? height : kNoHeight;
-    }
-  });
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const float r2 = x[k] * x[k] + y[k] * y[k];
+    const bool in_range = everywhere | ((r2 >= min_r2) & (r2 < max_r2));
+    const float height = nx * x[k] + ny * y[k] + nz * z[k] + d;
+    heights[k] = in_range ? height : kNoHeight;
+  }
+}
+
+// Step 5: a point is ground when it lies within the distance threshold above its area's plane, not
+// deeper below it than max_depth_below_m, and (column check) not at the foot of a vertical
+// structure: a wall's or a tyre's lowest returns lie within the threshold of the ground too, but in
+// their column the next return above the threshold follows closely. Reads the heights
+// area_heights() left, in area order; the labels go back to entry order.
+void classify(const AreaContext& ctx, const ColumnGrid& column_grid, float beam_spacing_deg,
+              int threads, Workspace& ws, std::vector<std::uint8_t>& ground) {
+  const float gap_per_metre = ctx.params.column_gap_beams * beam_spacing_deg * kDegToRad;
+  const PlaneFitParams& prm = ctx.params;
+  const AreaGroups& groups = ws.groups;
+  const auto positions = static_cast<std::int64_t>(groups.entries.size());
+  ground.assign(ws.area_ids.size(), 0);  // non-finite entries are in no area: never ground
+  const float* x = ws.area_points.x.data();
+  const float* y = ws.area_points.y.data();
+  const float* heights = ws.heights.data();
 
   const bool columns = prm.enable_column_check;
   const std::uint32_t* column_of = ws.area_column.data();
@@ -647,7 +644,7 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   SegmentationResult::StepTimes& step_ms = result.step_ms;
   assign_areas(points, map, grid, columns, threads, ws);
   step_ms.areas_ms = since(mark);
-  sort_into_areas(grid.area_count(), threads, ws);
+  sort_into_areas(points, map, grid.area_count(), threads, ws);
   step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
 
@@ -662,14 +659,19 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   result.reference_normal = reference;
 
   result.planes.assign(grid.area_count(), Plane{});
+  if (ws.heights.size() < ws.groups.entries.size()) ws.heights.resize(ws.groups.entries.size());
   auto fit_one = [&](std::uint32_t ring, std::uint32_t area, AreaScratch& scratch) {
     const std::uint32_t begin = ws.groups.begin(area), end = ws.groups.end(area);
     // An empty area still passes its neighbour's plane on outwards (as kEmpty), so the chain of
     // ground already found is never cut by a gap in the scan.
     const Plane& neighbour = ring == 0 ? prior : result.planes[ws.nearer_neighbour[area]];
+    if (begin == end) {
+      result.planes[area] = borrowed(neighbour, AreaStatus::kEmpty, 0);
+      return;
+    }
     result.planes[area] =
-        begin == end ? borrowed(neighbour, AreaStatus::kEmpty, 0)
-                     : fit_area(ctx, ws.area_points.view(begin, end - begin), neighbour, scratch);
+        fit_area(ctx, ws.area_points.view(begin, end - begin), neighbour, scratch);
+    area_heights(ctx, result.planes[area], begin, end, ws);
   };
   const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());
   if (threads > 1 && wedges_are_independent(grid, ws.nearer_neighbour, threads)) {
@@ -699,12 +701,11 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   step_ms.fits_ms = since(mark);
 
   // Step 5.
-  result.beam_spacing_deg =
-      params.beam_spacing_deg > 0.f
-          ? params.beam_spacing_deg
-          : estimate_beam_spacing(ws.entry_points, map.entry_count, ws.elevation_histogram);
+  result.beam_spacing_deg = params.beam_spacing_deg > 0.f
+                                ? params.beam_spacing_deg
+                                : estimate_beam_spacing(points, map, ws.elevation_histogram);
   step_ms.beam_ms = since(mark);
-  classify(grid, result.planes, ctx, columns, result.beam_spacing_deg, threads, ws, result.ground);
+  classify(ctx, columns, result.beam_spacing_deg, threads, ws, result.ground);
   step_ms.classify_ms = since(mark);
 }
 

@@ -153,6 +153,38 @@ TEST(GroundSegmenter, OutputIsIdenticalForAnyThreadCount) {
   expect_identical(sub1, sub8, "indices, 8 threads");
 }
 
+// The parallel paths that depend on the grids' shapes: an odd sector count keeps the fits ring by
+// ring (no azimuth wedges), an odd number of column azimuth bins keeps the column scatter on one
+// thread. Each must still give the one-thread result.
+TEST(GroundSegmenter, OutputIsIdenticalForAnyThreadCountOnOddGrids) {
+  const sim::Scan scan = sim::simulate(sim::scenario("urban_flat"), kSeed);
+  for (const bool odd_sectors : {false, true}) {
+    PlaneFitParams params;
+    if (odd_sectors) params.layout.zones = {{20.f, 3, 15}, {80.f, 5, 33}};
+    params.column_azimuth_deg = odd_sectors ? 0.5f : 0.7f;  // 720 bins (even) or 515 (odd)
+    params.num_threads = 1;
+    const SegmentationResult one = segment_ground(view_of(scan), params);
+    for (const int threads : {2, 3}) {
+      params.num_threads = threads;
+      const SegmentationResult many = segment_ground(view_of(scan), params);
+      expect_identical(one, many,
+                       (std::string(odd_sectors ? "odd sectors, " : "odd column bins, ") +
+                        std::to_string(threads) + " threads")
+                           .c_str());
+    }
+  }
+}
+
+TEST(GroundSegmenter, ReportsEachStepsTime) {
+  const sim::Scan scan = sim::simulate(sim::scenario("urban_flat"), kSeed);
+  const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
+  const SegmentationResult::StepTimes& t = result.step_ms;
+  for (const double ms : {t.areas_ms, t.sort_ms, t.prior_ms, t.fits_ms, t.beam_ms, t.classify_ms})
+    EXPECT_TRUE(ms >= 0.0 && ms < 60'000.0) << ms;
+  // A 100k-point scan takes measurable time in its per-point steps.
+  EXPECT_GT(t.areas_ms + t.fits_ms + t.classify_ms, 0.0);
+}
+
 TEST(GroundSegmenter, WorkspaceReuseGivesIdenticalResultsAndStopsAllocating) {
   const sim::Scan a = sim::simulate(sim::scenario("urban_flat"), kSeed);
   const sim::Scan b = sim::simulate(sim::scenario("hills"), kSeed);

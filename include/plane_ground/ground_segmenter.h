@@ -73,14 +73,13 @@ struct AreaScratch {
 /// the first scan, a scan of the same size and layout allocates nothing. Not shareable between
 /// concurrent calls.
 ///
-/// The pipeline's data layout: the entries' coordinates are gathered once into columns (entry
-/// order), then a counting sort by area moves them into area order, where every later pass (fits,
-/// classification) reads its area's points contiguously.
+/// The pipeline's data layout: a counting sort by area copies the entries' coordinates into columns
+/// in area order, where every later pass (fits, classification) reads its area's points
+/// contiguously.
 struct Workspace {
   AreaGrid grid;
   AreaLayout grid_layout;  ///< the layout `grid` was built from (rebuilt when it changes)
   bool grid_valid = false;
-  CoordinateColumns entry_points;           ///< per entry, entry order (m)
   std::vector<std::uint32_t> area_ids;      ///< per entry: area id, or AreaGrid::kNoArea
   std::vector<std::uint32_t> column_of;     ///< per entry: column cell of the vertical check
   AreaGroups groups;                        ///< entries by area (`groups.entries`: area order)
