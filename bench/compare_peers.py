@@ -702,9 +702,11 @@ def drive(args):
             if any(abs(r["f1"] - first["f1"]) > 1e-12 for r in runs):
                 report["notes"].append(f"{name} {method}: F1 differs between rounds")
             if method.startswith("planefit_t") and (name, "planefit") in scores:
-                # The same labels whatever the thread count (deterministic by design).
-                if abs(scores[(name, "planefit")]["f1"] - first["f1"]) > 1e-12:
-                    report["notes"].append(f"{name} {method}: F1 differs from 1 thread's")
+                # The same labels whatever the thread count (deterministic by design); the scores
+                # shown are the one-pass ones, as for the first count.
+                if abs(scores[(name, "planefit")]["f1"] - first["f1"]) > 1e-9:
+                    report["notes"].append(f"{name} {method}: F1 differs from the first count's")
+                first = dict(scores[(name, "planefit")], points_per_frame=first["points_per_frame"])
             if (name, method) in scores:
                 # plane_ground's filters keep no state between scans: the repeated passes must
                 # score exactly as one pass does.

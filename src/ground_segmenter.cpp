@@ -565,12 +565,19 @@ void classify(const AreaContext& ctx, const ColumnGrid& column_grid, float beam_
     }
     labels[entries[k]] = is_ground;
   });
-  // Back to +infinity, only the cells this scan touched: cheaper than clearing the whole grid
-  // (several times the points' count) on every scan.
-  if (columns)
-    for_own_cells([&](std::int64_t, std::uint32_t cell) {
-      column_floor[cell] = std::numeric_limits<float>::infinity();
-    });
+  // Back to +infinity for the next call. A scan of many points touches cells all over the grid, and
+  // a plain fill of it (a memset's speed) costs less than revisiting every point's cell; a small
+  // scan resets only the cells it touched.
+  if (columns) {
+    if (static_cast<std::size_t>(positions) * 4 > ws.column_floor.size()) {
+      std::fill(ws.column_floor.begin(), ws.column_floor.end(),
+                std::numeric_limits<float>::infinity());
+    } else {
+      for_own_cells([&](std::int64_t, std::uint32_t cell) {
+        column_floor[cell] = std::numeric_limits<float>::infinity();
+      });
+    }
+  }
 }
 
 void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
