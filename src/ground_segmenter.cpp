@@ -29,41 +29,30 @@ struct AreaContext {
 };
 
 // Column of a point for the vertical-structure check (step 5): a thin polar cell (azimuth x range),
-// so that the points of one vertical surface seen by successive beams share it.
-//
-// With an even number of azimuth bins the cells are stored as two halves of the azimuth, [0, 180)
-// degrees then [180, 360): two threads then each update the cells of their own half without
-// sharing one (classify()). Within a half, azimuth-major by range: a beam sweeping an area at one
-// range walks along adjacent cells, a few cache lines per area rather than one per azimuth bin.
+// so that the points of one vertical surface seen by successive beams share it. A cell is kept as
+// its range bin and azimuth bin packed in 16 bits each; the check runs area by area (label_area())
+// on the bins the area's points span. Ranges beyond 65534 range bins (6.5 km at the default 0.2 m)
+// share the last one.
 struct ColumnGrid {
   std::uint32_t azimuth_bins, radial_bins;
   float radial_m;
-  std::uint32_t halves;          // 2 when azimuth_bins is even, else 1
-  std::uint32_t bins_per_half;   // azimuth_bins / halves
-  std::uint32_t cells_per_half;  // bins_per_half * radial_bins
   static ColumnGrid make(const PlaneFitParams& prm, float max_range_m) {
+    // validate() keeps column_azimuth_deg >= 0.01: at most 36000 azimuth bins.
     const auto azimuth_bins = static_cast<std::uint32_t>(std::ceil(360.f / prm.column_azimuth_deg));
-    const auto radial_bins =
-        static_cast<std::uint32_t>(std::ceil(max_range_m / prm.column_radial_m)) + 1;
-    const std::uint32_t halves = azimuth_bins % 2 == 0 ? 2 : 1;
-    return {azimuth_bins, radial_bins,           prm.column_radial_m,
-            halves,       azimuth_bins / halves, azimuth_bins / halves * radial_bins};
+    const auto radial_bins = static_cast<std::uint32_t>(
+        std::min(std::ceil(max_range_m / prm.column_radial_m) + 1.f, 65535.f));
+    return {azimuth_bins, radial_bins, prm.column_radial_m};
   }
-  std::size_t size() const { return static_cast<std::size_t>(azimuth_bins) * radial_bins; }
-  /// The cell of a range (m, >= 0, finite or +infinity) and an azimuth in [0, 1) turns.
-  /// Branch-free and in 32-bit integers (validate() caps the grid at 5e7 cells), so a loop over
-  /// points vectorises. The range is clamped as a float: beyond ~8.6e8 m (or infinite, when hypot
-  /// overflows) the cast would be undefined.
+  /// The packed cell (range bin << 16 | azimuth bin) of a range (m, >= 0, finite or +infinity) and
+  /// an azimuth in [0, 1) turns. Branch-free, so a loop over points vectorises. The range is
+  /// clamped as a float: for a huge or infinite range the cast would be undefined.
   std::uint32_t cell(float range, float azimuth_turns) const {
     const auto radial =
         static_cast<std::int32_t>(std::min(range / radial_m, static_cast<float>(radial_bins - 1)));
     const auto azimuth =
         std::min(static_cast<std::int32_t>(azimuth_turns * static_cast<float>(azimuth_bins)),
                  static_cast<std::int32_t>(azimuth_bins - 1));
-    const auto per_half = static_cast<std::int32_t>(bins_per_half);
-    const bool second = halves == 2 && azimuth >= per_half;
-    const std::int32_t in_half = second ? azimuth - per_half : azimuth;
-    return (second ? cells_per_half : 0u) + static_cast<std::uint32_t>(radial * per_half + in_half);
+    return static_cast<std::uint32_t>(radial) << 16 | static_cast<std::uint32_t>(azimuth);
   }
 };
 
@@ -501,82 +490,62 @@ void area_heights(const AreaContext& ctx, const Plane& plane, std::uint32_t begi
   }
 }
 
-// Step 5: a point is ground when it lies within the distance threshold above its area's plane, not
-// deeper below it than max_depth_below_m, and (column check) not at the foot of a vertical
-// structure: a wall's or a tyre's lowest returns lie within the threshold of the ground too, but in
-// their column the next return above the threshold follows closely. Reads the heights
-// area_heights() left, in area order; the labels go back to entry order.
-void classify(const AreaContext& ctx, const ColumnGrid& column_grid, float beam_spacing_deg,
-              int threads, Workspace& ws, std::vector<std::uint8_t>& ground) {
-  const float gap_per_metre = ctx.params.column_gap_beams * beam_spacing_deg * kDegToRad;
+// Step 5 for one area, right after its fit and heights: a point is ground when it lies within the
+// distance threshold above the area's plane, not deeper below it than max_depth_below_m, and
+// (column check) not at the foot of a vertical structure: a wall's or a tyre's lowest returns lie
+// within the threshold of the ground too, but in their column the next return above the threshold
+// follows closely. A vertical structure's returns share their projection, and so their area: the
+// columns are gathered per area, on a grid covering the bins the area's points span (a few thousand
+// cells, in the thread's cache), never across areas. Writes the labels of the area's entries.
+void label_area(const AreaContext& ctx, float gap_per_metre, std::uint32_t begin, std::uint32_t end,
+                Workspace& ws, AreaScratch& scratch, std::uint8_t* labels) {
   const PlaneFitParams& prm = ctx.params;
-  const AreaGroups& groups = ws.groups;
-  const auto positions = static_cast<std::int64_t>(groups.entries.size());
-  ground.assign(ws.area_ids.size(), 0);  // non-finite entries are in no area: never ground
+  const float* heights = ws.heights.data();
+  const std::uint32_t* entries = ws.groups.entries.data();
+  const float threshold = prm.distance_threshold_m, depth = -prm.max_depth_below_m;
+  if (!prm.enable_column_check) {
+    for (std::uint32_t k = begin; k < end; ++k)
+      labels[entries[k]] = (heights[k] < threshold) & (heights[k] > depth);
+    return;
+  }
+  const std::uint32_t* cells = ws.area_column.data();
   const float* x = ws.area_points.x.data();
   const float* y = ws.area_points.y.data();
-  const float* heights = ws.heights.data();
-
-  const bool columns = prm.enable_column_check;
-  const std::uint32_t* column_of = ws.area_column.data();
-  float* column_floor = ws.column_floor.data();
-  // The column scatters below update cells shared between positions: one thread per half of the
-  // grid (ColumnGrid), each skipping the positions whose cell is in the other half. Positions come
-  // area by area, so the halves alternate in long runs and the skip is well predicted. The result
-  // is order-free (a minimum), so it does not depend on the split.
-  const int column_threads = threads > 1 && column_grid.halves == 2 ? 2 : 1;
-  auto for_own_cells = [&](auto&& body) {
-    detail::parallel_for(column_threads, column_threads, [&](std::int64_t half) {
-      const std::uint32_t low = column_threads == 1 ? 0u : half * column_grid.cells_per_half;
-      const std::uint32_t high =
-          column_threads == 1 || half == 1 ? ~0u : column_grid.cells_per_half;
-      for (std::int64_t k = 0; k < positions; ++k) {
-        const std::uint32_t cell = column_of[k];
-        if (cell >= low && cell < high) body(k, cell);
-      }
-    });
-  };
-  if (columns) {
-    const float threshold = prm.distance_threshold_m, cap = prm.column_cap_m;
-    constexpr float kNone = std::numeric_limits<float>::infinity();
-    // Branch-free within a half: which heights count follows the scene, not a pattern a branch
-    // predictor learns. Every cell holds +infinity on entry (see the reset below).
-    for_own_cells([&](std::int64_t k, std::uint32_t cell) {
-      const float height = heights[k];
-      const bool counts = (height >= threshold) & (height < cap);  // false for NaN
-      column_floor[cell] = std::min(column_floor[cell], counts ? height : kNone);
-    });
+  // The bins the area spans (branch-free minima and maxima).
+  std::uint32_t radial_min = 0xFFFF, radial_max = 0, azimuth_min = 0xFFFF, azimuth_max = 0;
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const std::uint32_t radial = cells[k] >> 16, azimuth = cells[k] & 0xFFFF;
+    radial_min = std::min(radial_min, radial), radial_max = std::max(radial_max, radial);
+    azimuth_min = std::min(azimuth_min, azimuth), azimuth_max = std::max(azimuth_max, azimuth);
   }
-  const std::uint32_t* entries = groups.entries.data();
-  std::uint8_t* labels = ground.data();
-  const float threshold = prm.distance_threshold_m, depth = -prm.max_depth_below_m;
-  const float min_gap = prm.column_gap_m;
-  detail::parallel_for(positions, threads, [&](std::int64_t k) {
+  const std::uint32_t width = azimuth_max - azimuth_min + 1;
+  const std::size_t size = static_cast<std::size_t>(radial_max - radial_min + 1) * width;
+  if (scratch.column_floor.size() < size) scratch.column_floor.resize(size);
+  float* floor = scratch.column_floor.data();
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  std::fill(floor, floor + size, kNone);
+  auto local = [&](std::uint32_t cell) {
+    return ((cell >> 16) - radial_min) * width + ((cell & 0xFFFF) - azimuth_min);
+  };
+  // The lowest height above the threshold (and under the cap) in each column. Branch-free: which
+  // heights count follows the scene, not a pattern a branch predictor learns.
+  const float cap = prm.column_cap_m;
+  for (std::uint32_t k = begin; k < end; ++k) {
     const float height = heights[k];
-    bool is_ground = (height < threshold) & (height > depth);
-    if (columns) {
-      // The lowest non-ground return of the column right above the candidate: a surface rising
-      // from it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The
-      // gap a rising surface leaves grows with range: successive beams hit it range x beam
-      // spacing apart.
-      const float range = std::sqrt(x[k] * x[k] + y[k] * y[k]);
-      const float gap = std::max(min_gap, gap_per_metre * range);
-      is_ground &= column_floor[column_of[k]] - height >= gap;
-    }
-    labels[entries[k]] = is_ground;
-  });
-  // Back to +infinity for the next call. A scan of many points touches cells all over the grid, and
-  // a plain fill of it (a memset's speed) costs less than revisiting every point's cell; a small
-  // scan resets only the cells it touched.
-  if (columns) {
-    if (static_cast<std::size_t>(positions) * 4 > ws.column_floor.size()) {
-      std::fill(ws.column_floor.begin(), ws.column_floor.end(),
-                std::numeric_limits<float>::infinity());
-    } else {
-      for_own_cells([&](std::int64_t, std::uint32_t cell) {
-        column_floor[cell] = std::numeric_limits<float>::infinity();
-      });
-    }
+    const bool counts = (height >= threshold) & (height < cap);  // false for NaN
+    float& lowest = floor[local(cells[k])];
+    lowest = std::min(lowest, counts ? height : kNone);
+  }
+  const float min_gap = prm.column_gap_m;
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const float height = heights[k];
+    // The lowest non-ground return of the column right above the candidate: a surface rising from
+    // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The gap a
+    // rising surface leaves grows with range: successive beams hit it range x beam spacing apart.
+    const float range = std::sqrt(x[k] * x[k] + y[k] * y[k]);
+    const float gap = std::max(min_gap, gap_per_metre * range);
+    labels[entries[k]] =
+        (height < threshold) & (height > depth) & (floor[local(cells[k])] - height >= gap);
   }
 }
 
@@ -634,11 +603,8 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   const int threads = detail::resolve_thread_count(params.num_threads);
   if (ws.scratch.size() < static_cast<std::size_t>(threads)) ws.scratch.resize(threads);
 
-  // Steps 0-1: the coordinates into columns, area division, then a counting sort by area.
+  // Step 1: area division, then a counting sort by area.
   const ColumnGrid columns = ColumnGrid::make(params, grid.max_range_m());
-  // Every cell +infinity between calls (classify() restores the cells it touches).
-  if (ws.column_floor.size() != columns.size())
-    ws.column_floor.assign(columns.size(), std::numeric_limits<float>::infinity());
   // steady_clock: a few tens of nanoseconds per reading, six readings per call.
   using Clock = std::chrono::steady_clock;
   auto since = [](Clock::time_point& start) {
@@ -654,9 +620,15 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   sort_into_areas(points, map, grid.area_count(), threads, ws);
   step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
+  // The column check's gap (step 5) needs the beam spacing before the first area is labelled.
+  result.beam_spacing_deg = params.beam_spacing_deg > 0.f
+                                ? params.beam_spacing_deg
+                                : estimate_beam_spacing(points, map, ws.elevation_histogram);
+  const float gap_per_metre = params.column_gap_beams * result.beam_spacing_deg * kDegToRad;
+  step_ms.beam_ms = since(mark);
 
-  // Steps 2-4, ring by ring from the sensor outwards: each area is screened against the plane of
-  // its nearer neighbour, so the rings run in order and the sectors of a ring in parallel.
+  // Steps 2-5, area by area from the sensor outwards: each area is screened against the plane of
+  // its nearer neighbour, fitted, and its points labelled.
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
   AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m()};
   const Plane prior = estimate_ground_prior(ctx, grid, ws, ws.scratch[0], ws.prior_sample);
@@ -667,6 +639,8 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
 
   result.planes.assign(grid.area_count(), Plane{});
   if (ws.heights.size() < ws.groups.entries.size()) ws.heights.resize(ws.groups.entries.size());
+  result.ground.assign(map.entry_count, 0);  // non-finite entries are in no area: never ground
+  std::uint8_t* labels = result.ground.data();
   auto fit_one = [&](std::uint32_t ring, std::uint32_t area, AreaScratch& scratch) {
     const std::uint32_t begin = ws.groups.begin(area), end = ws.groups.end(area);
     // An empty area still passes its neighbour's plane on outwards (as kEmpty), so the chain of
@@ -679,6 +653,7 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
     result.planes[area] =
         fit_area(ctx, ws.area_points.view(begin, end - begin), neighbour, scratch);
     area_heights(ctx, result.planes[area], begin, end, ws);
+    label_area(ctx, gap_per_metre, begin, end, ws, scratch, labels);
   };
   const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());
   if (threads > 1 && wedges_are_independent(grid, ws.nearer_neighbour, threads)) {
@@ -706,14 +681,6 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   }
 
   step_ms.fits_ms = since(mark);
-
-  // Step 5.
-  result.beam_spacing_deg = params.beam_spacing_deg > 0.f
-                                ? params.beam_spacing_deg
-                                : estimate_beam_spacing(points, map, ws.elevation_histogram);
-  step_ms.beam_ms = since(mark);
-  classify(ctx, columns, result.beam_spacing_deg, threads, ws, result.ground);
-  step_ms.classify_ms = since(mark);
 }
 
 SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params,

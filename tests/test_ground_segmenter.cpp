@@ -179,10 +179,10 @@ TEST(GroundSegmenter, ReportsEachStepsTime) {
   const sim::Scan scan = sim::simulate(sim::scenario("urban_flat"), kSeed);
   const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
   const SegmentationResult::StepTimes& t = result.step_ms;
-  for (const double ms : {t.areas_ms, t.sort_ms, t.prior_ms, t.fits_ms, t.beam_ms, t.classify_ms})
+  for (const double ms : {t.areas_ms, t.sort_ms, t.beam_ms, t.prior_ms, t.fits_ms})
     EXPECT_TRUE(ms >= 0.0 && ms < 60'000.0) << ms;
   // A 100k-point scan takes measurable time in its per-point steps.
-  EXPECT_GT(t.areas_ms + t.fits_ms + t.classify_ms, 0.0);
+  EXPECT_GT(t.areas_ms + t.fits_ms, 0.0);
 }
 
 TEST(GroundSegmenter, WorkspaceReuseGivesIdenticalResultsAndStopsAllocating) {

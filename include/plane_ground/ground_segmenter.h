@@ -34,12 +34,12 @@ struct SegmentationResult {
   /// Wall time of each step of the call (milliseconds): where the time goes, for profiling
   /// (plane_ground_bench reports it). The only part of a result that varies from call to call.
   struct StepTimes {
-    double areas_ms = 0;     ///< steps 0-1: coordinates gathered, polar conversion, area, column
-    double sort_ms = 0;      ///< counting sort of the points into area order
-    double prior_ms = 0;     ///< the first ring's ground prior
-    double fits_ms = 0;      ///< steps 2-4: every area's screened, iterated fit
-    double beam_ms = 0;      ///< beam spacing estimate (0 when the parameter gives it)
-    double classify_ms = 0;  ///< step 5: heights, column check, labels
+    double areas_ms = 0;  ///< step 1: polar conversion, area and column cell per point
+    double sort_ms = 0;   ///< counting sort of the points into area order
+    double beam_ms = 0;   ///< beam spacing estimate (0 when the parameter gives it)
+    double prior_ms = 0;  ///< the first ring's ground prior
+    double fits_ms = 0;   ///< steps 2-5 per area: screened, iterated fit; heights; column check;
+                          ///< labels
   } step_ms;
 };
 
@@ -59,10 +59,11 @@ struct CoordinateColumns {
 /// Per-thread buffers of the area fits: the area's candidate fitting points as columns. The
 /// buffers only grow (`count` says how much is in use), so steady state allocates nothing.
 struct AreaScratch {
-  std::vector<float> x, y, z;  ///< coordinates (m)
-  std::vector<float> height;   ///< height above the predicted ground (m)
-  std::vector<float> lowest;   ///< copy of `height` for a large lowest-point selection
-  std::size_t count = 0;       ///< candidates in use
+  std::vector<float> x, y, z;       ///< coordinates (m)
+  std::vector<float> height;        ///< height above the predicted ground (m)
+  std::vector<float> lowest;        ///< copy of `height` for a large lowest-point selection
+  std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
+  std::size_t count = 0;            ///< candidates in use
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
     if (x.size() < n) x.resize(n), y.resize(n), z.resize(n), height.resize(n), lowest.resize(n);
@@ -87,13 +88,11 @@ struct Workspace {
   /// Per area: the nearer ring's area at its centre azimuth (kNoArea in the first ring).
   std::vector<std::uint32_t> nearer_neighbour;
   CoordinateColumns area_points;           ///< per position in area order (m)
-  std::vector<std::uint32_t> area_column;  ///< per position in area order: column cell
+  std::vector<std::uint32_t> area_column;  ///< per position in area order: column cell (range
+                                           ///< bin << 16 | azimuth bin)
   std::vector<float> heights;              ///< per position in area order: height above the
                                            ///< area's plane (m), NaN when not classified
   std::vector<AreaScratch> scratch;        ///< per-thread buffers of the area fits
-  /// Per cell of the vertical check's column grid: the lowest height above the distance threshold
-  /// this scan (m). +infinity between calls: a call resets the cells it touched.
-  std::vector<float> column_floor;
   std::vector<std::uint32_t> elevation_histogram;  ///< beam spacing estimate
   CoordinateColumns prior_sample;  ///< first-ring points the ground prior is fitted to
 };
