@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -620,19 +621,36 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   sort_into_areas(points, map, grid.area_count(), threads, ws);
   step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
-  // The column check's gap (step 5) needs the beam spacing before the first area is labelled.
-  result.beam_spacing_deg = params.beam_spacing_deg > 0.f
-                                ? params.beam_spacing_deg
-                                : estimate_beam_spacing(points, map, ws.elevation_histogram);
+  // The column check's gap (step 5) needs the beam spacing before the first area is labelled, and
+  // the fits need the ground prior. The two are independent: with two threads they run side by
+  // side (each timed on its own).
+  Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
+  AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m()};
+  Plane prior;
+  std::exception_ptr failure;  // an exception must not leave an OpenMP region
+  detail::parallel_for(2, std::min(threads, 2), [&](std::int64_t task) {
+    Clock::time_point start = Clock::now();
+    try {
+      if (task == 0) {
+        prior = estimate_ground_prior(ctx, grid, ws, ws.scratch[0], ws.prior_sample);
+        step_ms.prior_ms = since(start);
+      } else {
+        result.beam_spacing_deg = params.beam_spacing_deg > 0.f
+                                      ? params.beam_spacing_deg
+                                      : estimate_beam_spacing(points, map, ws.elevation_histogram);
+        step_ms.beam_ms = since(start);
+      }
+    } catch (...) {
+#pragma omp critical(plane_ground_prior_failure)
+      failure = std::current_exception();
+    }
+  });
+  if (failure) std::rethrow_exception(failure);
+  since(mark);
   const float gap_per_metre = params.column_gap_beams * result.beam_spacing_deg * kDegToRad;
-  step_ms.beam_ms = since(mark);
 
   // Steps 2-5, area by area from the sensor outwards: each area is screened against the plane of
   // its nearer neighbour, fitted, and its points labelled.
-  Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
-  AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m()};
-  const Plane prior = estimate_ground_prior(ctx, grid, ws, ws.scratch[0], ws.prior_sample);
-  step_ms.prior_ms = since(mark);
   if (params.estimate_reference_normal && prior.status == AreaStatus::kFitted)
     reference = prior.normal;
   result.reference_normal = reference;
