@@ -44,41 +44,21 @@
 #include <plane_ground/cloud_io.h>
 #include <plane_ground/io.h>
 
+#include "scratch_dir_test.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-class BadFiles : public ::testing::Test {
+class BadFiles : public plane_ground::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    // PCL's readers log their own PCL_ERROR lines for the corrupt files below; they are expected.
-    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("plane_ground_bad_files_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    pcl::console::setVerbosityLevel(pcl::console::L_INFO);
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
+  BadFiles() : ScratchDirTest("plane_ground_bad_files") {}
 
-  std::string write(const std::string& name, const std::string& bytes) const {
-    const fs::path path = dir_ / name;
-    std::ofstream(path, std::ios::binary)
-        .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    return path.string();
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   std::vector<std::string> listing() const {
     std::vector<std::string> names;
     for (const auto& entry : fs::directory_iterator(dir_)) names.push_back(entry.path().filename());
     return names;
   }
-
-  fs::path dir_;
 };
 
 // Asserts that `call` throws std::runtime_error whose message contains `file` and `problem`.

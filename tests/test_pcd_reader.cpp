@@ -27,6 +27,7 @@
 #include <plane_ground/cloud_io.h>
 
 #include "pcd_reader.h"
+#include "scratch_dir_test.h"
 
 namespace {
 
@@ -34,28 +35,9 @@ namespace fs = std::filesystem;
 using plane_ground::pcd::lzf_decompress;
 using plane_ground::pcd::read_pcd;
 
-class PcdReader : public ::testing::Test {
+class PcdReader : public plane_ground::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    // PCL's reader and writer log warnings (no HEIGHT, empty clouds): expected here.
-    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("plane_ground_pcd_reader_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    pcl::console::setVerbosityLevel(pcl::console::L_INFO);
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(path(name), std::ios::binary)
-        .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    return path(name);
-  }
+  PcdReader() : ScratchDirTest("plane_ground_pcd_reader") {}
 
   // Reads `file` with PCL's reader and ours and expects the same cloud.
   static void expect_same_as_pcl(const std::string& file) {
@@ -110,8 +92,6 @@ class PcdReader : public ::testing::Test {
     ASSERT_EQ(writer.writeBinaryCompressed(path(name + "_c.pcd"), blob, origin, orientation), 0);
     for (const char* kind : {"_a.pcd", "_b.pcd", "_c.pcd"}) expect_same_as_pcl(path(name + kind));
   }
-
-  fs::path dir_;
 };
 
 // Asserts that `call` throws std::runtime_error whose message starts with `file`, contains

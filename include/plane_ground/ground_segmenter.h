@@ -61,7 +61,7 @@ struct CoordinateColumns {
 struct AreaScratch {
   std::vector<float> x, y, z;       ///< coordinates (m)
   std::vector<float> height;        ///< height above the predicted ground (m)
-  std::vector<float> lowest;        ///< copy of `height` for a large lowest-point selection
+  std::vector<float> lowest;        ///< the lowest-point selection's candidates
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
   std::size_t count = 0;            ///< candidates in use
   /// Makes room for n candidates (keeps what is there).
@@ -100,8 +100,7 @@ struct Workspace {
 /// Segments ground (DESIGN.md "The method", steps 1-5).
 /// @param points  the cloud, metres, sensor frame, z up
 /// @param indices entries to segment (nullptr data = every point); duplicates are segmented as
-/// often
-///                as they appear
+///                often as they appear
 /// @param params  validated on entry
 /// @param workspace reusable buffers
 /// @param result  filled (resized to the entry count and the area count)
