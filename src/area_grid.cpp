@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "fast_math.h"
+#include "parallel.h"
 
 namespace plane_ground {
 
@@ -109,25 +110,44 @@ std::uint32_t AreaGrid::area_at(std::uint32_t ring_index, float azimuth) const {
   return ring.first_area + sector;
 }
 
+void AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n, std::uint32_t area_count,
+                       std::uint32_t slices, int threads) {
+  cursors.assign(static_cast<std::size_t>(slices) * area_count, 0);
+  // Counted run by run (see place_slice()): a run's length is added once instead of one increment
+  // per entry, each of which would wait for the previous one's store.
+  detail::parallel_for(slices, threads, [&](std::int64_t s) {
+    const auto slice = static_cast<std::uint32_t>(s);
+    std::uint32_t* counts = cursors.data() + static_cast<std::size_t>(slice) * area_count;
+    const std::uint32_t end = slice_begin(n, slice + 1, slices);
+    for (std::uint32_t e = slice_begin(n, slice, slices); e < end;) {
+      const std::uint32_t area = area_ids[e];
+      const std::uint32_t run_start = e;
+      while (++e < end && area_ids[e] == area) {
+      }
+      if (area != AreaGrid::kNoArea) counts[area] += e - run_start;
+    }
+  });
+  // Exclusive prefix sums, area by area and within an area slice by slice.
+  offsets.resize(static_cast<std::size_t>(area_count) + 1);
+  std::uint32_t total = 0;
+  for (std::uint32_t a = 0; a < area_count; ++a) {
+    offsets[a] = total;
+    for (std::uint32_t slice = 0; slice < slices; ++slice) {
+      std::uint32_t& cursor = cursors[static_cast<std::size_t>(slice) * area_count + a];
+      const std::uint32_t here = cursor;
+      cursor = total;
+      total += here;
+    }
+  }
+  offsets[area_count] = total;
+  entries.resize(total);
+}
+
 void AreaGroups::build(const std::vector<std::uint32_t>& area_ids, std::uint32_t area_count) {
-  offsets.assign(static_cast<std::size_t>(area_count) + 1, 0);
-  std::uint32_t grouped = 0;
-  for (const std::uint32_t area : area_ids) {
-    if (area == AreaGrid::kNoArea) continue;
-    ++offsets[area + 1];
-    ++grouped;
-  }
-  for (std::uint32_t a = 0; a < area_count; ++a) offsets[a + 1] += offsets[a];
-  entries.resize(grouped);
-  // Second pass writes each entry at its area's next free slot; `offsets[a]` is used as the cursor
-  // and restored afterwards by shifting, which saves a second offsets array.
-  for (std::uint32_t e = 0; e < area_ids.size(); ++e) {
-    const std::uint32_t area = area_ids[e];
-    if (area == AreaGrid::kNoArea) continue;
-    entries[offsets[area]++] = e;
-  }
-  for (std::uint32_t a = area_count; a > 0; --a) offsets[a] = offsets[a - 1];
-  offsets[0] = 0;
+  const auto n = static_cast<std::uint32_t>(area_ids.size());
+  count(area_ids.data(), n, area_count, 1, 1);
+  place_slice(area_ids.data(), n, area_count, 0, 1,
+              [this](std::uint32_t e, std::uint32_t position) { entries[position] = e; });
 }
 
 }  // namespace plane_ground

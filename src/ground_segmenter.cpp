@@ -102,77 +102,30 @@ void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& 
 
 // The entries grouped by area (a stable counting sort: ascending within an area, so the order is
 // deterministic), with their coordinates and columns moved into the same area order. With several
-// threads each takes a contiguous slice of the entries, counts it, and places it after the slices
-// before it within every area: the same order as one thread's.
+// threads each takes a contiguous slice of the entries (AreaGroups::count() / place_slice()): the
+// same order as one thread's.
 void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t area_count,
                      int threads, Workspace& ws) {
   AreaGroups& groups = ws.groups;
   const std::uint32_t* area_ids = ws.area_ids.data();
   const auto n = static_cast<std::uint32_t>(ws.area_ids.size());
   const auto slices = static_cast<std::uint32_t>(std::max(1, threads));
-  // counts[slice * area_count + a]: the slice's entries in area a; then where they go.
-  ws.slice_counts.assign(static_cast<std::size_t>(slices) * area_count, 0);
-  std::uint32_t* counts = ws.slice_counts.data();
-  auto slice_begin = [&](std::uint32_t slice) {
-    return static_cast<std::uint32_t>(static_cast<std::uint64_t>(n) * slice / slices);
-  };
-  // Counted run by run: scans come beam by beam in azimuth order, so successive entries mostly
-  // share an area, and a run's length is added once instead of one increment per entry (each of
-  // which would wait for the previous one's store).
-  detail::parallel_for(slices, threads, [&](std::int64_t s) {
-    const auto slice = static_cast<std::uint32_t>(s);
-    std::uint32_t* slice_counts = counts + static_cast<std::size_t>(slice) * area_count;
-    const std::uint32_t end = slice_begin(slice + 1);
-    for (std::uint32_t e = slice_begin(slice); e < end;) {
-      const std::uint32_t area = area_ids[e];
-      const std::uint32_t run_start = e;
-      while (++e < end && area_ids[e] == area) {
-      }
-      if (area != AreaGrid::kNoArea) slice_counts[area] += e - run_start;
-    }
-  });
-  // Exclusive prefix sums, area by area and within an area slice by slice.
-  groups.offsets.resize(static_cast<std::size_t>(area_count) + 1);
-  std::uint32_t total = 0;
-  for (std::uint32_t a = 0; a < area_count; ++a) {
-    groups.offsets[a] = total;
-    for (std::uint32_t slice = 0; slice < slices; ++slice) {
-      std::uint32_t& count = counts[static_cast<std::size_t>(slice) * area_count + a];
-      const std::uint32_t here = count;
-      count = total;
-      total += here;
-    }
-  }
-  groups.offsets[area_count] = total;
-  groups.entries.resize(total);
+  groups.count(area_ids, n, area_count, slices, threads);
+  const std::uint32_t total = groups.offsets[area_count];
   ws.area_points.resize(total);
   if (ws.area_column.size() < total) ws.area_column.resize(total);
   float *sx = ws.area_points.x.data(), *sy = ws.area_points.y.data(), *sz = ws.area_points.z.data();
   std::uint32_t* entries = groups.entries.data();
   std::uint32_t* sorted_column = ws.area_column.data();
   const std::uint32_t* column_of = ws.column_of.data();
-  detail::parallel_for(slices, threads, [&](std::int64_t s) {
-    const auto slice = static_cast<std::uint32_t>(s);
-    std::uint32_t* cursors = counts + static_cast<std::size_t>(slice) * area_count;
-    const std::uint32_t end = slice_begin(slice + 1);
-    // The same runs: the cursor of the current run stays in a register.
-    std::uint32_t run_area = AreaGrid::kNoArea, cursor = 0;
-    for (std::uint32_t e = slice_begin(slice); e < end; ++e) {
-      const std::uint32_t area = area_ids[e];
-      if (area != run_area) {
-        if (run_area != AreaGrid::kNoArea) cursors[run_area] = cursor;
-        run_area = area;
-        if (area == AreaGrid::kNoArea) continue;
-        cursor = cursors[area];
-      } else if (area == AreaGrid::kNoArea) {
-        continue;
-      }
-      entries[cursor] = e;
-      const float* p = points.xyz(map.point(e));
-      sx[cursor] = p[0], sy[cursor] = p[1], sz[cursor] = p[2];
-      sorted_column[cursor] = column_of[e];
-      ++cursor;
-    }
+  detail::parallel_for(slices, threads, [&](std::int64_t slice) {
+    groups.place_slice(area_ids, n, area_count, static_cast<std::uint32_t>(slice), slices,
+                       [&](std::uint32_t e, std::uint32_t position) {
+                         entries[position] = e;
+                         const float* p = points.xyz(map.point(e));
+                         sx[position] = p[0], sy[position] = p[1], sz[position] = p[2];
+                         sorted_column[position] = column_of[e];
+                       });
   });
 }
 

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
@@ -16,6 +17,22 @@
 #include <pcl/console/print.h>
 
 namespace plane_ground::test {
+
+/// Runs `call`, which must throw std::runtime_error whose message names `file` and says
+/// `problem`; returns the message (empty when nothing was thrown), for checks of its form.
+template <typename Call>
+std::string expect_error(Call&& call, const std::string& file, const std::string& problem) {
+  try {
+    call();
+    ADD_FAILURE() << file << ": no error (expected '" << problem << "')";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file), std::string::npos) << "'" << what << "' does not name " << file;
+    EXPECT_NE(what.find(problem), std::string::npos) << "'" << what << "' does not say " << problem;
+    return what;
+  }
+  return {};
+}
 
 class ScratchDirTest : public ::testing::Test {
  protected:

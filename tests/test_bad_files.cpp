@@ -61,18 +61,7 @@ class BadFiles : public plane_ground::test::ScratchDirTest {
   }
 };
 
-// Asserts that `call` throws std::runtime_error whose message contains `file` and `problem`.
-template <typename Call>
-void expect_error(Call&& call, const std::string& file, const std::string& problem) {
-  try {
-    call();
-    ADD_FAILURE() << file << ": no error (expected '" << problem << "')";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file), std::string::npos) << "'" << what << "' does not name " << file;
-    EXPECT_NE(what.find(problem), std::string::npos) << "'" << what << "' does not say " << problem;
-  }
-}
+using plane_ground::test::expect_error;
 
 std::string floats(const std::vector<float>& values) {
   std::string bytes(values.size() * sizeof(float), '\0');

@@ -94,19 +94,13 @@ class PcdReader : public plane_ground::test::ScratchDirTest {
   }
 };
 
-// Asserts that `call` throws std::runtime_error whose message starts with `file`, contains
-// `problem` and is one line.
+// As plane_ground::test::expect_error, and the message starts with `file` and is one line.
 template <typename Call>
 void expect_error(Call&& call, const std::string& file, const std::string& problem) {
-  try {
-    call();
-    ADD_FAILURE() << file << ": no error (expected '" << problem << "')";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind(file + ": ", 0), 0u) << "'" << what << "' does not start with " << file;
-    EXPECT_NE(what.find(problem), std::string::npos) << "'" << what << "' does not say " << problem;
-    EXPECT_EQ(what.find('\n'), std::string::npos) << "'" << what << "' is not one line";
-  }
+  const std::string what = plane_ground::test::expect_error(call, file, problem);
+  if (what.empty()) return;  // already reported
+  EXPECT_EQ(what.rfind(file + ": ", 0), 0u) << "'" << what << "' does not start with " << file;
+  EXPECT_EQ(what.find('\n'), std::string::npos) << "'" << what << "' is not one line";
 }
 
 std::uint32_t next_random(std::uint32_t& state) {

@@ -81,10 +81,9 @@ struct Workspace {
   AreaGrid grid;
   AreaLayout grid_layout;  ///< the layout `grid` was built from (rebuilt when it changes)
   bool grid_valid = false;
-  std::vector<std::uint32_t> area_ids;      ///< per entry: area id, or AreaGrid::kNoArea
-  std::vector<std::uint32_t> column_of;     ///< per entry: column cell of the vertical check
-  AreaGroups groups;                        ///< entries by area (`groups.entries`: area order)
-  std::vector<std::uint32_t> slice_counts;  ///< counting sort: per thread's slice and area
+  std::vector<std::uint32_t> area_ids;   ///< per entry: area id, or AreaGrid::kNoArea
+  std::vector<std::uint32_t> column_of;  ///< per entry: column cell of the vertical check
+  AreaGroups groups;                     ///< entries by area (`groups.entries`: area order)
   /// Per area: the nearer ring's area at its centre azimuth (kNoArea in the first ring).
   std::vector<std::uint32_t> nearer_neighbour;
   CoordinateColumns area_points;           ///< per position in area order (m)
