@@ -424,19 +424,22 @@ float estimate_beam_spacing(const PointView& points, const EntryMap& map,
 
 // Step 5's first part, for one area right after its fit (while its points are in cache): each
 // point's height above the area's plane, NaN when it is not classified (out of the fitting range
-// with classify_out_of_range off).
+// with classify_out_of_range off), into scratch.plane_height: a per-thread buffer that stays in
+// cache, where a scan-long array would cost its write-back.
 void area_heights(const AreaContext& ctx, const Plane& plane, std::uint32_t begin,
-                  std::uint32_t end, Workspace& ws) {
-  const float* x = ws.area_points.x.data();
-  const float* y = ws.area_points.y.data();
-  const float* z = ws.area_points.z.data();
-  float* heights = ws.heights.data();
+                  std::uint32_t end, const Workspace& ws, AreaScratch& scratch) {
+  const float* x = ws.area_points.x.data() + begin;
+  const float* y = ws.area_points.y.data() + begin;
+  const float* z = ws.area_points.z.data() + begin;
+  const std::uint32_t n = end - begin;
+  if (scratch.plane_height.size() < n) scratch.plane_height.resize(n);
+  float* heights = scratch.plane_height.data();
   const float min_r2 = ctx.min_range_m * ctx.min_range_m;
   const float max_r2 = ctx.max_range_m * ctx.max_range_m;
   const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
   const bool everywhere = ctx.params.classify_out_of_range;
   constexpr float kNoHeight = std::numeric_limits<float>::quiet_NaN();
-  for (std::uint32_t k = begin; k < end; ++k) {
+  for (std::uint32_t k = 0; k < n; ++k) {
     const float r2 = x[k] * x[k] + y[k] * y[k];
     const bool in_range = everywhere | ((r2 >= min_r2) & (r2 < max_r2));
     const float height = nx * x[k] + ny * y[k] + nz * z[k] + d;
@@ -454,20 +457,22 @@ void area_heights(const AreaContext& ctx, const Plane& plane, std::uint32_t begi
 void label_area(const AreaContext& ctx, float gap_per_metre, std::uint32_t begin, std::uint32_t end,
                 Workspace& ws, AreaScratch& scratch, std::uint8_t* labels) {
   const PlaneFitParams& prm = ctx.params;
-  const float* heights = ws.heights.data();
-  const std::uint32_t* entries = ws.groups.entries.data();
+  // Indexed from the area's first position.
+  const std::uint32_t n = end - begin;
+  const float* heights = scratch.plane_height.data();
+  const std::uint32_t* entries = ws.groups.entries.data() + begin;
   const float threshold = prm.distance_threshold_m, depth = -prm.max_depth_below_m;
   if (!prm.enable_column_check) {
-    for (std::uint32_t k = begin; k < end; ++k)
+    for (std::uint32_t k = 0; k < n; ++k)
       labels[entries[k]] = (heights[k] < threshold) & (heights[k] > depth);
     return;
   }
-  const std::uint32_t* cells = ws.area_column.data();
-  const float* x = ws.area_points.x.data();
-  const float* y = ws.area_points.y.data();
+  const std::uint32_t* cells = ws.area_column.data() + begin;
+  const float* x = ws.area_points.x.data() + begin;
+  const float* y = ws.area_points.y.data() + begin;
   // The bins the area spans (branch-free minima and maxima).
   std::uint32_t radial_min = 0xFFFF, radial_max = 0, azimuth_min = 0xFFFF, azimuth_max = 0;
-  for (std::uint32_t k = begin; k < end; ++k) {
+  for (std::uint32_t k = 0; k < n; ++k) {
     const std::uint32_t radial = cells[k] >> 16, azimuth = cells[k] & 0xFFFF;
     radial_min = std::min(radial_min, radial), radial_max = std::max(radial_max, radial);
     azimuth_min = std::min(azimuth_min, azimuth), azimuth_max = std::max(azimuth_max, azimuth);
@@ -481,17 +486,16 @@ void label_area(const AreaContext& ctx, float gap_per_metre, std::uint32_t begin
   auto local = [&](std::uint32_t cell) {
     return ((cell >> 16) - radial_min) * width + ((cell & 0xFFFF) - azimuth_min);
   };
-  // The lowest height above the threshold (and under the cap) in each column. Branch-free: which
-  // heights count follows the scene, not a pattern a branch predictor learns.
+  // The lowest height above the threshold (and under the cap) in each column.
   const float cap = prm.column_cap_m;
-  for (std::uint32_t k = begin; k < end; ++k) {
+  for (std::uint32_t k = 0; k < n; ++k) {
     const float height = heights[k];
     const bool counts = (height >= threshold) & (height < cap);  // false for NaN
     float& lowest = floor[local(cells[k])];
     lowest = std::min(lowest, counts ? height : kNone);
   }
   const float min_gap = prm.column_gap_m;
-  for (std::uint32_t k = begin; k < end; ++k) {
+  for (std::uint32_t k = 0; k < n; ++k) {
     const float height = heights[k];
     // The lowest non-ground return of the column right above the candidate: a surface rising from
     // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The gap a
@@ -609,7 +613,6 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   result.reference_normal = reference;
 
   result.planes.assign(grid.area_count(), Plane{});
-  if (ws.heights.size() < ws.groups.entries.size()) ws.heights.resize(ws.groups.entries.size());
   result.ground.assign(map.entry_count, 0);  // non-finite entries are in no area: never ground
   std::uint8_t* labels = result.ground.data();
   auto fit_one = [&](std::uint32_t ring, std::uint32_t area, AreaScratch& scratch) {
@@ -623,7 +626,7 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
     }
     result.planes[area] =
         fit_area(ctx, ws.area_points.view(begin, end - begin), neighbour, scratch);
-    area_heights(ctx, result.planes[area], begin, end, ws);
+    area_heights(ctx, result.planes[area], begin, end, ws, scratch);
     label_area(ctx, gap_per_metre, begin, end, ws, scratch, labels);
   };
   const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());

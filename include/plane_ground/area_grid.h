@@ -61,11 +61,12 @@ class AreaGrid {
 
   /// Ring index of a projection distance r (metres), clamped to the first / last ring.
   std::uint32_t ring_of(float r) const {
+    // 32-bit conversions (the slot count is at most about 1e6): a 64-bit unsigned one costs a
+    // branch per call. NaN and negative ranges take slot 0.
     const float scaled = r * inverse_slot_m_;
-    const std::size_t last = ring_slots_.size() - 1;
-    const std::size_t slot =
-        scaled > 0.f ? std::min(static_cast<std::size_t>(std::min(scaled, 1e9f)), last) : 0;
-    const RingSlot& s = ring_slots_[slot];
+    const auto last = static_cast<float>(ring_slots_.size() - 1);
+    const auto slot = scaled > 0.f ? static_cast<std::int32_t>(std::min(scaled, last)) : 0;
+    const RingSlot& s = ring_slots_[static_cast<std::size_t>(slot)];
     return s.ring + (r >= s.boundary ? 1u : 0u);
   }
   /// Sector index of a point's azimuth within a ring of `sectors` sectors.
@@ -77,9 +78,11 @@ class AreaGrid {
   /// turn in [0, 1). Same rules as area_of().
   std::uint32_t area_of_polar(float r, float azimuth_turns) const {
     const Ring& ring = rings_[ring_of(r)];
-    auto sector = static_cast<std::uint32_t>(azimuth_turns * static_cast<float>(ring.sectors));
-    if (sector >= ring.sectors) sector = ring.sectors - 1;
-    return ring.first_area + sector;
+    // Signed 32-bit conversions (a layout holds at most 1e7 areas), as in ring_of().
+    const auto sectors = static_cast<std::int32_t>(ring.sectors);
+    const auto sector = std::min(
+        static_cast<std::int32_t>(azimuth_turns * static_cast<float>(sectors)), sectors - 1);
+    return ring.first_area + static_cast<std::uint32_t>(sector);
   }
   /// Ring of an area id.
   std::uint32_t ring_of_area(std::uint32_t area) const { return ring_of_area_[area]; }

@@ -62,6 +62,7 @@ struct AreaScratch {
   std::vector<float> x, y, z;       ///< coordinates (m)
   std::vector<float> height;        ///< height above the predicted ground (m)
   std::vector<float> lowest;        ///< the lowest-point selection's candidates
+  std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
   std::size_t count = 0;            ///< candidates in use
   /// Makes room for n candidates (keeps what is there).
@@ -89,8 +90,6 @@ struct Workspace {
   CoordinateColumns area_points;           ///< per position in area order (m)
   std::vector<std::uint32_t> area_column;  ///< per position in area order: column cell (range
                                            ///< bin << 16 | azimuth bin)
-  std::vector<float> heights;              ///< per position in area order: height above the
-                                           ///< area's plane (m), NaN when not classified
   std::vector<AreaScratch> scratch;        ///< per-thread buffers of the area fits
   std::vector<std::uint32_t> elevation_histogram;  ///< beam spacing estimate
   CoordinateColumns prior_sample;  ///< first-ring points the ground prior is fitted to
