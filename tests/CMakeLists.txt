@@ -66,6 +66,8 @@ target_link_libraries(test_bad_input PRIVATE plane_ground_sim)
 plane_ground_add_test(test_bad_files test_bad_files.cpp)
 plane_ground_add_test(test_pcd_reader test_pcd_reader.cpp)
 target_include_directories(test_pcd_reader PRIVATE ${PROJECT_SOURCE_DIR}/src)  # pcd_reader.h
+plane_ground_add_test(test_parallel test_parallel.cpp)
+target_include_directories(test_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src)  # parallel.h
 plane_ground_add_test(test_concurrency test_concurrency.cpp)
 target_link_libraries(test_concurrency PRIVATE plane_ground_sim)
 if(PLANE_GROUND_BUILD_EXAMPLES)
