@@ -7,6 +7,15 @@
 
 #include <cmath>
 
+/// On the hot loops' functions: an AVX2 copy beside the baseline one, chosen at load time by the
+/// CPU (GCC's function multi-versioning). AVX2 without FMA: every operation rounds as the
+/// baseline's does and the loops keep their order, so both copies give the same bits.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define PLANE_GROUND_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define PLANE_GROUND_VECTOR_CLONES
+#endif
+
 namespace plane_ground::detail {
 
 /// atan(t) on [0, 1] as an odd polynomial (max error 1.7e-6 rad).

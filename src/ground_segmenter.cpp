@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -63,41 +62,100 @@ struct ColumnGrid {
 // the table lookups of the area follow from the block's ranges and azimuths. Only the ids are
 // stored: the counting sort reads the cloud once more, which costs less memory traffic than a
 // copy of every coordinate.
+constexpr std::int64_t kBlock = 256;
+
+// The elevation histogram the beam spacing is read from (estimate_beam_spacing()): 0.1-degree bins
+// over -45 .. +45 degrees, filled from every `stride`-th entry (entry number a multiple of it).
+// About kSamples entries are plenty, and the stride is odd: scans are often stored firing by
+// firing, beams interleaved in groups of a power of two, and an even stride would see only every
+// other beam (and double the spacing).
+struct ElevationBins {
+  static constexpr float kBinDeg = 0.1f, kLowestDeg = -45.f;
+  static constexpr int kBins = 900;
+  static constexpr std::size_t kSamples = 16384;
+  static std::size_t stride(std::size_t entry_count) {
+    return std::max<std::size_t>(1, entry_count / kSamples) | 1u;
+  }
+};
+
+// One block of step 1 (at most kBlock entries from `first`): coordinates gathered into columns,
+// then a vector loop for the polar conversion and columns, then the areas' table lookups. With a
+// `histogram`, the block's entries at multiples of `stride` are added to it (ElevationBins), from
+// the coordinates and ranges already at hand.
+PLANE_GROUND_VECTOR_CLONES
+void polar_block(const PointView& points, const EntryMap& map, std::size_t first, std::size_t n,
+                 const AreaGrid& grid, const ColumnGrid& columns, std::uint32_t* area_ids,
+                 std::uint32_t* column_of, std::size_t stride, std::uint32_t* histogram) {
+  float x[kBlock], y[kBlock], z[kBlock];
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = points.xyz(map.point(first + i));
+    x[i] = p[0], y[i] = p[1], z[i] = p[2];
+  }
+  float range[kBlock], turns[kBlock];
+  std::uint8_t finite[kBlock];
+  for (std::size_t i = 0; i < n; ++i) {
+    const float px = x[i], py = y[i], pz = z[i];
+    // |v| <= max finds NaN and infinity in one comparison per coordinate.
+    constexpr float kMax = std::numeric_limits<float>::max();
+    const bool ok = (std::fabs(px) <= kMax) & (std::fabs(py) <= kMax) & (std::fabs(pz) <= kMax);
+    // Non-finite entries take the origin's area and column (valid ones), then are marked
+    // kNoArea below; so no lane converts a NaN to an integer.
+    const float r = ok ? std::sqrt(px * px + py * py) : 0.f;
+    const float t = ok ? detail::azimuth_turns(px, py) : 0.f;
+    range[i] = r, turns[i] = t, finite[i] = ok;
+    column_of[i] = columns.cell(r, t);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t area = grid.area_of_polar(range[i], turns[i]);
+    area_ids[i] = finite[i] ? area : AreaGrid::kNoArea;
+  }
+  if (histogram == nullptr) return;
+  // The sampled entries' elevations as a vector loop; the increments follow.
+  using B = ElevationBins;
+  float sampled_range[kBlock], sampled_z[kBlock];
+  int bins[kBlock];
+  std::size_t m = 0;
+  for (std::size_t i = (stride - first % stride) % stride; i < n; i += stride, ++m)
+    sampled_range[m] = range[i], sampled_z[m] = z[i];
+  for (std::size_t k = 0; k < m; ++k) {
+    const float r = sampled_range[k], height = sampled_z[k];
+    // Only beyond 5 m (nearer returns are skewed by the lasers' offsets from the sensor origin)
+    // and finite (non-finite entries have range 0). The ratio is taken on 1 elsewhere, so no lane
+    // divides by zero or overflows the cast.
+    const bool use = (r > 5.f) & (r <= std::numeric_limits<float>::max());
+    const float elevation_deg = detail::atan_fast(use ? height / r : 0.f) * (1.f / kDegToRad);
+    const float bin = (elevation_deg - B::kLowestDeg) / B::kBinDeg;
+    bins[k] = use ? static_cast<int>(bin) : -1;
+  }
+  for (std::size_t k = 0; k < m; ++k)
+    if (bins[k] >= 0 && bins[k] < B::kBins) ++histogram[bins[k]];
+}
+
 void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
-                  const ColumnGrid& columns, int threads, Workspace& ws) {
+                  const ColumnGrid& columns, bool with_histogram, int threads, Workspace& ws) {
   ws.area_ids.resize(map.entry_count);
   ws.column_of.resize(map.entry_count);
-  constexpr std::int64_t kBlock = 256;
   const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
   std::uint32_t* area_ids = ws.area_ids.data();
   std::uint32_t* column_of = ws.column_of.data();
+  // One elevation histogram per thread, summed in thread order (integers: exact in any order).
+  const auto rows = static_cast<std::size_t>(std::max(1, threads));
+  constexpr auto kBins = static_cast<std::size_t>(ElevationBins::kBins);
+  ws.elevation_histogram.assign(with_histogram ? rows * kBins : 0, 0);
+  const std::size_t stride = ElevationBins::stride(map.entry_count);
   detail::parallel_for(blocks, threads, [&](std::int64_t block) {
     const std::size_t first = static_cast<std::size_t>(block * kBlock);
     const std::size_t n = std::min<std::size_t>(kBlock, map.entry_count - first);
-    float x[kBlock], y[kBlock], z[kBlock];
-    for (std::size_t i = 0; i < n; ++i) {
-      const float* p = points.xyz(map.point(first + i));
-      x[i] = p[0], y[i] = p[1], z[i] = p[2];
-    }
-    float range[kBlock], turns[kBlock];
-    std::uint8_t finite[kBlock];
-    for (std::size_t i = 0; i < n; ++i) {
-      const float px = x[i], py = y[i], pz = z[i];
-      // |v| <= max finds NaN and infinity in one comparison per coordinate.
-      constexpr float kMax = std::numeric_limits<float>::max();
-      const bool ok = (std::fabs(px) <= kMax) & (std::fabs(py) <= kMax) & (std::fabs(pz) <= kMax);
-      // Non-finite entries take the origin's area and column (valid ones), then are marked
-      // kNoArea below; so no lane converts a NaN to an integer.
-      const float r = ok ? std::sqrt(px * px + py * py) : 0.f;
-      const float t = ok ? detail::azimuth_turns(px, py) : 0.f;
-      range[i] = r, turns[i] = t, finite[i] = ok;
-      column_of[first + i] = columns.cell(r, t);
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t area = grid.area_of_polar(range[i], turns[i]);
-      area_ids[first + i] = finite[i] ? area : AreaGrid::kNoArea;
-    }
+    // On one thread the loop is serial: omp_get_thread_num() would be the caller's own.
+    const auto row = static_cast<std::size_t>(threads > 1 ? omp_get_thread_num() : 0);
+    std::uint32_t* histogram =
+        with_histogram ? ws.elevation_histogram.data() + row * kBins : nullptr;
+    polar_block(points, map, first, n, grid, columns, area_ids + first, column_of + first, stride,
+                histogram);
   });
+  for (std::size_t row = 1; with_histogram && row < rows; ++row)
+    for (std::size_t bin = 0; bin < kBins; ++bin)
+      ws.elevation_histogram[bin] += ws.elevation_histogram[row * kBins + bin];
 }
 
 // The entries grouped by area (a stable counting sort: ascending within an area, so the order is
@@ -206,6 +264,7 @@ float lowest_point_height(const float* heights, std::size_t size, std::uint32_t 
 // Steps 2-4 for one area: screen the fitting points, fit iteratively, screen the normal and the
 // step. `prior` is the ground already found: the nearer neighbour's plane (or the scan's ground
 // prior for the first ring). Pure: returns the area's plane, touches only `scratch`.
+PLANE_GROUND_VECTOR_CLONES
 Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& prior,
                AreaScratch& scratch) {
   const auto entry_count = static_cast<std::uint32_t>(area.size);
@@ -315,9 +374,11 @@ bool in_fitting_range(float x, float y, const AreaContext& ctx) {
 
 // The scan's ground prior for the first ring: a plane fitted to the lowest points all around the
 // sensor in the first ring, so that a tilted mount or a sensor height a little off still starts the
-// ring-to-ring chain on the real ground. Falls back to z = -sensor_height.
-Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const Workspace& ws,
-                            AreaScratch& scratch, CoordinateColumns& sample) {
+// ring-to-ring chain on the real ground. Falls back to z = -sensor_height. The sectors' local fits
+// run on up to `threads` threads; their inliers are gathered in sector order, so the plane is the
+// same on any number of threads.
+Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, Workspace& ws,
+                            int threads) {
   const PlaneFitParams& prm = ctx.params;
   const Plane horizontal = horizontal_plane(prm.sensor_height_m);
   if (!prm.enable_fitting_point_screening) return horizontal;
@@ -327,16 +388,32 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
   const Ring& ring = grid.rings().front();
   const AreaGroups& groups = ws.groups;
   const CoordinateColumns& points = ws.area_points;
-  sample.resize((groups.end(ring.first_area + ring.sectors - 1) + kStride - 1) / kStride +
-                ring.sectors);
-  CovarianceAccumulator acc;
-  for (std::uint32_t a = ring.first_area; a < ring.first_area + ring.sectors; ++a) {
-    std::size_t n = 0;
+  CoordinateColumns& sample = ws.prior_sample;
+  // Sector s's sample is sample[first[s], first[s + 1]).
+  std::vector<std::uint32_t>& first = ws.prior_sample_first;
+  first.resize(ring.sectors + 1);
+  first[0] = 0;
+  for (std::uint32_t s = 0; s < ring.sectors; ++s) {
+    const std::uint32_t a = ring.first_area + s;
+    first[s + 1] = first[s] + (groups.end(a) - groups.begin(a) + kStride - 1) / kStride;
+  }
+  sample.resize(first[ring.sectors]);
+  ws.prior_local.resize(ring.sectors);
+  detail::parallel_for_dynamic(ring.sectors, threads, [&](std::int64_t sector) {
+    const auto s = static_cast<std::uint32_t>(sector);
+    const std::uint32_t a = ring.first_area + s;
+    std::uint32_t n = first[s];
     for (std::uint32_t k = groups.begin(a); k < groups.end(a); k += kStride, ++n)
       sample.x[n] = points.x[k], sample.y[n] = points.y[k], sample.z[n] = points.z[k];
-    const Plane local = fit_area(ctx, sample.view(0, n), horizontal, scratch);
+    AreaScratch& scratch = ws.scratch[threads > 1 ? omp_get_thread_num() : 0];
+    ws.prior_local[s] =
+        fit_area(ctx, sample.view(first[s], first[s + 1] - first[s]), horizontal, scratch);
+  });
+  CovarianceAccumulator acc;
+  for (std::uint32_t s = 0; s < ring.sectors; ++s) {
+    const Plane& local = ws.prior_local[s];
     if (local.status != AreaStatus::kFitted) continue;
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::uint32_t k = first[s]; k < first[s + 1]; ++k) {
       const float x = sample.x[k], y = sample.y[k], z = sample.z[k];
       if (in_fitting_range(x, y, ctx) &&
           std::fabs(local.signed_distance(x, y, z)) < prm.distance_threshold_m)
@@ -352,41 +429,16 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
   return prior;
 }
 
-// The sensor's vertical beam spacing (degrees), read off the scan: the elevation angles of the
-// returns pile up at the beams' elevations, so the histogram's peaks are the beams and their median
-// spacing is the beam spacing. A few thousand returns beyond 5 m suffice (nearer ones are skewed by
-// the lasers' offsets from the sensor origin). 0 when the scan shows no beam structure (fewer than
-// half of the neighbouring peaks separated by a valley under half their height).
-float estimate_beam_spacing(const PointView& points, const EntryMap& map,
-                            std::vector<std::uint32_t>& histogram) {
-  const std::size_t entry_count = map.entry_count;
-  constexpr float kBinDeg = 0.1f, kLowestDeg = -45.f;
-  constexpr int kBins = 900;  // -45 .. +45 degrees
-  constexpr std::size_t kSamples = 16384;
-  histogram.assign(kBins, 0);
-  // An odd stride: scans are often stored firing by firing, beams interleaved in groups of a power
-  // of two, and an even stride would see only every other beam (and double the spacing).
-  const std::size_t stride = std::max<std::size_t>(1, entry_count / kSamples) | 1u;
-  // The elevations in blocks, as a vector loop; the histogram's increments follow per block.
-  constexpr std::size_t kBlock = 256;
-  int bins[kBlock];
-  for (std::size_t first = 0; first < entry_count; first += kBlock * stride) {
-    const std::size_t n = std::min(kBlock, (entry_count - first + stride - 1) / stride);
-    for (std::size_t i = 0; i < n; ++i) {
-      const float* p = points.xyz(map.point(first + i * stride));
-      const float x = p[0], y = p[1], z = p[2];
-      const float r = std::sqrt(x * x + y * y);
-      // Only beyond 5 m (and finite): others get bin -1. The ratio is taken on 1 elsewhere, so no
-      // lane divides by zero or overflows the cast.
-      const bool use = (r > 5.f) & (std::fabs(z) <= std::numeric_limits<float>::max()) &
-                       (r <= std::numeric_limits<float>::max());
-      const float elevation_deg = detail::atan_fast(use ? z / r : 0.f) * (1.f / kDegToRad);
-      const float bin = (elevation_deg - kLowestDeg) / kBinDeg;
-      bins[i] = use ? static_cast<int>(bin) : -1;
-    }
-    for (std::size_t i = 0; i < n; ++i)
-      if (bins[i] >= 0 && bins[i] < kBins) ++histogram[bins[i]];
-  }
+// The sensor's vertical beam spacing (degrees), read off the scan's elevation histogram
+// (ElevationBins, filled by the polar pass): the elevation angles of the returns pile up at the
+// beams' elevations, so the histogram's peaks are the beams and their median spacing is the beam
+// spacing. A few thousand returns beyond 5 m suffice (nearer ones are skewed by the lasers' offsets
+// from the sensor origin). 0 when the scan shows no beam structure (fewer than half of the
+// neighbouring peaks separated by a valley under half their height).
+float estimate_beam_spacing(const std::uint32_t* histogram) {
+  using B = ElevationBins;
+  constexpr float kBinDeg = B::kBinDeg;
+  constexpr int kBins = B::kBins;
   // Smooth with [1 2 1] so that a beam whose returns straddle two bins makes one peak.
   float smooth[kBins];
   float occupied_sum = 0.f;
@@ -422,28 +474,34 @@ float estimate_beam_spacing(const PointView& points, const EntryMap& map,
   return spacing[peaks / 2];
 }
 
-// Step 5's first part, for one area right after its fit (while its points are in cache): each
-// point's height above the area's plane, NaN when it is not classified (out of the fitting range
-// with classify_out_of_range off), into scratch.plane_height: a per-thread buffer that stays in
-// cache, where a scan-long array would cost its write-back.
-void area_heights(const AreaContext& ctx, const Plane& plane, std::uint32_t begin,
-                  std::uint32_t end, const Workspace& ws, AreaScratch& scratch) {
+// Step 5's first part, for one area right after its fit (while its points are in cache), as a
+// vector loop: each point's height above the area's plane, NaN when it is not classified (out of
+// the fitting range with classify_out_of_range off), and the column check's gap at its range (see
+// label_area()), into the thread's scratch: buffers that stay in cache, where scan-long arrays
+// would cost their write-back.
+PLANE_GROUND_VECTOR_CLONES
+void area_heights(const AreaContext& ctx, const Plane& plane, float gap_per_metre,
+                  std::uint32_t begin, std::uint32_t end, const Workspace& ws,
+                  AreaScratch& scratch) {
   const float* x = ws.area_points.x.data() + begin;
   const float* y = ws.area_points.y.data() + begin;
   const float* z = ws.area_points.z.data() + begin;
   const std::uint32_t n = end - begin;
-  if (scratch.plane_height.size() < n) scratch.plane_height.resize(n);
+  if (scratch.plane_height.size() < n) scratch.plane_height.resize(n), scratch.gap.resize(n);
   float* heights = scratch.plane_height.data();
+  float* gaps = scratch.gap.data();
   const float min_r2 = ctx.min_range_m * ctx.min_range_m;
   const float max_r2 = ctx.max_range_m * ctx.max_range_m;
   const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
   const bool everywhere = ctx.params.classify_out_of_range;
+  const float min_gap = ctx.params.column_gap_m;
   constexpr float kNoHeight = std::numeric_limits<float>::quiet_NaN();
   for (std::uint32_t k = 0; k < n; ++k) {
     const float r2 = x[k] * x[k] + y[k] * y[k];
     const bool in_range = everywhere | ((r2 >= min_r2) & (r2 < max_r2));
     const float height = nx * x[k] + ny * y[k] + nz * z[k] + d;
     heights[k] = in_range ? height : kNoHeight;
+    gaps[k] = std::max(min_gap, gap_per_metre * std::sqrt(r2));
   }
 }
 
@@ -454,8 +512,9 @@ void area_heights(const AreaContext& ctx, const Plane& plane, std::uint32_t begi
 // follows closely. A vertical structure's returns share their projection, and so their area: the
 // columns are gathered per area, on a grid covering the bins the area's points span (a few thousand
 // cells, in the thread's cache), never across areas. Writes the labels of the area's entries.
-void label_area(const AreaContext& ctx, float gap_per_metre, std::uint32_t begin, std::uint32_t end,
-                Workspace& ws, AreaScratch& scratch, std::uint8_t* labels) {
+PLANE_GROUND_VECTOR_CLONES
+void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end, const Workspace& ws,
+                AreaScratch& scratch, std::uint8_t* labels) {
   const PlaneFitParams& prm = ctx.params;
   // Indexed from the area's first position.
   const std::uint32_t n = end - begin;
@@ -468,8 +527,6 @@ void label_area(const AreaContext& ctx, float gap_per_metre, std::uint32_t begin
     return;
   }
   const std::uint32_t* cells = ws.area_column.data() + begin;
-  const float* x = ws.area_points.x.data() + begin;
-  const float* y = ws.area_points.y.data() + begin;
   // The bins the area spans (branch-free minima and maxima).
   std::uint32_t radial_min = 0xFFFF, radial_max = 0, azimuth_min = 0xFFFF, azimuth_max = 0;
   for (std::uint32_t k = 0; k < n; ++k) {
@@ -494,16 +551,15 @@ void label_area(const AreaContext& ctx, float gap_per_metre, std::uint32_t begin
     float& lowest = floor[local(cells[k])];
     lowest = std::min(lowest, counts ? height : kNone);
   }
-  const float min_gap = prm.column_gap_m;
+  // The lowest non-ground return of the column right above the candidate: a surface rising from
+  // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The gap a
+  // rising surface leaves grows with range: successive beams hit it range x beam spacing apart
+  // (area_heights() took it per point).
+  const float* gaps = scratch.gap.data();
   for (std::uint32_t k = 0; k < n; ++k) {
     const float height = heights[k];
-    // The lowest non-ground return of the column right above the candidate: a surface rising from
-    // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The gap a
-    // rising surface leaves grows with range: successive beams hit it range x beam spacing apart.
-    const float range = std::sqrt(x[k] * x[k] + y[k] * y[k]);
-    const float gap = std::max(min_gap, gap_per_metre * range);
     labels[entries[k]] =
-        (height < threshold) & (height > depth) & (floor[local(cells[k])] - height >= gap);
+        (height < threshold) & (height > depth) & (floor[local(cells[k])] - height >= gaps[k]);
   }
 }
 
@@ -573,37 +629,21 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   };
   Clock::time_point mark = Clock::now();
   SegmentationResult::StepTimes& step_ms = result.step_ms;
-  assign_areas(points, map, grid, columns, threads, ws);
+  const bool estimate_beam = !(params.beam_spacing_deg > 0.f);
+  assign_areas(points, map, grid, columns, estimate_beam, threads, ws);
   step_ms.areas_ms = since(mark);
   sort_into_areas(points, map, grid.area_count(), threads, ws);
   step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
-  // The column check's gap (step 5) needs the beam spacing before the first area is labelled, and
-  // the fits need the ground prior. The two are independent: with two threads they run side by
-  // side (each timed on its own).
+  // The column check's gap (step 5) needs the beam spacing before the first area is labelled
+  // (its histogram was filled by the polar pass), and the fits need the ground prior.
+  result.beam_spacing_deg = estimate_beam ? estimate_beam_spacing(ws.elevation_histogram.data())
+                                          : params.beam_spacing_deg;
+  step_ms.beam_ms = since(mark);
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
   AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m()};
-  Plane prior;
-  std::exception_ptr failure;  // an exception must not leave an OpenMP region
-  detail::parallel_for(2, std::min(threads, 2), [&](std::int64_t task) {
-    Clock::time_point start = Clock::now();
-    try {
-      if (task == 0) {
-        prior = estimate_ground_prior(ctx, grid, ws, ws.scratch[0], ws.prior_sample);
-        step_ms.prior_ms = since(start);
-      } else {
-        result.beam_spacing_deg = params.beam_spacing_deg > 0.f
-                                      ? params.beam_spacing_deg
-                                      : estimate_beam_spacing(points, map, ws.elevation_histogram);
-        step_ms.beam_ms = since(start);
-      }
-    } catch (...) {
-#pragma omp critical(plane_ground_prior_failure)
-      failure = std::current_exception();
-    }
-  });
-  if (failure) std::rethrow_exception(failure);
-  since(mark);
+  const Plane prior = estimate_ground_prior(ctx, grid, ws, threads);
+  step_ms.prior_ms = since(mark);
   const float gap_per_metre = params.column_gap_beams * result.beam_spacing_deg * kDegToRad;
 
   // Steps 2-5, area by area from the sensor outwards: each area is screened against the plane of
@@ -626,8 +666,8 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
     }
     result.planes[area] =
         fit_area(ctx, ws.area_points.view(begin, end - begin), neighbour, scratch);
-    area_heights(ctx, result.planes[area], begin, end, ws, scratch);
-    label_area(ctx, gap_per_metre, begin, end, ws, scratch, labels);
+    area_heights(ctx, result.planes[area], gap_per_metre, begin, end, ws, scratch);
+    label_area(ctx, begin, end, ws, scratch, labels);
   };
   const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());
   if (threads > 1 && wedges_are_independent(grid, ws.nearer_neighbour, threads)) {

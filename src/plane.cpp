@@ -5,6 +5,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "fast_math.h"
+
 namespace plane_ground {
 
 const char* to_string(AreaStatus status) {
@@ -85,11 +87,13 @@ CovarianceAccumulator accumulate_selected(const PointColumns& pts, Select&& sele
 
 }  // namespace
 
+PLANE_GROUND_VECTOR_CLONES
 CovarianceAccumulator accumulate_below(const PointColumns& points, const float* key,
                                        float ceiling) {
   return accumulate_selected(points, [&](std::size_t i) { return key[i] < ceiling ? 1.f : 0.f; });
 }
 
+PLANE_GROUND_VECTOR_CLONES
 CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Plane& plane,
                                             float max_distance_m) {
   const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;

@@ -36,7 +36,8 @@ struct SegmentationResult {
   struct StepTimes {
     double areas_ms = 0;  ///< step 1: polar conversion, area and column cell per point
     double sort_ms = 0;   ///< counting sort of the points into area order
-    double beam_ms = 0;   ///< beam spacing estimate (0 when the parameter gives it)
+    double beam_ms = 0;   ///< beam spacing from the elevation histogram (which the polar pass
+                          ///< fills, in areas_ms)
     double prior_ms = 0;  ///< the first ring's ground prior
     double fits_ms = 0;   ///< steps 2-5 per area: screened, iterated fit; heights; column check;
                           ///< labels
@@ -63,6 +64,7 @@ struct AreaScratch {
   std::vector<float> height;        ///< height above the predicted ground (m)
   std::vector<float> lowest;        ///< the lowest-point selection's candidates
   std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
+  std::vector<float> gap;           ///< the column check's gap at each of the area's points (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
   std::size_t count = 0;            ///< candidates in use
   /// Makes room for n candidates (keeps what is there).
@@ -91,8 +93,10 @@ struct Workspace {
   std::vector<std::uint32_t> area_column;  ///< per position in area order: column cell (range
                                            ///< bin << 16 | azimuth bin)
   std::vector<AreaScratch> scratch;        ///< per-thread buffers of the area fits
-  std::vector<std::uint32_t> elevation_histogram;  ///< beam spacing estimate
+  std::vector<std::uint32_t> elevation_histogram;  ///< beam spacing estimate (a row per thread)
   CoordinateColumns prior_sample;  ///< first-ring points the ground prior is fitted to
+  std::vector<std::uint32_t> prior_sample_first;  ///< per first-ring sector: its sample's start
+  std::vector<Plane> prior_local;                 ///< per first-ring sector: its local fit
 };
 
 /// Segments ground (DESIGN.md "The method", steps 1-5).
