@@ -1,6 +1,7 @@
 #include <plane_ground/ground_segmenter.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -12,7 +13,35 @@
 #include "fast_math.h"
 #include "parallel.h"
 
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+#include <immintrin.h>
+#endif
+
 namespace plane_ground {
+
+namespace detail {
+namespace {
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+std::atomic<bool> avx2_kernels{__builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt")};
+#else
+std::atomic<bool> avx2_kernels{false};
+#endif
+}  // namespace
+
+bool avx2_kernels_enabled() {
+  return avx2_kernels.load(std::memory_order_relaxed);
+}
+
+bool use_avx2_kernels(bool wanted) {
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+  const bool available = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
+#else
+  const bool available = false;
+#endif
+  avx2_kernels.store(wanted && available, std::memory_order_relaxed);
+  return wanted && available;
+}
+}  // namespace detail
 
 namespace {
 
@@ -261,6 +290,103 @@ float lowest_point_height(const float* heights, std::size_t size, std::uint32_t 
   return sum / static_cast<float>(n);
 }
 
+// The fitting-point screen of one area (fit_area()): a candidate lies inside the fitting range
+// (min_r2 <= x^2 + y^2 < max_r2) and its height above the prior, (n . p + d) / n.z, lies in
+// [lowest, highest].
+struct Screen {
+  float nx, ny, nz, nd, inverse_nz;
+  float min_r2, max_r2, lowest, highest;
+  float height(float x, float y, float z) const {
+    return (nx * x + ny * y + nz * z + nd) * inverse_nz;
+  }
+  bool keeps(float r2, float height) const {
+    return (r2 >= min_r2) & (r2 < max_r2) & (height >= lowest) & (height <= highest);
+  }
+};
+
+// The AVX2 screen stores 8 lanes at a time past the last kept candidate.
+constexpr std::size_t kScreenOverhang = 8;
+
+// The candidates, with their heights, copied contiguously into scratch.x/y/z/height (room for
+// area.size + kScreenOverhang); returns their number. Written unconditionally, kept or not: a
+// branch-free compaction.
+std::size_t screen_candidates_scalar(const Screen& screen, const PointColumns& area,
+                                     std::size_t first, std::size_t kept, AreaScratch& scratch) {
+  for (std::size_t k = first; k < area.size; ++k) {
+    const float x = area.x[k], y = area.y[k], z = area.z[k];
+    const float r2 = x * x + y * y;
+    const float height = screen.height(x, y, z);
+    scratch.x[kept] = x, scratch.y[kept] = y, scratch.z[kept] = z, scratch.height[kept] = height;
+    kept += screen.keeps(r2, height);
+  }
+  return kept;
+}
+
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+// The same, 8 points at a time: the lanes' kept mask picks a permutation (kCompress) that moves
+// the kept lanes to the front, and the 8 lanes are stored at the next free slot. Every lane's
+// height is computed as the scalar code computes it (products and sums in the same order, no
+// fused multiply-add), so both give the same candidates, bit for bit. Without this, the scalar
+// compaction is a chain through its store index, one point at a time.
+struct CompressTable {
+  alignas(32) std::int32_t lanes[256][8];
+  CompressTable() {
+    for (int mask = 0; mask < 256; ++mask) {
+      int n = 0;
+      for (int lane = 0; lane < 8; ++lane)
+        if (mask & (1 << lane)) lanes[mask][n++] = lane;
+      for (; n < 8; ++n) lanes[mask][n] = 0;
+    }
+  }
+};
+const CompressTable kCompress;
+
+__attribute__((target("avx2,popcnt"))) std::size_t screen_candidates_avx2(const Screen& screen,
+                                                                          const PointColumns& area,
+                                                                          AreaScratch& scratch) {
+  const __m256 nx = _mm256_set1_ps(screen.nx), ny = _mm256_set1_ps(screen.ny),
+               nz = _mm256_set1_ps(screen.nz), nd = _mm256_set1_ps(screen.nd),
+               inverse_nz = _mm256_set1_ps(screen.inverse_nz);
+  const __m256 min_r2 = _mm256_set1_ps(screen.min_r2), max_r2 = _mm256_set1_ps(screen.max_r2),
+               lowest = _mm256_set1_ps(screen.lowest), highest = _mm256_set1_ps(screen.highest);
+  float *out_x = scratch.x.data(), *out_y = scratch.y.data(), *out_z = scratch.z.data(),
+        *out_height = scratch.height.data();
+  std::size_t kept = 0, k = 0;
+  for (; k + 8 <= area.size; k += 8) {
+    const __m256 x = _mm256_loadu_ps(area.x + k), y = _mm256_loadu_ps(area.y + k),
+                 z = _mm256_loadu_ps(area.z + k);
+    const __m256 r2 = _mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y));
+    const __m256 sum =
+        _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nx, x), _mm256_mul_ps(ny, y)),
+                                    _mm256_mul_ps(nz, z)),
+                      nd);
+    const __m256 height = _mm256_mul_ps(sum, inverse_nz);
+    const __m256 keep = _mm256_and_ps(
+        _mm256_and_ps(_mm256_cmp_ps(r2, min_r2, _CMP_GE_OQ), _mm256_cmp_ps(r2, max_r2, _CMP_LT_OQ)),
+        _mm256_and_ps(_mm256_cmp_ps(height, lowest, _CMP_GE_OQ),
+                      _mm256_cmp_ps(height, highest, _CMP_LE_OQ)));
+    const int mask = _mm256_movemask_ps(keep);
+    const __m256i order =
+        _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[mask]));
+    _mm256_storeu_ps(out_x + kept, _mm256_permutevar8x32_ps(x, order));
+    _mm256_storeu_ps(out_y + kept, _mm256_permutevar8x32_ps(y, order));
+    _mm256_storeu_ps(out_z + kept, _mm256_permutevar8x32_ps(z, order));
+    _mm256_storeu_ps(out_height + kept, _mm256_permutevar8x32_ps(height, order));
+    kept += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
+  }
+  return screen_candidates_scalar(screen, area, k, kept, scratch);
+}
+
+#endif
+
+std::size_t screen_candidates(const Screen& screen, const PointColumns& area,
+                              AreaScratch& scratch) {
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+  if (detail::avx2_kernels_enabled()) return screen_candidates_avx2(screen, area, scratch);
+#endif
+  return screen_candidates_scalar(screen, area, 0, 0, scratch);
+}
+
 // Steps 2-4 for one area: screen the fitting points, fit iteratively, screen the normal and the
 // step. `prior` is the ground already found: the nearer neighbour's plane (or the scan's ground
 // prior for the first ring). Pure: returns the area's plane, touches only `scratch`.
@@ -284,17 +410,10 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
               max_r2 = ctx.max_range_m * ctx.max_range_m;
   const float lowest_height =
       screen ? -prm.reflection_depth_m : -std::numeric_limits<float>::infinity();
-  scratch.reserve_points(entry_count);
-  std::size_t kept = 0;
-  for (std::uint32_t k = 0; k < entry_count; ++k) {
-    const float x = area.x[k], y = area.y[k], z = area.z[k];
-    const float r2 = x * x + y * y;
-    const float height = (nx * x + ny * y + nz * z + nd) * inverse_nz;
-    // Written unconditionally, kept or not: a branch-free compaction.
-    scratch.x[kept] = x, scratch.y[kept] = y, scratch.z[kept] = z, scratch.height[kept] = height;
-    kept +=
-        (r2 >= min_r2) & (r2 < max_r2) & (height >= lowest_height) & (height <= prediction_margin);
-  }
+  scratch.reserve_points(entry_count + kScreenOverhang);
+  const Screen screening{
+      nx, ny, nz, nd, inverse_nz, min_r2, max_r2, lowest_height, prediction_margin};
+  const std::size_t kept = screen_candidates(screening, area, scratch);
   scratch.count = kept;
   if (kept < prm.min_fit_points) return borrowed(prior, AreaStatus::kBorrowed, entry_count);
   const PointColumns candidates{scratch.x.data(), scratch.y.data(), scratch.z.data(), kept};

@@ -14,6 +14,7 @@ plane_ground_add_test(test_plane_fit_ground_filter test_plane_fit_ground_filter.
 target_link_libraries(test_plane_fit_ground_filter PRIVATE plane_ground_sim)
 plane_ground_add_test(test_ground_segmenter test_ground_segmenter.cpp)
 target_link_libraries(test_ground_segmenter PRIVATE plane_ground_sim)
+target_include_directories(test_ground_segmenter PRIVATE ${PROJECT_SOURCE_DIR}/src)  # fast_math.h
 
 # Installs this build into a scratch prefix and builds + runs tests/consumer against it, so a broken
 # install() rule or package config fails here (consumer_test.cmake).

@@ -21,6 +21,7 @@
 #include <plane_ground/metrics.h>
 #include <plane_ground/sim/simulator.h>
 
+#include "fast_math.h"  // detail::use_avx2_kernels
 #include "test_helpers.h"
 
 // ---- a counting allocator: every heap allocation of this test binary goes through here ----------
@@ -173,6 +174,28 @@ TEST(GroundSegmenter, OutputIsIdenticalForAnyThreadCountOnOddGrids) {
                            .c_str());
     }
   }
+}
+
+// The hand-written AVX2 kernels (src/fast_math.h) against the portable code, on every simulated
+// scenario: the same labels and planes, bit for bit. (The compiler's AVX2 copies of the loops,
+// target_clones, cannot be switched off at run time; they were checked the same way against a
+// build without them.)
+TEST(GroundSegmenter, Avx2KernelsGiveThePortableCodesBits) {
+  if (!detail::use_avx2_kernels(true)) GTEST_SKIP() << "this CPU (or build) has no AVX2 kernels";
+  for (const std::string& name : sim::scenario_names()) {
+    const sim::Scan scan = sim::simulate(sim::scenario(name), kSeed);
+    for (const int threads : {1, 2}) {
+      PlaneFitParams params;
+      params.num_threads = threads;
+      ASSERT_TRUE(detail::use_avx2_kernels(true));
+      const SegmentationResult vector = segment_ground(view_of(scan), params);
+      detail::use_avx2_kernels(false);
+      const SegmentationResult portable = segment_ground(view_of(scan), params);
+      expect_identical(vector, portable,
+                       (name + ", " + std::to_string(threads) + " threads").c_str());
+    }
+  }
+  detail::use_avx2_kernels(true);
 }
 
 TEST(GroundSegmenter, ReportsEachStepsTime) {
