@@ -188,20 +188,20 @@ void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& 
 }
 
 // The entries grouped by area (a stable counting sort: ascending within an area, so the order is
-// deterministic), with their coordinates and columns moved into the same area order. With several
-// threads each takes a contiguous slice of the entries (AreaGroups::count() / place_slice()): the
-// same order as one thread's.
-void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t area_count,
-                     int threads, Workspace& ws) {
+// deterministic), with their columns moved into the same area order. With several threads each
+// takes a contiguous slice of the entries (AreaGroups::count() / place_slice()): the same order as
+// one thread's. The coordinates are not moved: each area's fit gathers its own from the cloud into
+// the thread's scratch (gather_area()), which stays in cache, where a scan-long copy in area
+// order would cost 12 bytes per point of memory writes (and, on two cores, lines handed from one
+// core's cache to the other's).
+void sort_into_areas(std::uint32_t area_count, int threads, Workspace& ws) {
   AreaGroups& groups = ws.groups;
   const std::uint32_t* area_ids = ws.area_ids.data();
   const auto n = static_cast<std::uint32_t>(ws.area_ids.size());
   const auto slices = static_cast<std::uint32_t>(std::max(1, threads));
   groups.count(area_ids, n, area_count, slices, threads);
   const std::uint32_t total = groups.offsets[area_count];
-  ws.area_points.resize(total);
   if (ws.area_column.size() < total) ws.area_column.resize(total);
-  float *sx = ws.area_points.x.data(), *sy = ws.area_points.y.data(), *sz = ws.area_points.z.data();
   std::uint32_t* entries = groups.entries.data();
   std::uint32_t* sorted_column = ws.area_column.data();
   const std::uint32_t* column_of = ws.column_of.data();
@@ -209,11 +209,26 @@ void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t
     groups.place_slice(area_ids, n, area_count, static_cast<std::uint32_t>(slice), slices,
                        [&](std::uint32_t e, std::uint32_t position) {
                          entries[position] = e;
-                         const float* p = points.xyz(map.point(e));
-                         sx[position] = p[0], sy[position] = p[1], sz[position] = p[2];
                          sorted_column[position] = column_of[e];
                        });
   });
+}
+
+// The points of area positions [begin, end) gathered from the cloud into `out` (x, y, z columns).
+// An area's entries ascend, so the reads run through the cloud in order.
+void gather_area(const PointView& points, const EntryMap& map, const std::uint32_t* entries,
+                 std::uint32_t begin, std::uint32_t end, std::uint32_t stride,
+                 CoordinateColumns& out, std::size_t at) {
+  float *x = out.x.data() + at, *y = out.y.data() + at, *z = out.z.data() + at;
+  // The runs of an area's entries jump through the cloud, beyond what the hardware prefetcher
+  // follows: ask for the point kAhead entries on.
+  constexpr std::uint32_t kAhead = 16;
+  for (std::uint32_t k = begin; k < end; k += stride, ++x, ++y, ++z) {
+    if (k + kAhead * stride < end)
+      __builtin_prefetch(points.xyz(map.point(entries[k + kAhead * stride])));
+    const float* p = points.xyz(map.point(entries[k]));
+    *x = p[0], *y = p[1], *z = p[2];
+  }
 }
 
 // The plane an area inherits when it cannot (or may not) use its own fit.
@@ -496,8 +511,8 @@ bool in_fitting_range(float x, float y, const AreaContext& ctx) {
 // ring-to-ring chain on the real ground. Falls back to z = -sensor_height. The sectors' local fits
 // run on up to `threads` threads; their inliers are gathered in sector order, so the plane is the
 // same on any number of threads.
-Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, Workspace& ws,
-                            int threads) {
+Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const PointView& cloud,
+                            const EntryMap& map, Workspace& ws, int threads) {
   const PlaneFitParams& prm = ctx.params;
   const Plane horizontal = horizontal_plane(prm.sensor_height_m);
   if (!prm.enable_fitting_point_screening) return horizontal;
@@ -506,7 +521,6 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, Worksp
   constexpr std::uint32_t kStride = 4;
   const Ring& ring = grid.rings().front();
   const AreaGroups& groups = ws.groups;
-  const CoordinateColumns& points = ws.area_points;
   CoordinateColumns& sample = ws.prior_sample;
   // Sector s's sample is sample[first[s], first[s + 1]).
   std::vector<std::uint32_t>& first = ws.prior_sample_first;
@@ -521,9 +535,8 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, Worksp
   detail::parallel_for_dynamic(ring.sectors, threads, [&](std::int64_t sector) {
     const auto s = static_cast<std::uint32_t>(sector);
     const std::uint32_t a = ring.first_area + s;
-    std::uint32_t n = first[s];
-    for (std::uint32_t k = groups.begin(a); k < groups.end(a); k += kStride, ++n)
-      sample.x[n] = points.x[k], sample.y[n] = points.y[k], sample.z[n] = points.z[k];
+    gather_area(cloud, map, groups.entries.data(), groups.begin(a), groups.end(a), kStride, sample,
+                first[s]);
     AreaScratch& scratch = ws.scratch[threads > 1 ? omp_get_thread_num() : 0];
     ws.prior_local[s] =
         fit_area(ctx, sample.view(first[s], first[s + 1] - first[s]), horizontal, scratch);
@@ -600,12 +613,11 @@ float estimate_beam_spacing(const std::uint32_t* histogram) {
 // would cost their write-back.
 PLANE_GROUND_VECTOR_CLONES
 void area_heights(const AreaContext& ctx, const Plane& plane, float gap_per_metre,
-                  std::uint32_t begin, std::uint32_t end, const Workspace& ws,
                   AreaScratch& scratch) {
-  const float* x = ws.area_points.x.data() + begin;
-  const float* y = ws.area_points.y.data() + begin;
-  const float* z = ws.area_points.z.data() + begin;
-  const std::uint32_t n = end - begin;
+  const float* x = scratch.area.x.data();
+  const float* y = scratch.area.y.data();
+  const float* z = scratch.area.z.data();
+  const auto n = static_cast<std::uint32_t>(scratch.area_size);
   if (scratch.plane_height.size() < n) scratch.plane_height.resize(n), scratch.gap.resize(n);
   float* heights = scratch.plane_height.data();
   float* gaps = scratch.gap.data();
@@ -751,7 +763,7 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   const bool estimate_beam = !(params.beam_spacing_deg > 0.f);
   assign_areas(points, map, grid, columns, estimate_beam, threads, ws);
   step_ms.areas_ms = since(mark);
-  sort_into_areas(points, map, grid.area_count(), threads, ws);
+  sort_into_areas(grid.area_count(), threads, ws);
   step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
   // The column check's gap (step 5) needs the beam spacing before the first area is labelled
@@ -761,7 +773,7 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   step_ms.beam_ms = since(mark);
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
   AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m()};
-  const Plane prior = estimate_ground_prior(ctx, grid, ws, threads);
+  const Plane prior = estimate_ground_prior(ctx, grid, points, map, ws, threads);
   step_ms.prior_ms = since(mark);
   const float gap_per_metre = params.column_gap_beams * result.beam_spacing_deg * kDegToRad;
 
@@ -783,9 +795,11 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
       result.planes[area] = borrowed(neighbour, AreaStatus::kEmpty, 0);
       return;
     }
-    result.planes[area] =
-        fit_area(ctx, ws.area_points.view(begin, end - begin), neighbour, scratch);
-    area_heights(ctx, result.planes[area], gap_per_metre, begin, end, ws, scratch);
+    scratch.area.resize(end - begin);
+    scratch.area_size = end - begin;
+    gather_area(points, map, ws.groups.entries.data(), begin, end, 1, scratch.area, 0);
+    result.planes[area] = fit_area(ctx, scratch.area.view(0, end - begin), neighbour, scratch);
+    area_heights(ctx, result.planes[area], gap_per_metre, scratch);
     label_area(ctx, begin, end, ws, scratch, labels);
   };
   const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());

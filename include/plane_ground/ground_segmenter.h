@@ -63,6 +63,8 @@ struct AreaScratch {
   std::vector<float> x, y, z;       ///< coordinates (m)
   std::vector<float> height;        ///< height above the predicted ground (m)
   std::vector<float> lowest;        ///< the lowest-point selection's candidates
+  CoordinateColumns area;           ///< the area's points, gathered from the cloud (m)
+  std::size_t area_size = 0;        ///< how many of them
   std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
   std::vector<float> gap;           ///< the column check's gap at each of the area's points (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
@@ -77,9 +79,9 @@ struct AreaScratch {
 /// the first scan, a scan of the same size and layout allocates nothing. Not shareable between
 /// concurrent calls.
 ///
-/// The pipeline's data layout: a counting sort by area copies the entries' coordinates into columns
-/// in area order, where every later pass (fits, classification) reads its area's points
-/// contiguously.
+/// The pipeline's data layout: a counting sort groups the entries by area; each area's fit gathers
+/// its points from the cloud into columns in its thread's AreaScratch, where every later pass over
+/// the area (fits, classification) reads them contiguously, in cache.
 struct Workspace {
   AreaGrid grid;
   AreaLayout grid_layout;  ///< the layout `grid` was built from (rebuilt when it changes)
@@ -89,7 +91,6 @@ struct Workspace {
   AreaGroups groups;                     ///< entries by area (`groups.entries`: area order)
   /// Per area: the nearer ring's area at its centre azimuth (kNoArea in the first ring).
   std::vector<std::uint32_t> nearer_neighbour;
-  CoordinateColumns area_points;           ///< per position in area order (m)
   std::vector<std::uint32_t> area_column;  ///< per position in area order: column cell (range
                                            ///< bin << 16 | azimuth bin)
   std::vector<AreaScratch> scratch;        ///< per-thread buffers of the area fits
