@@ -190,11 +190,17 @@ void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& 
 // The entries grouped by area (a stable counting sort: ascending within an area, so the order is
 // deterministic), with their columns moved into the same area order. With several threads each
 // takes a contiguous slice of the entries (AreaGroups::count() / place_slice()): the same order as
-// one thread's. The coordinates are not moved: each area's fit gathers its own from the cloud into
-// the thread's scratch (gather_area()), which stays in cache, where a scan-long copy in area
-// order would cost 12 bytes per point of memory writes (and, on two cores, lines handed from one
-// core's cache to the other's).
-void sort_into_areas(std::uint32_t area_count, int threads, Workspace& ws) {
+// one thread's.
+//
+// The coordinates are moved too (into ws.area_points) only with `copy_points`: on one thread,
+// where the sort reads the cloud in order and the copy is the cheaper way to put an area's points
+// side by side. On several, each area's fit gathers its own from the cloud into its thread's
+// scratch (gather_area()) instead: the copy's 12 bytes per point of writes do not get faster on a
+// second core of these machines, and its lines would have to move from one core's cache to the
+// other's (KITTI frames 0-2, 2 threads: 2.36 -> 2.16 ms; 1 thread: 3.52 -> 3.59 ms, and slower
+// still on a cloud stored firing by firing).
+void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t area_count,
+                     bool copy_points, int threads, Workspace& ws) {
   AreaGroups& groups = ws.groups;
   const std::uint32_t* area_ids = ws.area_ids.data();
   const auto n = static_cast<std::uint32_t>(ws.area_ids.size());
@@ -205,12 +211,25 @@ void sort_into_areas(std::uint32_t area_count, int threads, Workspace& ws) {
   std::uint32_t* entries = groups.entries.data();
   std::uint32_t* sorted_column = ws.area_column.data();
   const std::uint32_t* column_of = ws.column_of.data();
+  if (copy_points) ws.area_points.resize(total);
+  float *sx = ws.area_points.x.data(), *sy = ws.area_points.y.data(), *sz = ws.area_points.z.data();
   detail::parallel_for(slices, threads, [&](std::int64_t slice) {
-    groups.place_slice(area_ids, n, area_count, static_cast<std::uint32_t>(slice), slices,
-                       [&](std::uint32_t e, std::uint32_t position) {
-                         entries[position] = e;
-                         sorted_column[position] = column_of[e];
-                       });
+    const auto s = static_cast<std::uint32_t>(slice);
+    if (copy_points) {
+      groups.place_slice(area_ids, n, area_count, s, slices,
+                         [&](std::uint32_t e, std::uint32_t position) {
+                           entries[position] = e;
+                           sorted_column[position] = column_of[e];
+                           const float* p = points.xyz(map.point(e));
+                           sx[position] = p[0], sy[position] = p[1], sz[position] = p[2];
+                         });
+    } else {
+      groups.place_slice(area_ids, n, area_count, s, slices,
+                         [&](std::uint32_t e, std::uint32_t position) {
+                           entries[position] = e;
+                           sorted_column[position] = column_of[e];
+                         });
+    }
   });
 }
 
@@ -613,11 +632,9 @@ float estimate_beam_spacing(const std::uint32_t* histogram) {
 // would cost their write-back.
 PLANE_GROUND_VECTOR_CLONES
 void area_heights(const AreaContext& ctx, const Plane& plane, float gap_per_metre,
-                  AreaScratch& scratch) {
-  const float* x = scratch.area.x.data();
-  const float* y = scratch.area.y.data();
-  const float* z = scratch.area.z.data();
-  const auto n = static_cast<std::uint32_t>(scratch.area_size);
+                  const PointColumns& area, AreaScratch& scratch) {
+  const float *x = area.x, *y = area.y, *z = area.z;
+  const auto n = static_cast<std::uint32_t>(area.size);
   if (scratch.plane_height.size() < n) scratch.plane_height.resize(n), scratch.gap.resize(n);
   float* heights = scratch.plane_height.data();
   float* gaps = scratch.gap.data();
@@ -763,7 +780,8 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   const bool estimate_beam = !(params.beam_spacing_deg > 0.f);
   assign_areas(points, map, grid, columns, estimate_beam, threads, ws);
   step_ms.areas_ms = since(mark);
-  sort_into_areas(grid.area_count(), threads, ws);
+  const bool copy_points = threads <= 1;
+  sort_into_areas(points, map, grid.area_count(), copy_points, threads, ws);
   step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
   // The column check's gap (step 5) needs the beam spacing before the first area is labelled
@@ -795,11 +813,16 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
       result.planes[area] = borrowed(neighbour, AreaStatus::kEmpty, 0);
       return;
     }
-    scratch.area.resize(end - begin);
-    scratch.area_size = end - begin;
-    gather_area(points, map, ws.groups.entries.data(), begin, end, 1, scratch.area, 0);
-    result.planes[area] = fit_area(ctx, scratch.area.view(0, end - begin), neighbour, scratch);
-    area_heights(ctx, result.planes[area], gap_per_metre, scratch);
+    PointColumns points_of_area;
+    if (copy_points) {
+      points_of_area = ws.area_points.view(begin, end - begin);
+    } else {
+      scratch.area.resize(end - begin);
+      gather_area(points, map, ws.groups.entries.data(), begin, end, 1, scratch.area, 0);
+      points_of_area = scratch.area.view(0, end - begin);
+    }
+    result.planes[area] = fit_area(ctx, points_of_area, neighbour, scratch);
+    area_heights(ctx, result.planes[area], gap_per_metre, points_of_area, scratch);
     label_area(ctx, begin, end, ws, scratch, labels);
   };
   const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());

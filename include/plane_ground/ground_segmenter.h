@@ -63,8 +63,7 @@ struct AreaScratch {
   std::vector<float> x, y, z;       ///< coordinates (m)
   std::vector<float> height;        ///< height above the predicted ground (m)
   std::vector<float> lowest;        ///< the lowest-point selection's candidates
-  CoordinateColumns area;           ///< the area's points, gathered from the cloud (m)
-  std::size_t area_size = 0;        ///< how many of them
+  CoordinateColumns area;           ///< the area's points, gathered from the cloud (m; threads > 1)
   std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
   std::vector<float> gap;           ///< the column check's gap at each of the area's points (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
@@ -79,9 +78,10 @@ struct AreaScratch {
 /// the first scan, a scan of the same size and layout allocates nothing. Not shareable between
 /// concurrent calls.
 ///
-/// The pipeline's data layout: a counting sort groups the entries by area; each area's fit gathers
-/// its points from the cloud into columns in its thread's AreaScratch, where every later pass over
-/// the area (fits, classification) reads them contiguously, in cache.
+/// The pipeline's data layout: a counting sort groups the entries by area, and an area's points
+/// end up side by side in columns, where every pass over the area (fits, classification) reads
+/// them contiguously: copied in area order by the sort on one thread (area_points), gathered by
+/// each area's fit into its thread's AreaScratch on several.
 struct Workspace {
   AreaGrid grid;
   AreaLayout grid_layout;  ///< the layout `grid` was built from (rebuilt when it changes)
@@ -93,7 +93,9 @@ struct Workspace {
   std::vector<std::uint32_t> nearer_neighbour;
   std::vector<std::uint32_t> area_column;  ///< per position in area order: column cell (range
                                            ///< bin << 16 | azimuth bin)
-  std::vector<AreaScratch> scratch;        ///< per-thread buffers of the area fits
+  /// Per position in area order, on one thread (m): several gather per area instead.
+  CoordinateColumns area_points;
+  std::vector<AreaScratch> scratch;                ///< per-thread buffers of the area fits
   std::vector<std::uint32_t> elevation_histogram;  ///< beam spacing estimate (a row per thread)
   CoordinateColumns prior_sample;  ///< first-ring points the ground prior is fitted to
   std::vector<std::uint32_t> prior_sample_first;  ///< per first-ring sector: its sample's start
