@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <omp.h>
 
@@ -21,11 +22,14 @@ namespace plane_ground {
 
 namespace detail {
 namespace {
+bool cpu_runs_avx2_kernels() {
 #if PLANE_GROUND_HAVE_AVX2_PATHS
-std::atomic<bool> avx2_kernels{__builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt")};
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
 #else
-std::atomic<bool> avx2_kernels{false};
+  return false;
 #endif
+}
+std::atomic<bool> avx2_kernels{cpu_runs_avx2_kernels()};
 }  // namespace
 
 bool avx2_kernels_enabled() {
@@ -33,13 +37,9 @@ bool avx2_kernels_enabled() {
 }
 
 bool use_avx2_kernels(bool wanted) {
-#if PLANE_GROUND_HAVE_AVX2_PATHS
-  const bool available = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
-#else
-  const bool available = false;
-#endif
-  avx2_kernels.store(wanted && available, std::memory_order_relaxed);
-  return wanted && available;
+  const bool on = wanted && cpu_runs_avx2_kernels();
+  avx2_kernels.store(on, std::memory_order_relaxed);
+  return on;
 }
 }  // namespace detail
 
@@ -213,24 +213,24 @@ void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t
   const std::uint32_t* column_of = ws.column_of.data();
   if (copy_points) ws.area_points.resize(total);
   float *sx = ws.area_points.x.data(), *sy = ws.area_points.y.data(), *sz = ws.area_points.z.data();
-  detail::parallel_for(slices, threads, [&](std::int64_t slice) {
-    const auto s = static_cast<std::uint32_t>(slice);
-    if (copy_points) {
-      groups.place_slice(area_ids, n, area_count, s, slices,
+  // `copy` is a compile-time flag, so the placement loop carries no test of it.
+  auto place_all = [&](auto copy) {
+    detail::parallel_for(slices, threads, [&](std::int64_t slice) {
+      groups.place_slice(area_ids, n, area_count, static_cast<std::uint32_t>(slice), slices,
                          [&](std::uint32_t e, std::uint32_t position) {
                            entries[position] = e;
                            sorted_column[position] = column_of[e];
-                           const float* p = points.xyz(map.point(e));
-                           sx[position] = p[0], sy[position] = p[1], sz[position] = p[2];
+                           if constexpr (decltype(copy)::value) {
+                             const float* p = points.xyz(map.point(e));
+                             sx[position] = p[0], sy[position] = p[1], sz[position] = p[2];
+                           }
                          });
-    } else {
-      groups.place_slice(area_ids, n, area_count, s, slices,
-                         [&](std::uint32_t e, std::uint32_t position) {
-                           entries[position] = e;
-                           sorted_column[position] = column_of[e];
-                         });
-    }
-  });
+    });
+  };
+  if (copy_points)
+    place_all(std::true_type{});
+  else
+    place_all(std::false_type{});
 }
 
 // The points of area positions [begin, end) gathered from the cloud into `out` (x, y, z columns).
@@ -448,7 +448,6 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
   const Screen screening{
       nx, ny, nz, nd, inverse_nz, min_r2, max_r2, lowest_height, prediction_margin};
   const std::size_t kept = screen_candidates(screening, area, scratch);
-  scratch.count = kept;
   if (kept < prm.min_fit_points) return borrowed(prior, AreaStatus::kBorrowed, entry_count);
   const PointColumns candidates{scratch.x.data(), scratch.y.data(), scratch.z.data(), kept};
 

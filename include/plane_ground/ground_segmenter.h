@@ -58,7 +58,7 @@ struct CoordinateColumns {
 };
 
 /// Per-thread buffers of the area fits: the area's candidate fitting points as columns. The
-/// buffers only grow (`count` says how much is in use), so steady state allocates nothing.
+/// buffers only grow, so steady state allocates nothing.
 struct AreaScratch {
   std::vector<float> x, y, z;       ///< coordinates (m)
   std::vector<float> height;        ///< height above the predicted ground (m)
@@ -67,7 +67,6 @@ struct AreaScratch {
   std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
   std::vector<float> gap;           ///< the column check's gap at each of the area's points (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
-  std::size_t count = 0;            ///< candidates in use
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
     if (x.size() < n) x.resize(n), y.resize(n), z.resize(n), height.resize(n), lowest.resize(n);
