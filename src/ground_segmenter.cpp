@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -107,14 +108,105 @@ struct ElevationBins {
   }
 };
 
+// The area lookup of a layout of at most kMaxRings rings, for the AVX2 kernel below: a range's
+// ring is the number of inner rings' outer radii at or under it (what AreaGrid::ring_of() finds
+// through its slot table), and a ring's first area and sector count are looked up in registers.
+struct RingTable {
+  static constexpr std::size_t kMaxRings = 16;
+  bool usable = false;  // the layout has at most kMaxRings rings
+  std::uint32_t boundary_count = 0;
+  float boundaries[kMaxRings - 1] = {};
+  alignas(32) std::int32_t first_area[kMaxRings] = {};
+  alignas(32) std::int32_t sectors[kMaxRings] = {};
+  static RingTable make(const AreaGrid& grid) {
+    RingTable table;
+    const std::vector<Ring>& rings = grid.rings();
+    if (rings.empty() || rings.size() > kMaxRings) return table;
+    table.usable = true;
+    table.boundary_count = static_cast<std::uint32_t>(rings.size() - 1);
+    for (std::size_t k = 0; k < rings.size(); ++k) {
+      if (k + 1 < rings.size()) table.boundaries[k] = rings[k].outer_radius_m;
+      table.first_area[k] = static_cast<std::int32_t>(rings[k].first_area);
+      table.sectors[k] = static_cast<std::int32_t>(rings[k].sectors);
+    }
+    return table;
+  }
+};
+
+void lookup_areas_scalar(const AreaGrid& grid, const float* range, const float* turns,
+                         const std::uint8_t* finite, std::size_t first, std::size_t n,
+                         std::uint32_t* area_ids) {
+  for (std::size_t i = first; i < n; ++i) {
+    const std::uint32_t area = grid.area_of_polar(range[i], turns[i]);
+    area_ids[i] = finite[i] ? area : AreaGrid::kNoArea;
+  }
+}
+
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+// Eight entries at a time: the ring from a comparison per boundary, the ring's first area and
+// sector count from two in-register permutations (a gather is slow on the machines we measure
+// on), the sector as AreaGrid::area_of_polar() computes it. The same ids, bit for bit.
+__attribute__((target("avx2"))) void lookup_areas_avx2(const AreaGrid& grid, const RingTable& table,
+                                                       const float* range, const float* turns,
+                                                       const std::uint8_t* finite, std::size_t n,
+                                                       std::uint32_t* area_ids) {
+  const auto* first_areas = reinterpret_cast<const __m256i*>(table.first_area);
+  const auto* sector_counts = reinterpret_cast<const __m256i*>(table.sectors);
+  const __m256i first_low = _mm256_load_si256(first_areas),
+                first_high = _mm256_load_si256(first_areas + 1);
+  const __m256i sectors_low = _mm256_load_si256(sector_counts),
+                sectors_high = _mm256_load_si256(sector_counts + 1);
+  const __m256i seven = _mm256_set1_epi32(7), one = _mm256_set1_epi32(1);
+  const __m256i zero = _mm256_setzero_si256();
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256 r = _mm256_loadu_ps(range + i);
+    __m256i ring = zero;
+    for (std::uint32_t b = 0; b < table.boundary_count; ++b)  // a true comparison is -1
+      ring = _mm256_sub_epi32(ring, _mm256_castps_si256(_mm256_cmp_ps(
+                                        r, _mm256_set1_ps(table.boundaries[b]), _CMP_GE_OQ)));
+    // The permutation reads an index's low 3 bits: rings 8-15 come from the high halves.
+    const __m256i high = _mm256_cmpgt_epi32(ring, seven);
+    const __m256i first_area =
+        _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(first_low, ring),
+                           _mm256_permutevar8x32_epi32(first_high, ring), high);
+    const __m256i sectors =
+        _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(sectors_low, ring),
+                           _mm256_permutevar8x32_epi32(sectors_high, ring), high);
+    const __m256i sector = _mm256_min_epi32(
+        _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_loadu_ps(turns + i), _mm256_cvtepi32_ps(sectors))),
+        _mm256_sub_epi32(sectors, one));
+    std::uint64_t finite_bytes;
+    std::memcpy(&finite_bytes, finite + i, sizeof finite_bytes);
+    const __m256i not_finite = _mm256_cmpeq_epi32(
+        _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(finite_bytes))), zero);
+    // kNoArea is all ones.
+    const __m256i area = _mm256_or_si256(_mm256_add_epi32(first_area, sector), not_finite);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(area_ids + i), area);
+  }
+  lookup_areas_scalar(grid, range, turns, finite, i, n, area_ids);
+}
+#endif
+
+void lookup_areas(const AreaGrid& grid, const RingTable& table, const float* range,
+                  const float* turns, const std::uint8_t* finite, std::size_t n,
+                  std::uint32_t* area_ids) {
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+  if (table.usable && detail::avx2_kernels_enabled())
+    return lookup_areas_avx2(grid, table, range, turns, finite, n, area_ids);
+#endif
+  lookup_areas_scalar(grid, range, turns, finite, 0, n, area_ids);
+}
+
 // One block of step 1 (at most kBlock entries from `first`): coordinates gathered into columns,
 // then a vector loop for the polar conversion and columns, then the areas' table lookups. With a
 // `histogram`, the block's entries at multiples of `stride` are added to it (ElevationBins), from
 // the coordinates and ranges already at hand.
 PLANE_GROUND_VECTOR_CLONES
 void polar_block(const PointView& points, const EntryMap& map, std::size_t first, std::size_t n,
-                 const AreaGrid& grid, const ColumnGrid& columns, std::uint32_t* area_ids,
-                 std::uint32_t* column_of, std::size_t stride, std::uint32_t* histogram) {
+                 const AreaGrid& grid, const RingTable& rings, const ColumnGrid& columns,
+                 std::uint32_t* area_ids, std::uint32_t* column_of, std::size_t stride,
+                 std::uint32_t* histogram) {
   float x[kBlock], y[kBlock], z[kBlock];
   for (std::size_t i = 0; i < n; ++i) {
     const float* p = points.xyz(map.point(first + i));
@@ -134,10 +226,7 @@ void polar_block(const PointView& points, const EntryMap& map, std::size_t first
     range[i] = r, turns[i] = t, finite[i] = ok;
     column_of[i] = columns.cell(r, t);
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t area = grid.area_of_polar(range[i], turns[i]);
-    area_ids[i] = finite[i] ? area : AreaGrid::kNoArea;
-  }
+  lookup_areas(grid, rings, range, turns, finite, n, area_ids);
   if (histogram == nullptr) return;
   // The sampled entries' elevations as a vector loop; the increments follow.
   using B = ElevationBins;
@@ -172,6 +261,7 @@ void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& 
   constexpr auto kBins = static_cast<std::size_t>(ElevationBins::kBins);
   ws.elevation_histogram.assign(with_histogram ? rows * kBins : 0, 0);
   const std::size_t stride = ElevationBins::stride(map.entry_count);
+  const RingTable rings = RingTable::make(grid);
   detail::parallel_for(blocks, threads, [&](std::int64_t block) {
     const std::size_t first = static_cast<std::size_t>(block * kBlock);
     const std::size_t n = std::min<std::size_t>(kBlock, map.entry_count - first);
@@ -179,8 +269,8 @@ void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& 
     const auto row = static_cast<std::size_t>(threads > 1 ? omp_get_thread_num() : 0);
     std::uint32_t* histogram =
         with_histogram ? ws.elevation_histogram.data() + row * kBins : nullptr;
-    polar_block(points, map, first, n, grid, columns, area_ids + first, column_of + first, stride,
-                histogram);
+    polar_block(points, map, first, n, grid, rings, columns, area_ids + first, column_of + first,
+                stride, histogram);
   });
   for (std::size_t row = 1; with_histogram && row < rows; ++row)
     for (std::size_t bin = 0; bin < kBins; ++bin)

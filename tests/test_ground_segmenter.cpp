@@ -198,6 +198,48 @@ TEST(GroundSegmenter, Avx2KernelsGiveThePortableCodesBits) {
   detail::use_avx2_kernels(true);
 }
 
+// Points right on and one float step either side of every ring's edge (on the axes, where the
+// range is exactly the coordinate) and all around at odd azimuths: each area holds the points
+// AreaGrid::area_of() puts in it, with the AVX2 lookup and without, for the default layout, one
+// of 16 rings (the most the AVX2 lookup takes) and one of 17 (the portable lookup).
+TEST(GroundSegmenter, AreasHoldThePointsTheGridAssignsAtRingAndSectorEdges) {
+  AreaLayout sixteen, seventeen;
+  sixteen.zones = {{60.f, 16, 7}};
+  seventeen.zones = {{60.f, 17, 5}};
+  for (const AreaLayout& layout : {AreaLayout{}, sixteen, seventeen}) {
+    PlaneFitParams params;
+    params.layout = layout;
+    const AreaGrid grid(params.effective_layout());
+    std::vector<float> xyz;
+    auto add = [&](float x, float y) { xyz.insert(xyz.end(), {x, y, -1.7f}); };
+    std::vector<float> ranges = {0.f, 0.5f * grid.min_range_m(), 1.5f * grid.max_range_m()};
+    for (const Ring& ring : grid.rings())
+      for (const float edge : {ring.inner_radius_m, ring.outer_radius_m})
+        for (const float r : {std::nextafter(edge, 0.f), edge, std::nextafter(edge, 1e9f)})
+          ranges.push_back(r);
+    for (const float r : ranges) {
+      add(r, 0.f), add(0.f, r), add(-r, 0.f), add(0.f, -r);
+      for (int k = 0; k < 211; ++k) {
+        const float azimuth = static_cast<float>(k) * 0.0297f;
+        add(r * std::cos(azimuth), r * std::sin(azimuth));
+      }
+    }
+    const PointView view = PointView::packed(xyz.data(), xyz.size() / 3);
+    std::vector<std::uint32_t> expected(grid.area_count(), 0);
+    for (std::size_t i = 0; i < view.size(); ++i)
+      ++expected[grid.area_of(xyz[3 * i], xyz[3 * i + 1])];
+    for (const bool avx2 : {true, false}) {
+      if (avx2 && !detail::use_avx2_kernels(true)) continue;
+      detail::use_avx2_kernels(avx2);
+      const SegmentationResult result = segment_ground(view, params);
+      for (std::uint32_t area = 0; area < grid.area_count(); ++area)
+        ASSERT_EQ(result.planes[area].area_point_count, expected[area])
+            << "area " << area << " of " << grid.area_count() << (avx2 ? ", AVX2" : ", portable");
+    }
+    detail::use_avx2_kernels(true);
+  }
+}
+
 TEST(GroundSegmenter, ReportsEachStepsTime) {
   const sim::Scan scan = sim::simulate(sim::scenario("urban_flat"), kSeed);
   const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
