@@ -362,45 +362,103 @@ void insert_lowest(const float* values, std::size_t size, std::size_t n, float* 
   }
 }
 
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+// For the AVX2 compactions: kCompress.lanes[mask] lists the lanes set in `mask` first, so that a
+// permutation by it moves an 8-lane vector's kept lanes to the front.
+struct CompressTable {
+  alignas(32) std::int32_t lanes[256][8];
+  CompressTable() {
+    for (int mask = 0; mask < 256; ++mask) {
+      int n = 0;
+      for (int lane = 0; lane < 8; ++lane)
+        if (mask & (1 << lane)) lanes[mask][n++] = lane;
+      for (; n < 8; ++n) lanes[mask][n] = 0;
+    }
+  }
+};
+const CompressTable kCompress;
+
+#endif
+
+// The values of values[0..size) at or under `bound` copied contiguously into `out` (room for
+// size + 8: the AVX2 copy stores 8 lanes past the last kept value); returns their number.
+std::size_t keep_at_most_scalar(const float* values, std::size_t first, std::size_t size,
+                                float bound, std::size_t kept, float* out) {
+  for (std::size_t i = first; i < size; ++i) {
+    out[kept] = values[i];
+    kept += values[i] <= bound;
+  }
+  return kept;
+}
+
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+__attribute__((target("avx2,popcnt"))) std::size_t keep_at_most_avx2(const float* values,
+                                                                     std::size_t size, float bound,
+                                                                     float* out) {
+  const __m256 limit = _mm256_set1_ps(bound);
+  std::size_t kept = 0, i = 0;
+  for (; i + 8 <= size; i += 8) {
+    const __m256 v = _mm256_loadu_ps(values + i);
+    const int mask = _mm256_movemask_ps(_mm256_cmp_ps(v, limit, _CMP_LE_OQ));
+    const __m256i order =
+        _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[mask]));
+    _mm256_storeu_ps(out + kept, _mm256_permutevar8x32_ps(v, order));
+    kept += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
+  }
+  return keep_at_most_scalar(values, i, size, bound, kept, out);
+}
+#endif
+
+std::size_t keep_at_most(const float* values, std::size_t size, float bound, float* out) {
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+  if (detail::avx2_kernels_enabled()) return keep_at_most_avx2(values, size, bound, out);
+#endif
+  return keep_at_most_scalar(values, 0, size, bound, 0, out);
+}
+
 // Mean of the `count` lowest of `size` heights (above the prior): the area's lowest-point
 // representative, summed lowest first. The count is small next to an area's points, so rather than
-// partially sorting all of them: split the heights into chunks and take each chunk's minimum; the
-// count-th lowest of those minima bounds the count-th lowest height from above (count chunks each
-// hold a height at or under it). Only heights at or under the bound (usually not many more than
-// the count) are copied out and selected from. The chunk minima and the copy are branch-free
-// loops. `spare` has room for `size` values.
+// partially sorting all of them: deal the heights out to `groups` groups (height i to group
+// i % groups) and take each group's minimum; the count-th lowest of those minima bounds the
+// count-th lowest height from above (count groups each hold a height at or under it). Only heights
+// at or under the bound (usually not many more than the count) are copied out and selected from.
+// The group minima are a vector loop (a row of `groups` heights at a time), the copy a branch-free
+// compaction. `spare` has room for size + 8 values. Whatever the grouping, the result is the same:
+// the count lowest heights, summed in ascending order.
+PLANE_GROUND_VECTOR_CLONES
 float lowest_point_height(const float* heights, std::size_t size, std::uint32_t count,
                           float* spare) {
   const std::size_t n = std::min<std::size_t>(count, size);
-  // Four chunks per wanted height: a tight bound, and chunks still long enough to stream.
-  constexpr std::size_t kChunksPerHeight = 4, kMaxChunks = 256;
+  // Four groups per wanted height (a multiple of 8, for the vector loop): a tight bound.
+  constexpr std::size_t kGroupsPerHeight = 4, kMaxGroups = 256;
   // The insertion selection is for small counts; a large one sorts its candidates instead.
   constexpr std::size_t kMaxInserted = 32;
-  const std::size_t chunks = std::min({size, kChunksPerHeight * n, kMaxChunks});
+  const std::size_t groups = std::min((kGroupsPerHeight * n + 7) / 8 * 8, kMaxGroups);
   float bound = std::numeric_limits<float>::infinity();
-  if (chunks > n) {  // else every height is a candidate
-    float minima[kMaxChunks];
-    const std::size_t chunk = size / chunks;  // >= 1; the last chunk takes the remainder
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const std::size_t begin = c * chunk, end = c + 1 == chunks ? size : begin + chunk;
-      float lowest = heights[begin];
-      for (std::size_t i = begin + 1; i < end; ++i) lowest = std::min(lowest, heights[i]);
-      minima[c] = lowest;
-    }
+  if (size >= groups && groups > n) {  // else every height is a candidate
+    float minima[kMaxGroups];
+    std::copy(heights, heights + groups, minima);
+    // A select and an unconditional store (std::min on the element would be a conditional store,
+    // which does not vectorise).
+    auto take_row = [&](const float* row, std::size_t length) {
+      for (std::size_t g = 0; g < length; ++g) {
+        const float h = row[g], m = minima[g];
+        minima[g] = h < m ? h : m;
+      }
+    };
+    std::size_t i = groups;
+    for (; i + groups <= size; i += groups) take_row(heights + i, groups);
+    take_row(heights + i, size - i);
     if (n <= kMaxInserted) {
       float lowest_minima[kMaxInserted];
-      insert_lowest(minima, chunks, n, lowest_minima);
+      insert_lowest(minima, groups, n, lowest_minima);
       bound = lowest_minima[n - 1];
     } else {
-      std::nth_element(minima, minima + (n - 1), minima + chunks);
+      std::nth_element(minima, minima + (n - 1), minima + groups);
       bound = minima[n - 1];
     }
   }
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < size; ++i) {
-    spare[kept] = heights[i];
-    kept += heights[i] <= bound;
-  }
+  const std::size_t kept = keep_at_most(heights, size, bound, spare);
   float sum = 0.f;
   if (n <= kMaxInserted) {
     float lowest[kMaxInserted];
@@ -452,19 +510,6 @@ std::size_t screen_candidates_scalar(const Screen& screen, const PointColumns& a
 // height is computed as the scalar code computes it (products and sums in the same order, no
 // fused multiply-add), so both give the same candidates, bit for bit. Without this, the scalar
 // compaction is a chain through its store index, one point at a time.
-struct CompressTable {
-  alignas(32) std::int32_t lanes[256][8];
-  CompressTable() {
-    for (int mask = 0; mask < 256; ++mask) {
-      int n = 0;
-      for (int lane = 0; lane < 8; ++lane)
-        if (mask & (1 << lane)) lanes[mask][n++] = lane;
-      for (; n < 8; ++n) lanes[mask][n] = 0;
-    }
-  }
-};
-const CompressTable kCompress;
-
 __attribute__((target("avx2,popcnt"))) std::size_t screen_candidates_avx2(const Screen& screen,
                                                                           const PointColumns& area,
                                                                           AreaScratch& scratch) {
