@@ -763,10 +763,11 @@ float estimate_beam_spacing(const std::uint32_t* histogram) {
 // vector loop: each point's height above the area's plane, NaN when it is not classified (out of
 // the fitting range with classify_out_of_range off), and the column check's gap at its range (see
 // label_area()), into the thread's scratch: buffers that stay in cache, where scan-long arrays
-// would cost their write-back.
+// would cost their write-back. Returns how many heights count for the column check (at or above
+// the distance threshold, under the cap).
 PLANE_GROUND_VECTOR_CLONES
-void area_heights(const AreaContext& ctx, const Plane& plane, float gap_per_metre,
-                  const PointColumns& area, AreaScratch& scratch) {
+std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, float gap_per_metre,
+                           const PointColumns& area, AreaScratch& scratch) {
   const float *x = area.x, *y = area.y, *z = area.z;
   const auto n = static_cast<std::uint32_t>(area.size);
   if (scratch.plane_height.size() < n) scratch.plane_height.resize(n), scratch.gap.resize(n);
@@ -777,14 +778,18 @@ void area_heights(const AreaContext& ctx, const Plane& plane, float gap_per_metr
   const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
   const bool everywhere = ctx.params.classify_out_of_range;
   const float min_gap = ctx.params.column_gap_m;
+  const float threshold = ctx.params.distance_threshold_m, cap = ctx.params.column_cap_m;
   constexpr float kNoHeight = std::numeric_limits<float>::quiet_NaN();
+  std::uint32_t above = 0;
   for (std::uint32_t k = 0; k < n; ++k) {
     const float r2 = x[k] * x[k] + y[k] * y[k];
     const bool in_range = everywhere | ((r2 >= min_r2) & (r2 < max_r2));
     const float height = nx * x[k] + ny * y[k] + nz * z[k] + d;
     heights[k] = in_range ? height : kNoHeight;
     gaps[k] = std::max(min_gap, gap_per_metre * std::sqrt(r2));
+    above += in_range & (height >= threshold) & (height < cap);
   }
+  return above;
 }
 
 // Step 5 for one area, right after its fit and heights: a point is ground when it lies within the
@@ -795,15 +800,17 @@ void area_heights(const AreaContext& ctx, const Plane& plane, float gap_per_metr
 // columns are gathered per area, on a grid covering the bins the area's points span (a few thousand
 // cells, in the thread's cache), never across areas. Writes the labels of the area's entries.
 PLANE_GROUND_VECTOR_CLONES
-void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end, const Workspace& ws,
-                AreaScratch& scratch, std::uint8_t* labels) {
+void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
+                std::uint32_t heights_above, const Workspace& ws, AreaScratch& scratch,
+                std::uint8_t* labels) {
   const PlaneFitParams& prm = ctx.params;
   // Indexed from the area's first position.
   const std::uint32_t n = end - begin;
   const float* heights = scratch.plane_height.data();
   const std::uint32_t* entries = ws.groups.entries.data() + begin;
   const float threshold = prm.distance_threshold_m, depth = -prm.max_depth_below_m;
-  if (!prm.enable_column_check) {
+  // Without a height in any column, every column's floor is infinite: the check passes.
+  if (!prm.enable_column_check || heights_above == 0) {
     for (std::uint32_t k = 0; k < n; ++k)
       labels[entries[k]] = (heights[k] < threshold) & (heights[k] > depth);
     return;
@@ -956,8 +963,9 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
       points_of_area = scratch.area.view(0, end - begin);
     }
     result.planes[area] = fit_area(ctx, points_of_area, neighbour, scratch);
-    area_heights(ctx, result.planes[area], gap_per_metre, points_of_area, scratch);
-    label_area(ctx, begin, end, ws, scratch, labels);
+    const std::uint32_t heights_above =
+        area_heights(ctx, result.planes[area], gap_per_metre, points_of_area, scratch);
+    label_area(ctx, begin, end, heights_above, ws, scratch, labels);
   };
   const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());
   if (threads > 1 && wedges_are_independent(grid, ws.nearer_neighbour, threads)) {
