@@ -60,6 +60,7 @@ add_library(plane_ground
   src/gpf_segmenter.cpp
   src/ransac_ground_filter.cpp
   src/gpf_ground_filter.cpp
+  src/select_entries.cpp
 )
 add_library(plane_ground::plane_ground ALIAS plane_ground)
 # The core's per-point loops vectorise only when the compiler may drop errno for sqrt and evaluate

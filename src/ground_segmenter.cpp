@@ -11,6 +11,7 @@
 
 #include <omp.h>
 
+#include "compress_table.h"
 #include "core_support.h"
 #include "fast_math.h"
 #include "parallel.h"
@@ -362,24 +363,6 @@ void insert_lowest(const float* values, std::size_t size, std::size_t n, float* 
   }
 }
 
-#if PLANE_GROUND_HAVE_AVX2_PATHS
-// For the AVX2 compactions: kCompress.lanes[mask] lists the lanes set in `mask` first, so that a
-// permutation by it moves an 8-lane vector's kept lanes to the front.
-struct CompressTable {
-  alignas(32) std::int32_t lanes[256][8];
-  CompressTable() {
-    for (int mask = 0; mask < 256; ++mask) {
-      int n = 0;
-      for (int lane = 0; lane < 8; ++lane)
-        if (mask & (1 << lane)) lanes[mask][n++] = lane;
-      for (; n < 8; ++n) lanes[mask][n] = 0;
-    }
-  }
-};
-const CompressTable kCompress;
-
-#endif
-
 // The values of values[0..size) at or under `bound` copied contiguously into `out` (room for
 // size + 8: the AVX2 copy stores 8 lanes past the last kept value); returns their number.
 std::size_t keep_at_most_scalar(const float* values, std::size_t first, std::size_t size,
@@ -401,7 +384,7 @@ __attribute__((target("avx2,popcnt"))) std::size_t keep_at_most_avx2(const float
     const __m256 v = _mm256_loadu_ps(values + i);
     const int mask = _mm256_movemask_ps(_mm256_cmp_ps(v, limit, _CMP_LE_OQ));
     const __m256i order =
-        _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[mask]));
+        _mm256_load_si256(reinterpret_cast<const __m256i*>(detail::kCompress.lanes[mask]));
     _mm256_storeu_ps(out + kept, _mm256_permutevar8x32_ps(v, order));
     kept += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
   }
@@ -505,8 +488,8 @@ std::size_t screen_candidates_scalar(const Screen& screen, const PointColumns& a
 }
 
 #if PLANE_GROUND_HAVE_AVX2_PATHS
-// The same, 8 points at a time: the lanes' kept mask picks a permutation (kCompress) that moves
-// the kept lanes to the front, and the 8 lanes are stored at the next free slot. Every lane's
+// The same, 8 points at a time: the lanes' kept mask picks a permutation (detail::kCompress) that
+// moves the kept lanes to the front, and the 8 lanes are stored at the next free slot. Every lane's
 // height is computed as the scalar code computes it (products and sums in the same order, no
 // fused multiply-add), so both give the same candidates, bit for bit. Without this, the scalar
 // compaction is a chain through its store index, one point at a time.
@@ -536,7 +519,7 @@ __attribute__((target("avx2,popcnt"))) std::size_t screen_candidates_avx2(const 
                       _mm256_cmp_ps(height, highest, _CMP_LE_OQ)));
     const int mask = _mm256_movemask_ps(keep);
     const __m256i order =
-        _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[mask]));
+        _mm256_load_si256(reinterpret_cast<const __m256i*>(detail::kCompress.lanes[mask]));
     _mm256_storeu_ps(out_x + kept, _mm256_permutevar8x32_ps(x, order));
     _mm256_storeu_ps(out_y + kept, _mm256_permutevar8x32_ps(y, order));
     _mm256_storeu_ps(out_z + kept, _mm256_permutevar8x32_ps(z, order));

@@ -12,6 +12,7 @@ plane_ground_add_test(test_plane_fit test_plane_fit.cpp)
 target_link_libraries(test_plane_fit PRIVATE plane_ground_sim)  # test_helpers.h
 plane_ground_add_test(test_plane_fit_ground_filter test_plane_fit_ground_filter.cpp)
 target_link_libraries(test_plane_fit_ground_filter PRIVATE plane_ground_sim)
+target_include_directories(test_plane_fit_ground_filter PRIVATE ${PROJECT_SOURCE_DIR}/src)  # fast_math.h
 plane_ground_add_test(test_ground_segmenter test_ground_segmenter.cpp)
 target_link_libraries(test_ground_segmenter PRIVATE plane_ground_sim)
 target_include_directories(test_ground_segmenter PRIVATE ${PROJECT_SOURCE_DIR}/src)  # fast_math.h

@@ -23,6 +23,7 @@
 #include <plane_ground/plane_fit_ground_filter.h>
 #include <plane_ground/impl/plane_fit_ground_filter.hpp>  // for the custom point type below
 
+#include "fast_math.h"  // detail::use_avx2_kernels
 #include "test_helpers.h"
 
 // A point type the library does not precompile: x, y, z plus one float, as a user might define it.
@@ -512,6 +513,38 @@ TEST(PlaneFitGroundFilter, RepeatedCallsGiveIdenticalResults) {
   filter.filter(again);
   EXPECT_EQ(first, again);
   EXPECT_NE(first, other);
+}
+
+// ---- the index split's kernel ----
+
+// select_entries() against std::copy_if, with the AVX2 kernel and without, on lengths around the
+// vector width, labels of every byte value (any non-zero is ground) and arbitrary entry values.
+TEST(SelectEntries, MatchesCopyIfWithAndWithoutAvx2) {
+  std::uint32_t state = 12345;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  for (const std::size_t n : {0u, 1u, 7u, 8u, 9u, 15u, 16u, 17u, 255u, 1000u}) {
+    std::vector<std::int32_t> entries(n);
+    std::vector<std::uint8_t> labels(n);
+    for (std::size_t e = 0; e < n; ++e) {
+      entries[e] = static_cast<std::int32_t>(next());
+      labels[e] = next() % 3 == 0 ? 0 : static_cast<std::uint8_t>(next() >> 24);
+    }
+    for (const bool ground : {true, false}) {
+      std::vector<std::int32_t> expected;
+      for (std::size_t e = 0; e < n; ++e)
+        if ((labels[e] != 0) == ground) expected.push_back(entries[e]);
+      for (const bool avx2 : {true, false}) {
+        if (detail::use_avx2_kernels(avx2) != avx2) continue;  // no AVX2 here
+        std::vector<std::int32_t> out(n + detail::kSelectOverhang, -1);
+        const std::size_t count =
+            detail::select_entries(entries.data(), labels.data(), n, ground, out.data());
+        out.resize(count);
+        EXPECT_EQ(out, expected) << "n " << n << (ground ? " ground" : " non-ground")
+                                 << (avx2 ? ", AVX2" : ", portable");
+      }
+      detail::use_avx2_kernels(true);
+    }
+  }
 }
 
 // ---- every precompiled point type gives the same indices on the same coordinates ----

@@ -30,31 +30,36 @@ inline IndexSpan span_of(const pcl::Indices& indices) {
   return IndexSpan{indices.empty() ? nullptr : indices.data(), indices.size()};
 }
 
+/// Room past the last selected entry that select_entries() may write.
+constexpr std::size_t kSelectOverhang = 8;
+
+/// The entries whose label is non-zero (`ground`) or zero (not `ground`), in order, into `out`,
+/// which has room for their number + kSelectOverhang; returns their number. Branch-free, and 8
+/// entries at a time where the CPU has AVX2 (same output).
+std::size_t select_entries(const std::int32_t* entries, const std::uint8_t* labels, std::size_t n,
+                           bool ground, std::int32_t* out);
+
 /// Ground entries are kept (non-ground with `negative`); the others go to `removed` when asked.
-/// Order follows `entries`, so the output is the same for any thread count.
+/// Order follows `entries`, so the output is the same for any thread count. The lists keep their
+/// capacity across calls, and are counted first so that they grow only by what they lack (a
+/// vector zero-fills what it grows by).
 inline void split_indices(const pcl::Indices& entries, const std::vector<std::uint8_t>& ground,
                           bool negative, bool extract_removed, pcl::Indices& kept,
                           pcl::Indices& removed) {
-  // Sized for the worst case, written without branches (every entry is stored, the cursor of the
-  // list it belongs to advances), then cut to length: ground and non-ground interleave as the
-  // scene does, which a branch predictor cannot learn. The lists keep their capacity across calls.
   const std::size_t n = entries.size();
-  kept.resize(n);
-  removed.resize(extract_removed ? n : 0);
-  pcl::index_t* kept_out = kept.data();
-  pcl::index_t* removed_out = extract_removed ? removed.data() : nullptr;
-  std::size_t kept_count = 0, removed_count = 0;
-  for (std::size_t e = 0; e < n; ++e) {
-    const bool keep = (ground[e] != 0) != negative;
-    kept_out[kept_count] = entries[e];
-    kept_count += keep;
-    if (removed_out) {
-      removed_out[removed_count] = entries[e];
-      removed_count += !keep;
-    }
-  }
-  kept.resize(kept_count);
-  removed.resize(removed_count);
+  std::size_t ground_count = 0;
+  for (std::size_t e = 0; e < n; ++e) ground_count += ground[e] != 0;
+  auto fill = [&](pcl::Indices& list, std::size_t count, bool of_ground) {
+    list.resize(count + kSelectOverhang);
+    select_entries(entries.data(), ground.data(), n, of_ground, list.data());
+    list.resize(count);
+  };
+  const std::size_t kept_count = negative ? n - ground_count : ground_count;
+  fill(kept, kept_count, !negative);
+  if (extract_removed)
+    fill(removed, n - kept_count, negative);
+  else
+    removed.clear();
 }
 
 /// What a filter's applyFilter does when segmentation fails: report it the PCL way, then clear the

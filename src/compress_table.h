@@ -1,0 +1,28 @@
+// Internal: the lane permutations of the AVX2 compactions (a vector's kept lanes moved to the
+// front, then stored at the next free slot). Not installed.
+#pragma once
+
+#include <cstdint>
+
+#include "fast_math.h"
+
+namespace plane_ground::detail {
+
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+/// lanes[mask] lists the lanes set in `mask` first (then zeros), so that a permutation by it moves
+/// an 8-lane vector's kept lanes to the front.
+struct CompressTable {
+  alignas(32) std::int32_t lanes[256][8];
+  CompressTable() {
+    for (int mask = 0; mask < 256; ++mask) {
+      int n = 0;
+      for (int lane = 0; lane < 8; ++lane)
+        if (mask & (1 << lane)) lanes[mask][n++] = lane;
+      for (; n < 8; ++n) lanes[mask][n] = 0;
+    }
+  }
+};
+inline const CompressTable kCompress;
+#endif
+
+}  // namespace plane_ground::detail
