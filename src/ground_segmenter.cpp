@@ -753,7 +753,10 @@ std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, float gap
                            const PointColumns& area, AreaScratch& scratch) {
   const float *x = area.x, *y = area.y, *z = area.z;
   const auto n = static_cast<std::uint32_t>(area.size);
-  if (scratch.plane_height.size() < n) scratch.plane_height.resize(n), scratch.gap.resize(n);
+  if (scratch.plane_height.size() < n) {
+    scratch.plane_height.resize(n), scratch.gap.resize(n);
+    scratch.point_floor.resize(n), scratch.point_label.resize(n);
+  }
   float* heights = scratch.plane_height.data();
   float* gaps = scratch.gap.data();
   const float min_r2 = ctx.min_range_m * ctx.min_range_m;
@@ -827,12 +830,18 @@ void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
   // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The gap a
   // rising surface leaves grows with range: successive beams hit it range x beam spacing apart
   // (area_heights() took it per point).
+  // In three loops: each point's column floor (loads only), its label (a vector loop), the labels
+  // written to the area's entries; one loop doing all three ran a point at a time.
   const float* gaps = scratch.gap.data();
+  float* column_floor = scratch.point_floor.data();
+  for (std::uint32_t k = 0; k < n; ++k) column_floor[k] = floor[local(cells[k])];
+  std::uint8_t* point_label = scratch.point_label.data();
   for (std::uint32_t k = 0; k < n; ++k) {
     const float height = heights[k];
-    labels[entries[k]] =
-        (height < threshold) & (height > depth) & (floor[local(cells[k])] - height >= gaps[k]);
+    point_label[k] =
+        (height < threshold) & (height > depth) & (column_floor[k] - height >= gaps[k]);
   }
+  for (std::uint32_t k = 0; k < n; ++k) labels[entries[k]] = point_label[k];
 }
 
 void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
