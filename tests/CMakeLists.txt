@@ -7,6 +7,7 @@ set(PLANE_GROUND_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder of the real labelled scans (shared/data)")
 
 plane_ground_add_test(test_area_grid test_area_grid.cpp)
+target_include_directories(test_area_grid PRIVATE ${PROJECT_SOURCE_DIR}/src)  # fast_math.h
 target_link_libraries(test_area_grid PRIVATE plane_ground_sim)  # test_helpers.h
 plane_ground_add_test(test_plane_fit test_plane_fit.cpp)
 target_link_libraries(test_plane_fit PRIVATE plane_ground_sim)  # test_helpers.h
