@@ -18,7 +18,7 @@ std::size_t select_entries_scalar(const std::int32_t* entries, const std::uint8_
   // Every entry is stored and the cursor advances past the selected ones: ground and non-ground
   // interleave as the scene does, which a branch predictor cannot learn.
   for (std::size_t e = first; e < n; ++e) {
-    out[selected] = entries[e];
+    out[selected] = entries ? entries[e] : static_cast<std::int32_t>(e);
     selected += (labels[e] != 0) == ground;
   }
   return selected;
@@ -32,6 +32,7 @@ __attribute__((target("avx2,popcnt"))) std::size_t select_entries_avx2(const std
                                                                        std::size_t n, bool ground,
                                                                        std::int32_t* out) {
   const __m256i zero = _mm256_setzero_si256();
+  const __m256i lane_numbers = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const int flip = ground ? 0xFF : 0;  // the mask below marks the zero labels
   std::size_t selected = 0, e = 0;
   for (; e + 8 <= n; e += 8) {
@@ -42,7 +43,9 @@ __attribute__((target("avx2,popcnt"))) std::size_t select_entries_avx2(const std
         _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(label, zero))) ^ flip;
     const __m256i order =
         _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[mask]));
-    const __m256i values = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(entries + e));
+    const __m256i values =
+        entries ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(entries + e))
+                : _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e)), lane_numbers);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + selected),
                         _mm256_permutevar8x32_epi32(values, order));
     selected += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));

@@ -517,9 +517,10 @@ TEST(PlaneFitGroundFilter, RepeatedCallsGiveIdenticalResults) {
 
 // ---- the index split's kernel ----
 
-// select_entries() against std::copy_if, with the AVX2 kernel and without, on lengths around the
-// vector width, labels of every byte value (any non-zero is ground) and arbitrary entry values.
-TEST(SelectEntries, MatchesCopyIfWithAndWithoutAvx2) {
+// select_entries() against a plain loop, with the AVX2 kernel and without, on lengths around the
+// vector width, labels of every byte value (any non-zero is ground), arbitrary entry values and
+// no list (entries 0..n-1).
+TEST(SelectEntries, MatchesAPlainLoopWithAndWithoutAvx2) {
   std::uint32_t state = 12345;
   auto next = [&] { return state = state * 1664525u + 1013904223u; };
   for (const std::size_t n : {0u, 1u, 7u, 8u, 9u, 15u, 16u, 17u, 255u, 1000u}) {
@@ -541,6 +542,15 @@ TEST(SelectEntries, MatchesCopyIfWithAndWithoutAvx2) {
         out.resize(count);
         EXPECT_EQ(out, expected) << "n " << n << (ground ? " ground" : " non-ground")
                                  << (avx2 ? ", AVX2" : ", portable");
+        // Without a list, the entries are 0..n-1.
+        std::vector<std::int32_t> positions(n + detail::kSelectOverhang, -1);
+        positions.resize(
+            detail::select_entries(nullptr, labels.data(), n, ground, positions.data()));
+        std::vector<std::int32_t> expected_positions;
+        for (std::size_t e = 0; e < n; ++e)
+          if ((labels[e] != 0) == ground)
+            expected_positions.push_back(static_cast<std::int32_t>(e));
+        EXPECT_EQ(positions, expected_positions) << "n " << n << ", no list";
       }
       detail::use_avx2_kernels(true);
     }

@@ -91,7 +91,8 @@ class GroundFilterBase : public pcl::FilterIndices<PointT> {
                           this->keep_organized_, indices, *this->removed_indices_);
       return;
     }
-    detail::split_indices(*this->indices_, result_.ground, this->negative_,
+    // PCL's own 0..n-1 list (no indices set): the entries are their positions, not read.
+    detail::split_indices(*this->indices_, this->fake_indices_, result_.ground, this->negative_,
                           this->extract_removed_indices_, indices, *this->removed_indices_);
   }
 

@@ -34,24 +34,26 @@ inline IndexSpan span_of(const pcl::Indices& indices) {
 constexpr std::size_t kSelectOverhang = 8;
 
 /// The entries whose label is non-zero (`ground`) or zero (not `ground`), in order, into `out`,
-/// which has room for their number + kSelectOverhang; returns their number. Branch-free, and 8
-/// entries at a time where the CPU has AVX2 (same output).
+/// which has room for their number + kSelectOverhang; returns their number. A null `entries`
+/// stands for 0..n-1. Branch-free, and 8 entries at a time where the CPU has AVX2 (same output).
 std::size_t select_entries(const std::int32_t* entries, const std::uint8_t* labels, std::size_t n,
                            bool ground, std::int32_t* out);
 
 /// Ground entries are kept (non-ground with `negative`); the others go to `removed` when asked.
-/// Order follows `entries`, so the output is the same for any thread count. The lists keep their
+/// Order follows `entries`, so the output is the same for any thread count. With
+/// `entries_are_positions` (PCL's own 0..n-1 list) the entries are not read. The lists keep their
 /// capacity across calls, and are counted first so that they grow only by what they lack (a
 /// vector zero-fills what it grows by).
-inline void split_indices(const pcl::Indices& entries, const std::vector<std::uint8_t>& ground,
-                          bool negative, bool extract_removed, pcl::Indices& kept,
-                          pcl::Indices& removed) {
+inline void split_indices(const pcl::Indices& entries, bool entries_are_positions,
+                          const std::vector<std::uint8_t>& ground, bool negative,
+                          bool extract_removed, pcl::Indices& kept, pcl::Indices& removed) {
   const std::size_t n = entries.size();
   std::size_t ground_count = 0;
   for (std::size_t e = 0; e < n; ++e) ground_count += ground[e] != 0;
   auto fill = [&](pcl::Indices& list, std::size_t count, bool of_ground) {
     list.resize(count + kSelectOverhang);
-    select_entries(entries.data(), ground.data(), n, of_ground, list.data());
+    select_entries(entries_are_positions ? nullptr : entries.data(), ground.data(), n, of_ground,
+                   list.data());
     list.resize(count);
   };
   const std::size_t kept_count = negative ? n - ground_count : ground_count;
