@@ -149,9 +149,8 @@ void AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n, std::uint
 #if PLANE_GROUND_HAVE_AVX2_PATHS
 namespace {
 // Eight ids at a time: the first lane that differs from the run's id ends it.
-__attribute__((target("avx2,bmi"))) std::uint32_t run_end_avx2(const std::uint32_t* ids,
-                                                               std::uint32_t begin,
-                                                               std::uint32_t end) {
+__attribute__((target("avx2"))) std::uint32_t run_end_avx2(const std::uint32_t* ids,
+                                                           std::uint32_t begin, std::uint32_t end) {
   const __m256i id = _mm256_set1_epi32(static_cast<int>(ids[begin]));
   std::uint32_t e = begin + 1;
   for (; e + 8 <= end; e += 8) {

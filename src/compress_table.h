@@ -6,6 +6,10 @@
 
 #include "fast_math.h"
 
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+#include <immintrin.h>
+#endif
+
 namespace plane_ground::detail {
 
 #if PLANE_GROUND_HAVE_AVX2_PATHS
@@ -23,6 +27,11 @@ struct CompressTable {
   }
 };
 inline const CompressTable kCompress;
+
+/// The permutation that moves the lanes set in `mask` (0-255) to the front.
+__attribute__((target("avx2"))) inline __m256i compress_order(int mask) {
+  return _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[mask]));
+}
 #endif
 
 }  // namespace plane_ground::detail

@@ -383,8 +383,7 @@ __attribute__((target("avx2,popcnt"))) std::size_t keep_at_most_avx2(const float
   for (; i + 8 <= size; i += 8) {
     const __m256 v = _mm256_loadu_ps(values + i);
     const int mask = _mm256_movemask_ps(_mm256_cmp_ps(v, limit, _CMP_LE_OQ));
-    const __m256i order =
-        _mm256_load_si256(reinterpret_cast<const __m256i*>(detail::kCompress.lanes[mask]));
+    const __m256i order = detail::compress_order(mask);
     _mm256_storeu_ps(out + kept, _mm256_permutevar8x32_ps(v, order));
     kept += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
   }
@@ -518,8 +517,7 @@ __attribute__((target("avx2,popcnt"))) std::size_t screen_candidates_avx2(const 
         _mm256_and_ps(_mm256_cmp_ps(height, lowest, _CMP_GE_OQ),
                       _mm256_cmp_ps(height, highest, _CMP_LE_OQ)));
     const int mask = _mm256_movemask_ps(keep);
-    const __m256i order =
-        _mm256_load_si256(reinterpret_cast<const __m256i*>(detail::kCompress.lanes[mask]));
+    const __m256i order = detail::compress_order(mask);
     _mm256_storeu_ps(out_x + kept, _mm256_permutevar8x32_ps(x, order));
     _mm256_storeu_ps(out_y + kept, _mm256_permutevar8x32_ps(y, order));
     _mm256_storeu_ps(out_z + kept, _mm256_permutevar8x32_ps(z, order));
@@ -753,10 +751,7 @@ std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, float gap
                            const PointColumns& area, AreaScratch& scratch) {
   const float *x = area.x, *y = area.y, *z = area.z;
   const auto n = static_cast<std::uint32_t>(area.size);
-  if (scratch.plane_height.size() < n) {
-    scratch.plane_height.resize(n), scratch.gap.resize(n);
-    scratch.point_floor.resize(n), scratch.point_label.resize(n);
-  }
+  if (scratch.plane_height.size() < n) scratch.plane_height.resize(n), scratch.gap.resize(n);
   float* heights = scratch.plane_height.data();
   float* gaps = scratch.gap.data();
   const float min_r2 = ctx.min_range_m * ctx.min_range_m;
@@ -833,6 +828,7 @@ void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
   // In three loops: each point's column floor (loads only), its label (a vector loop), the labels
   // written to the area's entries; one loop doing all three ran a point at a time.
   const float* gaps = scratch.gap.data();
+  if (scratch.point_floor.size() < n) scratch.point_floor.resize(n), scratch.point_label.resize(n);
   float* column_floor = scratch.point_floor.data();
   for (std::uint32_t k = 0; k < n; ++k) column_floor[k] = floor[local(cells[k])];
   std::uint8_t* point_label = scratch.point_label.data();

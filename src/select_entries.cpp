@@ -41,8 +41,7 @@ __attribute__((target("avx2,popcnt"))) std::size_t select_entries_avx2(const std
     const __m256i label = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(bytes)));
     const int mask =
         _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(label, zero))) ^ flip;
-    const __m256i order =
-        _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[mask]));
+    const __m256i order = compress_order(mask);
     const __m256i values =
         entries ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(entries + e))
                 : _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e)), lane_numbers);
