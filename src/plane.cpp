@@ -52,9 +52,11 @@ namespace {
 
 // Sums of the selected points relative to the first point, over kLanes interleaved partial sums
 // in float (each lane sees a strided slice of the area, so the sums stay small), reduced in
-// double at the end. `select(i)` returns 1 or 0.
+// double at the end. `select(i)` returns 1 or 0. Always inlined: a template called from a
+// target_clones function is otherwise compiled once, for the default target (SSE2, 4 lanes), and
+// the callers' AVX2 clones would call that.
 template <typename Select>
-CovarianceAccumulator accumulate_selected(const PointColumns& pts, Select&& select) {
+__attribute__((always_inline)) inline CovarianceAccumulator accumulate_selected(const PointColumns& pts, Select&& select) {
   if (pts.size == 0) return {};
   constexpr std::size_t kLanes = 8;
   const float ox = pts.x[0], oy = pts.y[0], oz = pts.z[0];
