@@ -635,16 +635,11 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
   return plane;
 }
 
-bool in_fitting_range(float x, float y, const AreaContext& ctx) {
-  const float r2 = x * x + y * y;
-  return r2 >= ctx.min_range_m * ctx.min_range_m && r2 < ctx.max_range_m * ctx.max_range_m;
-}
-
 // The scan's ground prior for the first ring: a plane fitted to the lowest points all around the
 // sensor in the first ring, so that a tilted mount or a sensor height a little off still starts the
 // ring-to-ring chain on the real ground. Falls back to z = -sensor_height. The sectors' local fits
-// run on up to `threads` threads; their inliers are gathered in sector order, so the plane is the
-// same on any number of threads.
+// run on up to `threads` threads, each summing its inliers; the sums are merged in sector order, so
+// the plane is the same on any number of threads.
 Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const PointView& cloud,
                             const EntryMap& map, Workspace& ws, int threads) {
   const PlaneFitParams& prm = ctx.params;
@@ -655,37 +650,25 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
   constexpr std::uint32_t kStride = 4;
   const Ring& ring = grid.rings().front();
   const AreaGroups& groups = ws.groups;
-  CoordinateColumns& sample = ws.prior_sample;
-  // Sector s's sample is sample[first[s], first[s + 1]).
-  std::vector<std::uint32_t>& first = ws.prior_sample_first;
-  first.resize(ring.sectors + 1);
-  first[0] = 0;
-  for (std::uint32_t s = 0; s < ring.sectors; ++s) {
-    const std::uint32_t a = ring.first_area + s;
-    first[s + 1] = first[s] + (groups.end(a) - groups.begin(a) + kStride - 1) / kStride;
-  }
-  sample.resize(first[ring.sectors]);
-  ws.prior_local.resize(ring.sectors);
+  ws.prior_inliers.resize(ring.sectors);
   detail::parallel_for_dynamic(ring.sectors, threads, [&](std::int64_t sector) {
-    const auto s = static_cast<std::uint32_t>(sector);
-    const std::uint32_t a = ring.first_area + s;
-    gather_area(cloud, map, groups.entries.data(), groups.begin(a), groups.end(a), kStride, sample,
-                first[s]);
+    const std::uint32_t a = ring.first_area + static_cast<std::uint32_t>(sector);
+    const std::uint32_t begin = groups.begin(a), end = groups.end(a);
+    const std::uint32_t sample_size = (end - begin + kStride - 1) / kStride;
+    // The sample goes into the thread's scratch, where the fit reads it from cache.
     AreaScratch& scratch = ws.scratch[threads > 1 ? omp_get_thread_num() : 0];
-    ws.prior_local[s] =
-        fit_area(ctx, sample.view(first[s], first[s + 1] - first[s]), horizontal, scratch);
+    scratch.area.resize(sample_size);
+    gather_area(cloud, map, groups.entries.data(), begin, end, kStride, scratch.area, 0);
+    const PointColumns sample = scratch.area.view(0, sample_size);
+    const Plane local = fit_area(ctx, sample, horizontal, scratch);
+    // The sector's inliers: its sample points in the fitting range near its local plane.
+    ws.prior_inliers[sector] = local.status == AreaStatus::kFitted
+                                   ? accumulate_near_plane(sample, local, prm.distance_threshold_m,
+                                                           ctx.min_range_m, ctx.max_range_m)
+                                   : CovarianceAccumulator{};
   });
   CovarianceAccumulator acc;
-  for (std::uint32_t s = 0; s < ring.sectors; ++s) {
-    const Plane& local = ws.prior_local[s];
-    if (local.status != AreaStatus::kFitted) continue;
-    for (std::uint32_t k = first[s]; k < first[s + 1]; ++k) {
-      const float x = sample.x[k], y = sample.y[k], z = sample.z[k];
-      if (in_fitting_range(x, y, ctx) &&
-          std::fabs(local.signed_distance(x, y, z)) < prm.distance_threshold_m)
-        acc.add(x, y, z);
-    }
-  }
+  for (std::uint32_t s = 0; s < ring.sectors; ++s) acc.merge(ws.prior_inliers[s]);
   Plane prior = fit_plane(acc);
   if (prior.fit_point_count < prm.min_fit_points ||
       normal_angle(prior, Eigen::Vector3f::UnitZ()) > prm.max_normal_angle_deg * kDegToRad ||

@@ -56,7 +56,8 @@ namespace {
 // target_clones function is otherwise compiled once, for the default target (SSE2, 4 lanes), and
 // the callers' AVX2 clones would call that.
 template <typename Select>
-__attribute__((always_inline)) inline CovarianceAccumulator accumulate_selected(const PointColumns& pts, Select&& select) {
+__attribute__((always_inline)) inline CovarianceAccumulator accumulate_selected(
+    const PointColumns& pts, Select&& select) {
   if (pts.size == 0) return {};
   constexpr std::size_t kLanes = 8;
   const float ox = pts.x[0], oy = pts.y[0], oz = pts.z[0];
@@ -102,6 +103,20 @@ CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Pl
   return accumulate_selected(points, [&](std::size_t i) {
     const float distance = nx * points.x[i] + ny * points.y[i] + nz * points.z[i] + d;
     return std::fabs(distance) < max_distance_m ? 1.f : 0.f;
+  });
+}
+
+PLANE_GROUND_VECTOR_CLONES
+CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Plane& plane,
+                                            float max_distance_m, float min_range_m,
+                                            float max_range_m) {
+  const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
+  const float min_r2 = min_range_m * min_range_m, max_r2 = max_range_m * max_range_m;
+  return accumulate_selected(points, [&](std::size_t i) {
+    const float x = points.x[i], y = points.y[i], z = points.z[i];
+    const float r2 = x * x + y * y;
+    const float distance = nx * x + ny * y + nz * z + d;
+    return (std::fabs(distance) < max_distance_m) & (r2 >= min_r2) & (r2 < max_r2) ? 1.f : 0.f;
   });
 }
 

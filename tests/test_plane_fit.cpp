@@ -136,6 +136,72 @@ TEST(CovarianceAccumulator, MeanAndCovarianceMatchTwoPassReferenceFarFromOrigin)
   EXPECT_NEAR(plane.d, ref.d, 1e-3);
 }
 
+// Same count, means within `mean_m`, covariances within `relative` of the largest entry.
+void expect_same_moments(const CovarianceAccumulator& a, const CovarianceAccumulator& b,
+                         double mean_m, double relative) {
+  ASSERT_EQ(a.count(), b.count());
+  EXPECT_LE((a.mean() - b.mean()).norm(), mean_m);
+  const double scale = b.covariance().cwiseAbs().maxCoeff();
+  EXPECT_LE((a.covariance() - b.covariance()).cwiseAbs().maxCoeff(), relative * scale);
+}
+
+TEST(CovarianceAccumulator, MergeEqualsAddingEveryPointToOne) {
+  // Two parts far apart (different shift points) and a third near the origin.
+  const auto near = noisy_patch(7, {5, 0, -1.7}, 2, 0, 1.0, 0.01, 150);
+  const auto far = noisy_patch(8, {-70, 40, -1.2}, 5, 90, 0.5, 0.02, 250);
+  const auto origin = noisy_patch(9, {0, 0, 0}, 0, 0, 0.2, 0.01, 30);
+  CovarianceAccumulator all;
+  for (const auto* part : {&near, &far, &origin})
+    for (const auto& p : *part) all.add(p.x(), p.y(), p.z());
+  CovarianceAccumulator merged = accumulate(near);
+  merged.merge(accumulate(far));
+  merged.merge(accumulate(origin));
+  expect_same_moments(merged, all, 1e-9, 1e-13);
+  EXPECT_GT(merged.covariance()(0, 0), 100.0);  // the parts' 75 m separation is in it
+
+  // Empty on either side: the other one, unchanged.
+  CovarianceAccumulator into_empty;
+  into_empty.merge(accumulate(far));
+  expect_same_moments(into_empty, accumulate(far), 0, 0);
+  CovarianceAccumulator with_empty = accumulate(near);
+  with_empty.merge(CovarianceAccumulator{});
+  expect_same_moments(with_empty, accumulate(near), 0, 0);
+}
+
+TEST(AccumulateNearPlane, RangeLimitedSumsOnlyPointsInRangeAndNearThePlane) {
+  // A tilted plane through the sensor's ground and points scattered around it, out to 30 m;
+  // the reference adds the wanted ones one by one.
+  Plane plane;
+  plane.normal = Eigen::Vector3f(0.05f, -0.02f, 1.f).normalized();
+  plane.d = 1.7f;
+  test::Rng rng(11);
+  std::vector<float> x, y, z;
+  for (int i = 0; i < 1003; ++i) {  // not a multiple of the 8 lanes
+    const float px = static_cast<float>(rng.uniform(-30, 30)),
+                py = static_cast<float>(rng.uniform(-30, 30));
+    const float on_plane =
+        -(plane.normal.x() * px + plane.normal.y() * py + plane.d) / plane.normal.z();
+    x.push_back(px), y.push_back(py);
+    z.push_back(on_plane + static_cast<float>(rng.uniform(-0.4, 0.4)));
+  }
+  const float max_distance = 0.16f, min_range = 3.f, max_range = 25.f;
+  CovarianceAccumulator reference;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const float r2 = x[i] * x[i] + y[i] * y[i];
+    if (std::fabs(plane.signed_distance(x[i], y[i], z[i])) < max_distance &&
+        r2 >= min_range * min_range && r2 < max_range * max_range)
+      reference.add(x[i], y[i], z[i]);
+  }
+  const PointColumns points{x.data(), y.data(), z.data(), x.size()};
+  const CovarianceAccumulator in_range =
+      accumulate_near_plane(points, plane, max_distance, min_range, max_range);
+  // The kernel sums in float lanes, the reference in double: float rounding apart.
+  expect_same_moments(in_range, reference, 1e-5, 1e-6);
+  // The range limit removed points the unlimited sum keeps.
+  EXPECT_GT(reference.count(), 200u);
+  EXPECT_LT(in_range.count(), accumulate_near_plane(points, plane, max_distance).count());
+}
+
 TEST(FitPlane, ExactPlaneThroughThreePoints) {
   CovarianceAccumulator acc;
   acc.add(0, 0, -1);

@@ -60,10 +60,11 @@ struct CoordinateColumns {
 /// Per-thread buffers of the area fits: the area's candidate fitting points as columns. The
 /// buffers only grow, so steady state allocates nothing.
 struct AreaScratch {
-  std::vector<float> x, y, z;       ///< coordinates (m)
-  std::vector<float> height;        ///< height above the predicted ground (m)
-  std::vector<float> lowest;        ///< the lowest-point selection's candidates
-  CoordinateColumns area;           ///< the area's points, gathered from the cloud (m; threads > 1)
+  std::vector<float> x, y, z;  ///< coordinates (m)
+  std::vector<float> height;   ///< height above the predicted ground (m)
+  std::vector<float> lowest;   ///< the lowest-point selection's candidates
+  CoordinateColumns area;      ///< the area's points, gathered from the cloud (m; threads > 1), or
+                               ///< a first-ring sector's sample for the ground prior
   std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
   std::vector<float> gap;           ///< the column check's gap at each of the area's points (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
@@ -96,11 +97,9 @@ struct Workspace {
                                            ///< bin << 16 | azimuth bin)
   /// Per position in area order, on one thread (m): several gather per area instead.
   CoordinateColumns area_points;
-  std::vector<AreaScratch> scratch;                ///< per-thread buffers of the area fits
-  std::vector<std::uint32_t> elevation_histogram;  ///< beam spacing estimate (a row per thread)
-  CoordinateColumns prior_sample;  ///< first-ring points the ground prior is fitted to
-  std::vector<std::uint32_t> prior_sample_first;  ///< per first-ring sector: its sample's start
-  std::vector<Plane> prior_local;                 ///< per first-ring sector: its local fit
+  std::vector<AreaScratch> scratch;                  ///< per-thread buffers of the area fits
+  std::vector<std::uint32_t> elevation_histogram;    ///< beam spacing estimate (a row per thread)
+  std::vector<CovarianceAccumulator> prior_inliers;  ///< per first-ring sector: its inliers' sums
 };
 
 /// Segments ground (DESIGN.md "The method", steps 1-5).

@@ -88,6 +88,28 @@ class CovarianceAccumulator {
     acc.syy_ = sums[6], acc.syz_ = sums[7], acc.szz_ = sums[8];
     return acc;
   }
+  /// Adds the points another accumulator holds, as if each had been added here (up to rounding):
+  /// its sums are moved to this accumulator's shift point in double. Lets independent parts of a
+  /// point set be accumulated apart (in parallel) and combined in a fixed order.
+  void merge(const CovarianceAccumulator& other) {
+    if (other.count_ == 0) return;
+    if (count_ == 0) {
+      *this = other;
+      return;
+    }
+    // p - shift = (p - other.shift) + c, with c = other.shift - shift.
+    const double cx = other.shift_x_ - shift_x_, cy = other.shift_y_ - shift_y_,
+                 cz = other.shift_z_ - shift_z_;
+    const double n = static_cast<double>(other.count_);
+    sxx_ += other.sxx_ + 2 * cx * other.sx_ + n * cx * cx;
+    sxy_ += other.sxy_ + cx * other.sy_ + cy * other.sx_ + n * cx * cy;
+    sxz_ += other.sxz_ + cx * other.sz_ + cz * other.sx_ + n * cx * cz;
+    syy_ += other.syy_ + 2 * cy * other.sy_ + n * cy * cy;
+    syz_ += other.syz_ + cy * other.sz_ + cz * other.sy_ + n * cy * cz;
+    szz_ += other.szz_ + 2 * cz * other.sz_ + n * cz * cz;
+    sx_ += other.sx_ + n * cx, sy_ += other.sy_ + n * cy, sz_ += other.sz_ + n * cz;
+    count_ += other.count_;
+  }
   std::uint32_t count() const { return count_; }
   /// Mean of the points added (metres); requires count() > 0.
   Eigen::Vector3d mean() const {
@@ -133,6 +155,12 @@ CovarianceAccumulator accumulate_below(const PointColumns& points, const float* 
 /// the refit step of an iterative plane fit. Same properties as accumulate_below().
 CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Plane& plane,
                                             float max_distance_m);
+
+/// The same, restricted to the points whose horizontal range sqrt(x^2 + y^2) lies in
+/// [min_range_m, max_range_m) (metres).
+CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Plane& plane,
+                                            float max_distance_m, float min_range_m,
+                                            float max_range_m);
 
 /// Fits a plane to the accumulated points: the normal is the eigenvector of the covariance's
 /// smallest eigenvalue (Eigen's closed-form SelfAdjointEigenSolver::computeDirect), oriented up,
