@@ -796,14 +796,22 @@ void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
   auto local = [&](std::uint32_t cell) {
     return ((cell >> 16) - radial_min) * width + ((cell & 0xFFFF) - azimuth_min);
   };
-  // The lowest height above the threshold (and under the cap) in each column.
+  // The lowest height above the threshold (and under the cap) in each column. Neighbouring
+  // entries often share a column, so one pass in order would wait on each update's store before
+  // the next load; the area's four quarters are taken in turn instead (a minimum in any order is
+  // the same). KITTI frames 0-2: 2.81 -> 2.79 ms on 1 thread, 1.72 -> 1.70 on 2.
   const float cap = prm.column_cap_m;
-  for (std::uint32_t k = 0; k < n; ++k) {
+  auto lower_floor = [&](std::uint32_t k) {
     const float height = heights[k];
     const bool counts = (height >= threshold) & (height < cap);  // false for NaN
     float& lowest = floor[local(cells[k])];
     lowest = std::min(lowest, counts ? height : kNone);
-  }
+  };
+  const std::uint32_t quarter = n / 4;
+  for (std::uint32_t k = 0; k < quarter; ++k)
+    lower_floor(k), lower_floor(quarter + k), lower_floor(2 * quarter + k),
+        lower_floor(3 * quarter + k);
+  for (std::uint32_t k = 4 * quarter; k < n; ++k) lower_floor(k);
   // The lowest non-ground return of the column right above the candidate: a surface rising from
   // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The gap a
   // rising surface leaves grows with range: successive beams hit it range x beam spacing apart
