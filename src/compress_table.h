@@ -32,6 +32,31 @@ inline const CompressTable kCompress;
 __attribute__((target("avx2"))) inline __m256i compress_order(int mask) {
   return _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[mask]));
 }
+
+/// The same for 4 lanes of 32 bits, as byte shuffles (pshufb): bytes[mask] moves the lanes set in
+/// `mask` (0-15) to the front. On Zen 1 a 128-bit shuffle and store are single operations, where
+/// the 256-bit permutation takes several and an unaligned 256-bit store often splits a line.
+struct CompressTable4 {
+  alignas(16) std::uint8_t bytes[16][16];
+  CompressTable4() {
+    for (int mask = 0; mask < 16; ++mask) {
+      int n = 0;
+      for (int lane = 0; lane < 4; ++lane)
+        if (mask & (1 << lane)) {
+          for (int byte = 0; byte < 4; ++byte) bytes[mask][4 * n + byte] = 4 * lane + byte;
+          ++n;
+        }
+      for (; n < 4; ++n)
+        for (int byte = 0; byte < 4; ++byte) bytes[mask][4 * n + byte] = 0x80;  // zero
+    }
+  }
+};
+inline const CompressTable4 kCompress4;
+
+/// The byte shuffle that moves the 32-bit lanes set in `mask` (0-15) to the front.
+__attribute__((target("avx2"))) inline __m128i compress_order4(int mask) {
+  return _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress4.bytes[mask]));
+}
 #endif
 
 }  // namespace plane_ground::detail

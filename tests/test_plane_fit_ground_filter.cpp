@@ -557,6 +557,27 @@ TEST(SelectEntries, MatchesAPlainLoopWithAndWithoutAvx2) {
   }
 }
 
+// count_nonzero() against a plain count, with the AVX2 kernel and without, on lengths around its
+// 32 labels per step and labels of any non-zero value.
+TEST(CountNonzero, MatchesAPlainCountWithAndWithoutAvx2) {
+  std::uint32_t state = 777;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  for (const std::size_t n : {0u, 1u, 31u, 32u, 33u, 63u, 64u, 65u, 1000u, 70001u}) {
+    std::vector<std::uint8_t> labels(n);
+    std::size_t expected = 0;
+    for (std::size_t e = 0; e < n; ++e) {
+      labels[e] = next() % 3 == 0 ? 0 : static_cast<std::uint8_t>(next() >> 24 | 1);
+      expected += labels[e] != 0;
+    }
+    for (const bool avx2 : {true, false}) {
+      if (detail::use_avx2_kernels(avx2) != avx2) continue;  // no AVX2 here
+      EXPECT_EQ(detail::count_nonzero(labels.data(), n), expected)
+          << "n " << n << (avx2 ? ", AVX2" : ", portable");
+    }
+    detail::use_avx2_kernels(true);
+  }
+}
+
 // ---- every precompiled point type gives the same indices on the same coordinates ----
 
 template <typename PointT>

@@ -39,6 +39,9 @@ constexpr std::size_t kSelectOverhang = 8;
 std::size_t select_entries(const std::int32_t* entries, const std::uint8_t* labels, std::size_t n,
                            bool ground, std::int32_t* out);
 
+/// The number of non-zero labels among `labels[0, n)`; 32 at a time where the CPU has AVX2.
+std::size_t count_nonzero(const std::uint8_t* labels, std::size_t n);
+
 /// Ground entries are kept (non-ground with `negative`); the others go to `removed` when asked.
 /// Order follows `entries`, so the output is the same for any thread count. With
 /// `entries_are_positions` (PCL's own 0..n-1 list) the entries are not read. The lists keep their
@@ -48,8 +51,7 @@ inline void split_indices(const pcl::Indices& entries, bool entries_are_position
                           const std::vector<std::uint8_t>& ground, bool negative,
                           bool extract_removed, pcl::Indices& kept, pcl::Indices& removed) {
   const std::size_t n = entries.size();
-  std::size_t ground_count = 0;
-  for (std::size_t e = 0; e < n; ++e) ground_count += ground[e] != 0;
+  const std::size_t ground_count = count_nonzero(ground.data(), n);
   auto fill = [&](pcl::Indices& list, std::size_t count, bool of_ground) {
     list.resize(count + kSelectOverhang);
     select_entries(entries_are_positions ? nullptr : entries.data(), ground.data(), n, of_ground,
