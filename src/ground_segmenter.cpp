@@ -793,9 +793,12 @@ void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
   float* floor = scratch.column_floor.data();
   constexpr float kNone = std::numeric_limits<float>::infinity();
   std::fill(floor, floor + size, kNone);
-  auto local = [&](std::uint32_t cell) {
-    return ((cell >> 16) - radial_min) * width + ((cell & 0xFFFF) - azimuth_min);
-  };
+  // Each point's cell in the area's grid, once, as a vector loop: the two loops that use it below
+  // are a load or a store at a time.
+  if (scratch.point_cell.size() < n) scratch.point_cell.resize(n);
+  std::uint32_t* local = scratch.point_cell.data();
+  for (std::uint32_t k = 0; k < n; ++k)
+    local[k] = ((cells[k] >> 16) - radial_min) * width + ((cells[k] & 0xFFFF) - azimuth_min);
   // The lowest height above the threshold (and under the cap) in each column. Neighbouring
   // entries often share a column, so one pass in order would wait on each update's store before
   // the next load; the area's four quarters are taken in turn instead (a minimum in any order is
@@ -804,7 +807,7 @@ void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
   auto lower_floor = [&](std::uint32_t k) {
     const float height = heights[k];
     const bool counts = (height >= threshold) & (height < cap);  // false for NaN
-    float& lowest = floor[local(cells[k])];
+    float& lowest = floor[local[k]];
     lowest = std::min(lowest, counts ? height : kNone);
   };
   const std::uint32_t quarter = n / 4;
@@ -821,7 +824,7 @@ void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
   const float* gaps = scratch.gap.data();
   if (scratch.point_floor.size() < n) scratch.point_floor.resize(n), scratch.point_label.resize(n);
   float* column_floor = scratch.point_floor.data();
-  for (std::uint32_t k = 0; k < n; ++k) column_floor[k] = floor[local(cells[k])];
+  for (std::uint32_t k = 0; k < n; ++k) column_floor[k] = floor[local[k]];
   std::uint8_t* point_label = scratch.point_label.data();
   for (std::uint32_t k = 0; k < n; ++k) {
     const float height = heights[k];

@@ -68,7 +68,8 @@ struct AreaScratch {
   std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
   std::vector<float> gap;           ///< the column check's gap at each of the area's points (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
-  std::vector<float> point_floor;   ///< per point of the area: its column's floor (m)
+  std::vector<std::uint32_t> point_cell;  ///< per point of the area: its cell in the area's grid
+  std::vector<float> point_floor;         ///< per point of the area: its column's floor (m)
   std::vector<std::uint8_t> point_label;  ///< per point of the area: its label
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
