@@ -723,6 +723,22 @@ float estimate_beam_spacing(const std::uint32_t* histogram) {
   return spacing[peaks / 2];
 }
 
+// An area's labels written to its entries: labels[entries[k]] = point_label[k]. Scans come beam
+// by beam, so an area's entries run in consecutive numbers (KITTI: some 60 per beam and area);
+// where 8 of them do, their labels go in one 8-byte store rather than 8 byte stores.
+void scatter_labels(const std::uint32_t* entries, const std::uint8_t* point_label, std::uint32_t n,
+                    std::uint8_t* labels) {
+  std::uint32_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    if (entries[k + 7] - entries[k] == 7) {  // ascending and distinct, so consecutive
+      std::memcpy(labels + entries[k], point_label + k, 8);
+    } else {
+      for (std::uint32_t j = k; j < k + 8; ++j) labels[entries[j]] = point_label[j];
+    }
+  }
+  for (; k < n; ++k) labels[entries[k]] = point_label[k];
+}
+
 // Step 5's first part, for one area right after its fit (while its points are in cache), as a
 // vector loop: each point's height above the area's plane, NaN when it is not classified (out of
 // the fitting range with classify_out_of_range off), and the column check's gap at its range (see
@@ -773,10 +789,13 @@ void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
   const float* heights = scratch.plane_height.data();
   const std::uint32_t* entries = ws.groups.entries.data() + begin;
   const float threshold = prm.distance_threshold_m, depth = -prm.max_depth_below_m;
+  if (scratch.point_label.size() < n) scratch.point_label.resize(n);
+  std::uint8_t* point_label = scratch.point_label.data();
   // Without a height in any column, every column's floor is infinite: the check passes.
   if (!prm.enable_column_check || heights_above == 0) {
     for (std::uint32_t k = 0; k < n; ++k)
-      labels[entries[k]] = (heights[k] < threshold) & (heights[k] > depth);
+      point_label[k] = (heights[k] < threshold) & (heights[k] > depth);
+    scatter_labels(entries, point_label, n, labels);
     return;
   }
   const std::uint32_t* cells = ws.area_column.data() + begin;
@@ -822,16 +841,15 @@ void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
   // In three loops: each point's column floor (loads only), its label (a vector loop), the labels
   // written to the area's entries; one loop doing all three ran a point at a time.
   const float* gaps = scratch.gap.data();
-  if (scratch.point_floor.size() < n) scratch.point_floor.resize(n), scratch.point_label.resize(n);
+  if (scratch.point_floor.size() < n) scratch.point_floor.resize(n);
   float* column_floor = scratch.point_floor.data();
   for (std::uint32_t k = 0; k < n; ++k) column_floor[k] = floor[local[k]];
-  std::uint8_t* point_label = scratch.point_label.data();
   for (std::uint32_t k = 0; k < n; ++k) {
     const float height = heights[k];
     point_label[k] =
         (height < threshold) & (height > depth) & (column_floor[k] - height >= gaps[k]);
   }
-  for (std::uint32_t k = 0; k < n; ++k) labels[entries[k]] = point_label[k];
+  scatter_labels(entries, point_label, n, labels);
 }
 
 void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
