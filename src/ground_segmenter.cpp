@@ -112,11 +112,17 @@ struct ElevationBins {
 // The area lookup of a layout of at most kMaxRings rings, for the AVX2 kernel below: a range's
 // ring is the number of inner rings' outer radii at or under it (what AreaGrid::ring_of() finds
 // through its slot table), and a ring's first area and sector count are looked up in registers.
+// The ring count is found in two steps over the (ascending) boundaries b[0..14]: the group g of
+// four it lies in, from the 3 boundaries b[3], b[7], b[11], then 4g plus how many of the group's
+// b[4g], b[4g+1], b[4g+2] lie at or under it, picked by g in registers: 6 comparisons instead of
+// one per boundary. Missing boundaries are NaN, which no range reaches (an ordered comparison with
+// NaN is false), so the count is the same as one comparison per boundary.
 struct RingTable {
   static constexpr std::size_t kMaxRings = 16;
-  bool usable = false;  // the layout has at most kMaxRings rings
-  std::uint32_t boundary_count = 0;
-  float boundaries[kMaxRings - 1] = {};
+  static constexpr std::size_t kGroup = 4, kGroups = kMaxRings / kGroup;
+  bool usable = false;                             // the layout has at most kMaxRings rings
+  float group_ends[kGroups - 1] = {};              // b[3], b[7], b[11]
+  alignas(32) float in_group[kGroup - 1][8] = {};  // in_group[i][g] = b[4g + i]
   alignas(32) std::int32_t first_area[kMaxRings] = {};
   alignas(32) std::int32_t sectors[kMaxRings] = {};
   static RingTable make(const AreaGrid& grid) {
@@ -124,9 +130,16 @@ struct RingTable {
     const std::vector<Ring>& rings = grid.rings();
     if (rings.empty() || rings.size() > kMaxRings) return table;
     table.usable = true;
-    table.boundary_count = static_cast<std::uint32_t>(rings.size() - 1);
+    // Ring k's outer edge is boundary k, for every ring but the last.
+    auto boundary = [&](std::size_t k) {
+      return k + 1 < rings.size() ? rings[k].outer_radius_m
+                                  : std::numeric_limits<float>::quiet_NaN();
+    };
+    for (std::size_t g = 0; g + 1 < kGroups; ++g) table.group_ends[g] = boundary(kGroup * g + 3);
+    for (std::size_t i = 0; i + 1 < kGroup; ++i)
+      for (std::size_t g = 0; g < 8; ++g)
+        table.in_group[i][g] = g < kGroups ? boundary(kGroup * g + i) : 0.f;
     for (std::size_t k = 0; k < rings.size(); ++k) {
-      if (k + 1 < rings.size()) table.boundaries[k] = rings[k].outer_radius_m;
       table.first_area[k] = static_cast<std::int32_t>(rings[k].first_area);
       table.sectors[k] = static_cast<std::int32_t>(rings[k].sectors);
     }
@@ -144,7 +157,13 @@ void lookup_areas_scalar(const AreaGrid& grid, const float* range, const float* 
 }
 
 #if PLANE_GROUND_HAVE_AVX2_PATHS
-// Eight entries at a time: the ring from a comparison per boundary, the ring's first area and
+// `count` plus one in the lanes where r >= boundary (a true comparison is all ones: -1).
+__attribute__((target("avx2"))) inline __m256i count_if_at_or_over(__m256i count, __m256 r,
+                                                                   __m256 boundary) {
+  return _mm256_sub_epi32(count, _mm256_castps_si256(_mm256_cmp_ps(r, boundary, _CMP_GE_OQ)));
+}
+
+// Eight entries at a time: the ring from six comparisons (RingTable), the ring's first area and
 // sector count from two in-register permutations (a gather is slow on the machines we measure
 // on), the sector as AreaGrid::area_of_polar() computes it. The same ids, bit for bit.
 __attribute__((target("avx2"))) void lookup_areas_avx2(const AreaGrid& grid, const RingTable& table,
@@ -159,13 +178,22 @@ __attribute__((target("avx2"))) void lookup_areas_avx2(const AreaGrid& grid, con
                 sectors_high = _mm256_load_si256(sector_counts + 1);
   const __m256i seven = _mm256_set1_epi32(7), one = _mm256_set1_epi32(1);
   const __m256i zero = _mm256_setzero_si256();
+  const __m256 group_end_0 = _mm256_set1_ps(table.group_ends[0]),
+               group_end_1 = _mm256_set1_ps(table.group_ends[1]),
+               group_end_2 = _mm256_set1_ps(table.group_ends[2]);
+  const __m256 in_group_0 = _mm256_load_ps(table.in_group[0]),
+               in_group_1 = _mm256_load_ps(table.in_group[1]),
+               in_group_2 = _mm256_load_ps(table.in_group[2]);
   std::size_t i = 0;
   for (; i + 8 <= n; i += 8) {
     const __m256 r = _mm256_loadu_ps(range + i);
-    __m256i ring = zero;
-    for (std::uint32_t b = 0; b < table.boundary_count; ++b)  // a true comparison is -1
-      ring = _mm256_sub_epi32(ring, _mm256_castps_si256(_mm256_cmp_ps(
-                                        r, _mm256_set1_ps(table.boundaries[b]), _CMP_GE_OQ)));
+    __m256i group = count_if_at_or_over(zero, r, group_end_0);
+    group = count_if_at_or_over(group, r, group_end_1);
+    group = count_if_at_or_over(group, r, group_end_2);
+    __m256i ring = _mm256_slli_epi32(group, 2);
+    ring = count_if_at_or_over(ring, r, _mm256_permutevar8x32_ps(in_group_0, group));
+    ring = count_if_at_or_over(ring, r, _mm256_permutevar8x32_ps(in_group_1, group));
+    ring = count_if_at_or_over(ring, r, _mm256_permutevar8x32_ps(in_group_2, group));
     // The permutation reads an index's low 3 bits: rings 8-15 come from the high halves.
     const __m256i high = _mm256_cmpgt_epi32(ring, seven);
     const __m256i first_area =

@@ -200,15 +200,14 @@ TEST(GroundSegmenter, Avx2KernelsGiveThePortableCodesBits) {
 
 // Points right on and one float step either side of every ring's edge (on the axes, where the
 // range is exactly the coordinate) and all around at odd azimuths: each area holds the points
-// AreaGrid::area_of() puts in it, with the AVX2 lookup and without, for the default layout, one
-// of 16 rings (the most the AVX2 lookup takes) and one of 17 (the portable lookup).
+// AreaGrid::area_of() puts in it, with the AVX2 lookup and without, for the default layout,
+// layouts of 16 rings (the most the AVX2 lookup takes) and fewer, around its groups of four ring
+// edges, and one of 17 (the portable lookup).
 TEST(GroundSegmenter, AreasHoldThePointsTheGridAssignsAtRingAndSectorEdges) {
-  AreaLayout sixteen, seventeen;
-  sixteen.zones = {{60.f, 16, 7}};
-  seventeen.zones = {{60.f, 17, 5}};
-  for (const AreaLayout& layout : {AreaLayout{}, sixteen, seventeen}) {
+  // 0: the default layout.
+  for (const std::uint32_t rings : {0u, 1u, 4u, 5u, 8u, 9u, 12u, 13u, 16u, 17u}) {
     PlaneFitParams params;
-    params.layout = layout;
+    if (rings > 0) params.layout.zones = {{60.f, rings, 7}};
     const AreaGrid grid(params.effective_layout());
     std::vector<float> xyz;
     auto add = [&](float x, float y) { xyz.insert(xyz.end(), {x, y, -1.7f}); };
