@@ -13,17 +13,21 @@
 namespace plane_ground::detail {
 
 #if PLANE_GROUND_HAVE_AVX2_PATHS
+/// The lanes set in `mask` among the first `width`, in order, into `lanes`; returns their number.
+inline int lanes_set(int mask, int width, int* lanes) {
+  int n = 0;
+  for (int lane = 0; lane < width; ++lane)
+    if (mask & (1 << lane)) lanes[n++] = lane;
+  return n;
+}
+
 /// lanes[mask] lists the lanes set in `mask` first (then zeros), so that a permutation by it moves
 /// an 8-lane vector's kept lanes to the front.
 struct CompressTable {
   alignas(32) std::int32_t lanes[256][8];
   CompressTable() {
-    for (int mask = 0; mask < 256; ++mask) {
-      int n = 0;
-      for (int lane = 0; lane < 8; ++lane)
-        if (mask & (1 << lane)) lanes[mask][n++] = lane;
-      for (; n < 8; ++n) lanes[mask][n] = 0;
-    }
+    for (int mask = 0; mask < 256; ++mask)
+      for (int n = lanes_set(mask, 8, lanes[mask]); n < 8; ++n) lanes[mask][n] = 0;
   }
 };
 inline const CompressTable kCompress;
@@ -40,14 +44,11 @@ struct CompressTable4 {
   alignas(16) std::uint8_t bytes[16][16];
   CompressTable4() {
     for (int mask = 0; mask < 16; ++mask) {
-      int n = 0;
-      for (int lane = 0; lane < 4; ++lane)
-        if (mask & (1 << lane)) {
-          for (int byte = 0; byte < 4; ++byte) bytes[mask][4 * n + byte] = 4 * lane + byte;
-          ++n;
-        }
-      for (; n < 4; ++n)
-        for (int byte = 0; byte < 4; ++byte) bytes[mask][4 * n + byte] = 0x80;  // zero
+      int order[4];
+      const int n = lanes_set(mask, 4, order);
+      for (int k = 0; k < 4; ++k)
+        for (int byte = 0; byte < 4; ++byte)  // 0x80: a zero byte
+          bytes[mask][4 * k + byte] = static_cast<std::uint8_t>(k < n ? 4 * order[k] + byte : 0x80);
     }
   }
 };
