@@ -752,7 +752,7 @@ float estimate_beam_spacing(const std::uint32_t* histogram) {
 }
 
 // An area's labels written to its entries: labels[entries[k]] = point_label[k]. Scans come beam
-// by beam, so an area's entries run in consecutive numbers (KITTI: some 60 per beam and area);
+// by beam, so an area's entries run in consecutive numbers (KITTI: 20 on average, many longer);
 // where 8 of them do, their labels go in one 8-byte store rather than 8 byte stores.
 void scatter_labels(const std::uint32_t* entries, const std::uint8_t* point_label, std::uint32_t n,
                     std::uint8_t* labels) {
