@@ -769,23 +769,20 @@ void scatter_labels(const std::uint32_t* entries, const std::uint8_t* point_labe
 
 // Step 5's first part, for one area right after its fit (while its points are in cache), as a
 // vector loop: each point's height above the area's plane, NaN when it is not classified (out of
-// the fitting range with classify_out_of_range off), and the column check's gap at its range (see
-// label_area()), into the thread's scratch: buffers that stay in cache, where scan-long arrays
-// would cost their write-back. Returns how many heights count for the column check (at or above
-// the distance threshold, under the cap).
+// the fitting range with classify_out_of_range off), into the thread's scratch: a buffer that stays
+// in cache, where a scan-long array would cost its write-back. Returns how many heights count for
+// the column check (at or above the distance threshold, under the cap).
 PLANE_GROUND_VECTOR_CLONES
-std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, float gap_per_metre,
-                           const PointColumns& area, AreaScratch& scratch) {
+std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, const PointColumns& area,
+                           AreaScratch& scratch) {
   const float *x = area.x, *y = area.y, *z = area.z;
   const auto n = static_cast<std::uint32_t>(area.size);
-  if (scratch.plane_height.size() < n) scratch.plane_height.resize(n), scratch.gap.resize(n);
+  if (scratch.plane_height.size() < n) scratch.plane_height.resize(n);
   float* heights = scratch.plane_height.data();
-  float* gaps = scratch.gap.data();
   const float min_r2 = ctx.min_range_m * ctx.min_range_m;
   const float max_r2 = ctx.max_range_m * ctx.max_range_m;
   const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
   const bool everywhere = ctx.params.classify_out_of_range;
-  const float min_gap = ctx.params.column_gap_m;
   const float threshold = ctx.params.distance_threshold_m, cap = ctx.params.column_cap_m;
   constexpr float kNoHeight = std::numeric_limits<float>::quiet_NaN();
   std::uint32_t above = 0;
@@ -794,7 +791,6 @@ std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, float gap
     const bool in_range = everywhere | ((r2 >= min_r2) & (r2 < max_r2));
     const float height = nx * x[k] + ny * y[k] + nz * z[k] + d;
     heights[k] = in_range ? height : kNoHeight;
-    gaps[k] = std::max(min_gap, gap_per_metre * std::sqrt(r2));
     above += in_range & (height >= threshold) & (height < cap);
   }
   return above;
@@ -808,9 +804,9 @@ std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, float gap
 // columns are gathered per area, on a grid covering the bins the area's points span (a few thousand
 // cells, in the thread's cache), never across areas. Writes the labels of the area's entries.
 PLANE_GROUND_VECTOR_CLONES
-void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
-                std::uint32_t heights_above, const Workspace& ws, AreaScratch& scratch,
-                std::uint8_t* labels) {
+void label_area(const AreaContext& ctx, const PointColumns& area, std::uint32_t begin,
+                std::uint32_t end, std::uint32_t heights_above, float gap_per_metre,
+                const Workspace& ws, AreaScratch& scratch, std::uint8_t* labels) {
   const PlaneFitParams& prm = ctx.params;
   // Indexed from the area's first position.
   const std::uint32_t n = end - begin;
@@ -864,18 +860,19 @@ void label_area(const AreaContext& ctx, std::uint32_t begin, std::uint32_t end,
   for (std::uint32_t k = 4 * quarter; k < n; ++k) lower_floor(k);
   // The lowest non-ground return of the column right above the candidate: a surface rising from
   // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The gap a
-  // rising surface leaves grows with range: successive beams hit it range x beam spacing apart
-  // (area_heights() took it per point).
+  // rising surface leaves grows with range: successive beams hit it range x beam spacing apart.
+  // Only here: an area without a column grid needs no gaps.
   // In three loops: each point's column floor (loads only), its label (a vector loop), the labels
   // written to the area's entries; one loop doing all three ran a point at a time.
-  const float* gaps = scratch.gap.data();
+  const float *x = area.x, *y = area.y;
+  const float min_gap = prm.column_gap_m;
   if (scratch.point_floor.size() < n) scratch.point_floor.resize(n);
   float* column_floor = scratch.point_floor.data();
   for (std::uint32_t k = 0; k < n; ++k) column_floor[k] = floor[local[k]];
   for (std::uint32_t k = 0; k < n; ++k) {
     const float height = heights[k];
-    point_label[k] =
-        (height < threshold) & (height > depth) & (column_floor[k] - height >= gaps[k]);
+    const float gap = std::max(min_gap, gap_per_metre * std::sqrt(x[k] * x[k] + y[k] * y[k]));
+    point_label[k] = (height < threshold) & (height > depth) & (column_floor[k] - height >= gap);
   }
   scatter_labels(entries, point_label, n, labels);
 }
@@ -992,8 +989,8 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
     }
     result.planes[area] = fit_area(ctx, points_of_area, neighbour, scratch);
     const std::uint32_t heights_above =
-        area_heights(ctx, result.planes[area], gap_per_metre, points_of_area, scratch);
-    label_area(ctx, begin, end, heights_above, ws, scratch, labels);
+        area_heights(ctx, result.planes[area], points_of_area, scratch);
+    label_area(ctx, points_of_area, begin, end, heights_above, gap_per_metre, ws, scratch, labels);
   };
   const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());
   if (threads > 1 && wedges_are_independent(grid, ws.nearer_neighbour, threads)) {

@@ -66,7 +66,6 @@ struct AreaScratch {
   CoordinateColumns area;      ///< the area's points, gathered from the cloud (m; threads > 1), or
                                ///< a first-ring sector's sample for the ground prior
   std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
-  std::vector<float> gap;           ///< the column check's gap at each of the area's points (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
   std::vector<std::uint32_t> point_cell;  ///< per point of the area: its cell in the area's grid
   std::vector<float> point_floor;         ///< per point of the area: its column's floor (m)
