@@ -61,13 +61,15 @@ add_library(plane_ground
   src/ransac_ground_filter.cpp
   src/gpf_ground_filter.cpp
   src/select_entries.cpp
+  src/mount.cpp
+  src/perturb.cpp
 )
 add_library(plane_ground::plane_ground ALIAS plane_ground)
 # The core's per-point loops vectorise only when the compiler may drop errno for sqrt and evaluate
 # a select's float operations on lanes whose result is unused. Neither changes a computed value
 # (no FMA contraction, no reassociation): results stay bit-identical to the scalar code.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/ground_segmenter.cpp src/plane.cpp
+  set_source_files_properties(src/ground_segmenter.cpp src/plane.cpp src/mount.cpp
     PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 endif()
 target_include_directories(plane_ground PUBLIC

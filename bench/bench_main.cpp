@@ -89,13 +89,15 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const Run& run = e.representative();
       if (run.counters.find("step_fits_ms") == run.counters.end()) continue;
       if (!header) {
-        std::snprintf(line, sizeof line, "\n%-44s %7s %7s %7s %7s %14s   (ms per scan)\n",
-                      "planefit_core steps", "areas", "sort", "beam", "prior", "fit+classify");
+        std::snprintf(line, sizeof line, "\n%-44s %7s %7s %7s %7s %7s %7s %14s   (ms per scan)\n",
+                      "planefit_core steps", "sample", "mount", "areas", "sort", "beam", "prior",
+                      "fit+classify");
         out << line;
         header = true;
       }
-      std::snprintf(line, sizeof line, "%-44s %7.3f %7.3f %7.3f %7.3f %14.3f\n",
-                    display_name(e.name).c_str(), counter(run, "step_areas_ms"),
+      std::snprintf(line, sizeof line, "%-44s %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %14.3f\n",
+                    display_name(e.name).c_str(), counter(run, "step_sample_ms"),
+                    counter(run, "step_mount_ms"), counter(run, "step_areas_ms"),
                     counter(run, "step_sort_ms"), counter(run, "step_beam_ms"),
                     counter(run, "step_prior_ms"), counter(run, "step_fits_ms"));
       out << line;

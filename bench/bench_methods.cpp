@@ -41,7 +41,8 @@ void planefit_core(benchmark::State& state, const Input& input, int threads) {
     benchmark::ClobberMemory();
     const SegmentationResult::StepTimes& t = result.step_ms;
     total.areas_ms += t.areas_ms, total.sort_ms += t.sort_ms, total.prior_ms += t.prior_ms;
-    total.fits_ms += t.fits_ms, total.beam_ms += t.beam_ms;
+    total.fits_ms += t.fits_ms, total.beam_ms += t.beam_ms, total.mount_ms += t.mount_ms;
+    total.sample_ms += t.sample_ms;
   }
   window.finish(state);
   // Where the time goes: each step's mean wall time per scan (ms), from the core's own clock.
@@ -52,6 +53,8 @@ void planefit_core(benchmark::State& state, const Input& input, int threads) {
   state.counters["step_prior_ms"] = total.prior_ms / calls;
   state.counters["step_fits_ms"] = total.fits_ms / calls;
   state.counters["step_beam_ms"] = total.beam_ms / calls;
+  state.counters["step_mount_ms"] = total.mount_ms / calls;
+  state.counters["step_sample_ms"] = total.sample_ms / calls;
   set_scan_counters(state, input, points->size());
   set_ground_fraction(state, std::count(result.ground.begin(), result.ground.end(), 1),
                       points->size());

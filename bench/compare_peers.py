@@ -4,6 +4,7 @@
     python3 bench/compare_peers.py [--data ../shared/data] [--build build] [--venv .venv-peers]
                                    [--threads 1,2] [--repeat 3] [--min-scans 20] [--all-methods]
                                    [--json OUT.json]
+    python3 bench/compare_peers.py --perturb LIST|all [--data ...] [--build ...] [--json OUT.json]
 
 What it does, in one run so that speed ratios mean something on a shared, noisy machine:
   1. creates a virtual environment and pip-installs the peers pinned in bench/requirements-peers.txt
@@ -31,6 +32,27 @@ for every method alike. Patchwork++ and PatchWork are single-threaded (pypatchwo
 the peers run with OMP_NUM_THREADS=1 and friends anyway). linefit starts its own std::threads inside
 each call, with its built-in thread count: it reads n_threads only from a TOML file, and a partial
 file changes its other defaults too (its sensor height falls back to 0.4 m), so it runs as shipped.
+
+Perturbation mode (--perturb LIST|all): accuracy, not speed, under the mount perturbations of
+include/plane_ground/perturb.h (the reference; src/perturb.cpp), the cases of plane_ground_eval
+--perturb in the same order: none; the told sensor height off by -1.0, -0.5, +0.5, +0.8, +1.5 m;
+vehicle_frame (z += the nominal height: ground at z = 0); origin_raised_0.8 (z -= 0.8 m); pitch -10,
+3, 6, 10, 15, 20, 30 degrees; roll 5, 10, 20; yaw90; upside_down; drop50, drop90. LIST is a
+comma-separated choice of them ("none" is added if missing). For every labelled sequence,
+planefit runs through plane_ground_eval SEQ --method planefit --threads 1 --perturb LIST (one call
+for all cases), and the worker applies the same perturbations in numpy to the same scans (padding
+dropped first; then points dropped by a splitmix64 hash of their index, rotated by Rz(yaw) Ry(pitch)
+Rx(roll) in float64 the way Eigen computes it, turned over, shifted in z, cast to float32;
+intensity kept) and runs Patchwork++ and PatchWork on them, told sensor height = the preset's +
+the case's offset, through fresh objects per case, one scored pass, no timing (--threads,
+--repeat and --min-scans do not apply; linefit is not run: it cannot be told a height). Scored as
+above. The table has a row per case: per sequence the F1 of planefit / Patchwork++ / PatchWork,
+their mean over the sequences, each method's change from its own "none" mean, and the frames
+where a method predicted no ground at all. Checks: the worker tests its port against figures
+worked out by hand (perturbation_self_check), and per sequence and case the driver compares the
+frame count, the point count (points_sum) and the told height of plane_ground_eval's JSON with
+the Python side's; a failure is printed as a note. --json writes it all, one entry per case,
+sequence and method.
 
 The script itself needs only the standard library; the peers run in a child process under the
 virtual environment's interpreter (this file again, with --worker).
@@ -148,7 +170,8 @@ def score_frame(np, xyz, predicted, labels, preset):
 
 def frame_metrics(tp, fp, tn, fn):
     """Precision, recall, F1, accuracy with metrics.cpp's conventions for empty denominators."""
-    precision = tp / (tp + fp) if tp + fp else 1.0
+    # Nothing predicted ground: precise only when there was no ground to find (src/metrics.cpp).
+    precision = tp / (tp + fp) if tp + fp else (1.0 if tp + fn == 0 else 0.0)
     recall = tp / (tp + fn) if tp + fn else 1.0
     f1 = 2 * precision * recall / (precision + recall) if precision + recall > 0 else 0.0
     counted = tp + fp + tn + fn
@@ -162,6 +185,191 @@ def mean_metrics(frames):
         return {"precision": 0.0, "recall": 0.0, "f1": 0.0, "accuracy": 0.0}
     keys = ("precision", "recall", "f1", "accuracy")
     return {k: sum(f[i] for f in frames) / n for i, k in enumerate(keys)}
+
+
+# ----------------------------------------------------------------------------------------------
+# Perturbations: a port of src/perturb.cpp (include/plane_ground/perturb.h, the reference), the
+# suite plane_ground_eval --perturb runs, in its order. Fields as in struct Perturbation; the C++
+# holds them as float, so they are read through float32 where they touch the cloud.
+def _perturbation(name, told=0.0, shift_heights=0.0, shift_m=0.0, roll=0.0, pitch=0.0, yaw=0.0,
+                  upside_down=False, drop=0.0):
+    return {"name": name, "told_height_offset_m": told, "shift_heights": shift_heights,
+            "shift_m": shift_m, "roll_deg": roll, "pitch_deg": pitch, "yaw_deg": yaw,
+            "upside_down": upside_down, "drop_fraction": drop}
+
+
+PERTURBATIONS = (
+    [_perturbation("none")]
+    + [_perturbation(f"height{d:+.1f}", told=d) for d in (-1.0, -0.5, 0.5, 0.8, 1.5)]
+    + [_perturbation("vehicle_frame", shift_heights=1.0),
+       _perturbation("origin_raised_0.8", shift_m=-0.8),
+       _perturbation("pitch-10", pitch=-10.0)]
+    + [_perturbation(f"pitch{d}", pitch=float(d)) for d in (3, 6, 10, 15, 20, 30)]
+    + [_perturbation(f"roll{d}", roll=float(d)) for d in (5, 10, 20)]
+    + [_perturbation("yaw90", yaw=90.0), _perturbation("upside_down", upside_down=True)]
+    + [_perturbation(f"drop{d}", drop=d / 100) for d in (50, 90)]
+)
+PERTURBATION_BY_NAME = {p["name"]: p for p in PERTURBATIONS}
+_U64 = (1 << 64) - 1
+
+
+def f32(x):
+    """`x` rounded to float32 (as the C++ stores it), back as a Python float; standard library."""
+    import struct
+
+    return struct.unpack("<f", struct.pack("<f", x))[0]
+
+
+def keeps_point(index, drop_fraction):
+    """perturb.cpp keeps_point in plain Python integers: splitmix64 of the index, as [0, 1)."""
+    z = (index + 0x9E3779B97F4A7C15) & _U64
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _U64
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _U64
+    z ^= z >> 31
+    return (z >> 11) * 2.0**-53 >= f32(drop_fraction)
+
+
+def keeps_mask(np, n, drop_fraction):
+    """keeps_point for indices 0..n-1 at once, in numpy uint64 arithmetic (wrapping, as in C++)."""
+    z = np.arange(n, dtype=np.uint64) + np.uint64(0x9E3779B97F4A7C15)
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    z ^= z >> np.uint64(31)
+    return (z >> np.uint64(11)).astype(np.float64) * 2.0**-53 >= f32(drop_fraction)
+
+
+def rotation_matrix(p):
+    """Rz(yaw) Ry(pitch) Rx(roll) in float64, computed as Eigen computes it in perturb.cpp: the
+    product of AngleAxisd's is a quaternion product, turned into a matrix by
+    Quaternion::toRotationMatrix (the suite rotates about one axis, where the order of the
+    quaternion product's terms cannot change a bit)."""
+    import math
+
+    deg = math.pi / 180.0
+
+    def quat(angle_deg, axis):
+        half = 0.5 * (f32(angle_deg) * deg)
+        s = math.sin(half)
+        return (math.cos(half), s * axis[0], s * axis[1], s * axis[2])
+
+    def mul(a, b):  # Eigen's quat_product, (w, x, y, z)
+        return (a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+                a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+                a[0] * b[2] + a[2] * b[0] + a[3] * b[1] - a[1] * b[3],
+                a[0] * b[3] + a[3] * b[0] + a[1] * b[2] - a[2] * b[1])
+
+    w, x, y, z = mul(mul(quat(p["yaw_deg"], (0, 0, 1)), quat(p["pitch_deg"], (0, 1, 0))),
+                     quat(p["roll_deg"], (1, 0, 0)))
+    tx, ty, tz = 2 * x, 2 * y, 2 * z
+    twx, twy, twz = tx * w, ty * w, tz * w
+    txx, txy, txz = tx * x, ty * x, tz * x
+    tyy, tyz, tzz = ty * y, tz * y, tz * z
+    return ((1 - (tyy + tzz), txy - twz, txz + twy),
+            (txy + twz, 1 - (txx + tzz), tyz - twx),
+            (txz - twy, tyz + twx, 1 - (txx + tyy)))
+
+
+def told_height(p, nominal_height_m):
+    """The sensor height (m) a method is told: nominal + told_height_offset_m."""
+    return nominal_height_m + p["told_height_offset_m"]
+
+
+def apply_perturbation(np, p, nominal_height_m, points, labels):
+    """perturb.cpp apply_perturbation: points (N, >= 3) float32, x, y, z first (the other columns,
+    the intensity, are kept), labels (N,); returns the perturbed copies. Order: drop, rotate,
+    upside down, shift in z; the arithmetic in float64, the result cast to float32."""
+    if p["drop_fraction"] > 0:
+        keep = keeps_mask(np, len(points), p["drop_fraction"])
+        points, labels = points[keep], labels[keep]
+    r = rotation_matrix(p)
+    x, y, z = (points[:, k].astype(np.float64) for k in range(3))
+    q = [x * r[i][0] + y * r[i][1] + z * r[i][2] for i in range(3)]  # Eigen's order of the sums
+    if p["upside_down"]:
+        q = [q[0], -q[1], -q[2]]
+    q[2] = q[2] + (f32(p["shift_heights"]) * f32(nominal_height_m) + f32(p["shift_m"]))
+    out = np.array(points, dtype=np.float32, copy=True)
+    for k in range(3):
+        out[:, k] = q[k].astype(np.float32)
+    return out, np.array(labels, copy=True)
+
+
+def perturbation_self_check(np):
+    """Checks the port against figures worked out by hand from perturb.h / perturb.cpp; returns the
+    list of failures (empty: all good)."""
+    import math
+
+    bad = []
+
+    def expect(what, got, want, tol=2e-6):
+        got, want = np.asarray(got, dtype=np.float64), np.asarray(want, dtype=np.float64)
+        if got.shape != want.shape or not np.all(np.abs(got - want) <= tol * (1 + np.abs(want))):
+            bad.append(f"{what}: got {got.tolist()}, expected {want.tolist()}")
+
+    names = [p["name"] for p in PERTURBATIONS]
+    suite = ("none height-1.0 height-0.5 height+0.5 height+0.8 height+1.5 vehicle_frame "
+             "origin_raised_0.8 pitch-10 pitch3 pitch6 pitch10 pitch15 pitch20 pitch30 roll5 "
+             "roll10 roll20 yaw90 upside_down drop50 drop90").split()
+    if names != suite:
+        bad.append(f"suite {names} differs from perturb.cpp's {suite}")
+    # splitmix64 of index 0 is its well-known first output for seed 0.
+    z = (0x9E3779B97F4A7C15 ^ (0x9E3779B97F4A7C15 >> 30)) * 0xBF58476D1CE4E5B9 & _U64
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EB & _U64
+    if z ^ (z >> 31) != 0xE220A8397B1DCDAF:
+        bad.append("splitmix64(0) is not 0xE220A8397B1DCDAF")
+    u0 = (0xE220A8397B1DCDAF >> 11) * 2.0**-53  # 0.883...: kept by drop50, dropped by drop90
+    if not (keeps_point(0, 0.5) and not keeps_point(0, 0.9) and 0.88 < u0 < 0.89):
+        bad.append(f"keeps_point(0): u = {u0}, expected kept at 0.5 and dropped at 0.9")
+    n = 100000
+    for frac in (0.5, 0.9):
+        mask = keeps_mask(np, n, frac)
+        if mask[:2000].tolist() != [keeps_point(i, frac) for i in range(2000)]:
+            bad.append(f"keeps_mask({frac}) differs from keeps_point on indices 0..1999")
+        kept = int(mask.sum())  # binomial: standard deviation < 160 of 100000
+        if abs(kept - n * (1 - frac)) > 800:
+            bad.append(f"drop{frac}: {kept} of {n} kept, expected about {n * (1 - frac):.0f}")
+    pts = np.array([[10, 0, 0, 0.5], [0, 10, 0, 0.25], [1, 2, -1.73, 7], [5, 0, -1.73, 1]],
+                   dtype=np.float32)
+    lab = np.arange(4, dtype=np.uint32)
+    c, s = math.cos(math.radians(10)), math.sin(math.radians(10))
+    c30, s30 = math.cos(math.radians(30)), math.sin(math.radians(30))
+    hand = {  # name: expected x, y, z of the four points (nominal height 1.73 m)
+        "none": pts[:, :3],
+        "height+1.5": pts[:, :3],
+        "pitch10": [[10 * c, 0, -10 * s], [0, 10, 0], [c - 1.73 * s, 2, -s - 1.73 * c],
+                    [5 * c - 1.73 * s, 0, -5 * s - 1.73 * c]],
+        "pitch-10": [[10 * c, 0, 10 * s], [0, 10, 0], [c + 1.73 * s, 2, s - 1.73 * c],
+                     [5 * c + 1.73 * s, 0, 5 * s - 1.73 * c]],
+        "pitch30": [[10 * c30, 0, -10 * s30], [0, 10, 0], [c30 - 1.73 * s30, 2, -s30 - 1.73 * c30],
+                    [5 * c30 - 1.73 * s30, 0, -5 * s30 - 1.73 * c30]],
+        "roll10": [[10, 0, 0], [0, 10 * c, 10 * s], [1, 2 * c + 1.73 * s, 2 * s - 1.73 * c],
+                   [5, 1.73 * s, -1.73 * c]],
+        "yaw90": [[0, 10, 0], [-10, 0, 0], [-2, 1, -1.73], [0, 5, -1.73]],
+        "upside_down": [[10, 0, 0], [0, -10, 0], [1, -2, 1.73], [5, 0, 1.73]],
+        "vehicle_frame": [[10, 0, 1.73], [0, 10, 1.73], [1, 2, 0], [5, 0, 0]],
+        "origin_raised_0.8": [[10, 0, -0.8], [0, 10, -0.8], [1, 2, -2.53], [5, 0, -2.53]],
+    }
+    for name, want in hand.items():
+        got, got_labels = apply_perturbation(np, PERTURBATION_BY_NAME[name], 1.73, pts, lab)
+        expect(f"{name} on 4 points", got[:, :3], want)
+        expect(f"{name}: intensity kept", got[:, 3], pts[:, 3], 0)
+        if got_labels.tolist() != lab.tolist() or got.dtype != np.float32:
+            bad.append(f"{name}: labels or dtype changed")
+    # Under the sensor, a vehicle frame puts the ground at exactly 0 (1.73f - 1.73f in double).
+    if apply_perturbation(np, PERTURBATION_BY_NAME["vehicle_frame"], 1.73, pts, lab)[0][3, 2] != 0:
+        bad.append("vehicle_frame: z = -1.73 is not moved to exactly 0")
+    big = np.random.default_rng(0).normal(0, 20, (n, 4)).astype(np.float32)
+    for name in ("drop50", "drop90"):
+        got, got_labels = apply_perturbation(np, PERTURBATION_BY_NAME[name], 1.73, big,
+                                             np.arange(n, dtype=np.uint32))
+        frac = PERTURBATION_BY_NAME[name]["drop_fraction"]
+        want = [i for i in range(3000) if keeps_point(i, frac)]
+        if (got_labels[:len(want)].tolist() != want[:len(got_labels)]
+                or not np.array_equal(got, big[got_labels])):
+            bad.append(f"{name}: kept points are not the keeps_point ones, unchanged, in order")
+    for name, want in (("height-1.0", 0.73), ("height+0.8", 2.53), ("none", 1.73)):
+        if abs(told_height(PERTURBATION_BY_NAME[name], 1.73) - want) > 1e-9:
+            bad.append(f"{name}: told height {told_height(PERTURBATION_BY_NAME[name], 1.73)}")
+    return bad
 
 
 # ----------------------------------------------------------------------------------------------
@@ -308,6 +516,67 @@ def run_worker(args):
             m["self_reported_ms_per_frame"] = sum(self_ms[name]) / len(self_ms[name])
         out["methods"][name] = m
     out["height_at_patchwork_default_f1"] = mean_metrics(alt_frames)["f1"]
+    Path(args.out).write_text(json.dumps(out))
+    return 0
+
+
+def run_perturb_worker(args):
+    """--perturb mode of the worker: every case of --perturb-cases on one sequence, one scored pass
+    each through fresh Patchwork++ / PatchWork objects (the sequence in order), no timing."""
+    import numpy as np  # only in the virtual environment
+
+    seq_dir, preset, nominal = Path(args.worker), args.preset, args.sensor_height
+    wanted = [p for p in args.peers.split(",") if p]
+    cases = [PERTURBATION_BY_NAME[c] for c in args.perturb_cases.split(",") if c]
+    out = {"versions": {}, "cases": {}, "errors": {}, "self_check": perturbation_self_check(np)}
+    try:
+        from importlib.metadata import version
+
+        for package in ("numpy", "pypatchworkpp"):
+            try:
+                out["versions"][package] = version(package)
+            except Exception:
+                pass
+    except ImportError:
+        pass
+    try:
+        import pypatchworkpp
+    except ImportError as e:
+        pypatchworkpp = None
+        for p in wanted:
+            out["errors"][p] = f"cannot import pypatchworkpp: {e}"
+    frames = read_frames(np, seq_dir, preset)
+    for case in cases:
+        height = told_height(case, nominal)
+        perturbed = [apply_perturbation(np, case, nominal, xyzi, labels)
+                     for _, xyzi, labels in frames]
+        entry = {"told_sensor_height_m": height, "frames": len(perturbed),
+                 "points": [len(x) for x, _ in perturbed], "methods": {}}
+        for name in wanted if pypatchworkpp else ():
+            try:
+                if name == "patchworkpp":
+                    params = pypatchworkpp.Parameters()
+                    params.sensor_height = height
+                    seg = pypatchworkpp.patchworkpp(params)
+                else:
+                    params = pypatchworkpp.PatchworkParams()
+                    params.sensor_height = height
+                    seg = pypatchworkpp.patchwork(params)
+                scores, empty = [], 0
+                for xyzi, labels in perturbed:
+                    seg.estimateGround(np.asfortranarray(xyzi))
+                    predicted = np.zeros(len(xyzi), dtype=bool)
+                    predicted[np.asarray(seg.getGroundIndices(), dtype=np.int64).ravel()] = True
+                    empty += not predicted.any()
+                    scores.append(frame_metrics(*score_frame(np, xyzi[:, :3], predicted, labels,
+                                                             preset)))
+            except Exception as e:  # a peer refusing a perturbed scan is a result too
+                entry["methods"][name] = {"error": f"{type(e).__name__}: {e}"}
+                continue
+            m = mean_metrics(scores)
+            m.update(frames=len(scores), no_ground_frames=empty)
+            entry["methods"][name] = m
+        out["cases"][case["name"]] = entry
     Path(args.out).write_text(json.dumps(out))
     return 0
 
@@ -581,6 +850,12 @@ def main(argv=None):
     parser.add_argument("--all-methods", action="store_true",
                         help="also run plane_ground's baselines (plane_ground_eval --method all)")
     parser.add_argument("--json", help="write the results as JSON to this file")
+    parser.add_argument("--perturb", metavar="LIST|all",
+                        help="accuracy under mount perturbations instead of the speed comparison: "
+                        "a comma-separated list of cases of include/plane_ground/perturb.h (none, "
+                        "height-1.0, ..., pitch10, ..., drop90) or all; planefit through "
+                        "plane_ground_eval --perturb, Patchwork++ and PatchWork on the same "
+                        "perturbed scans; one scored pass, no timing")
     # Internal: the peer worker, run under the virtual environment's interpreter.
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     parser.add_argument("--preset", help=argparse.SUPPRESS)
@@ -588,11 +863,12 @@ def main(argv=None):
     parser.add_argument("--peers", default=",".join(PEERS), help=argparse.SUPPRESS)
     parser.add_argument("--out", help=argparse.SUPPRESS)
     parser.add_argument("--passes", type=int, default=1, help=argparse.SUPPRESS)
+    parser.add_argument("--perturb-cases", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
 
     try:
         if args.worker:
-            return run_worker(args)
+            return run_perturb_worker(args) if args.perturb_cases else run_worker(args)
         return drive(args)
     except Failure as e:
         print(f"compare_peers: {e}", file=sys.stderr)
@@ -624,6 +900,10 @@ def drive(args):
     sequences = find_sequences(data)
     if not sequences:
         raise Failure(f"{data}: no labelled sequences (<preset>/<sequence>/{{velodyne,labels}})")
+    if args.perturb is not None:
+        if args.all_methods:
+            raise Failure("--perturb runs planefit and the peers only: drop --all-methods")
+        return drive_perturb(args, binary, sequences)
 
     report = {
         "machine": machine_info(),
@@ -749,6 +1029,259 @@ def drive(args):
     if args.json:
         Path(args.json).write_text(json.dumps(report, indent=2) + "\n")
     return 0
+
+
+# ----------------------------------------------------------------------------------------------
+# --perturb mode (driver): accuracy only, one scored pass per sequence and case, no timing.
+PERTURB_METHODS = ("planefit", "patchworkpp", "patchwork")
+
+
+def parse_perturb_list(text):
+    """`all` or a comma-separated list of suite names -> names in the suite's order, "none" first
+    (added if missing: every method's change is measured from its own unperturbed figure)."""
+    if text.strip() == "all":
+        return [p["name"] for p in PERTURBATIONS], False
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    unknown = [n for n in names if n not in PERTURBATION_BY_NAME]
+    if unknown or not names:
+        raise Failure(f"--perturb {text!r}: unknown case(s) {', '.join(unknown) or '(none given)'}"
+                      f"; known: all, {', '.join(p['name'] for p in PERTURBATIONS)}")
+    added = "none" not in names
+    wanted = set(names) | {"none"}
+    return [p["name"] for p in PERTURBATIONS if p["name"] in wanted], added
+
+
+def run_eval_perturb(binary, seq_dir, cases, tmp):
+    """plane_ground_eval --perturb on one sequence, planefit, one thread; returns ({case: result},
+    error or None)."""
+    out = Path(tmp) / "eval_perturb.json"
+    cmd = [str(binary), str(seq_dir), "--method", "planefit", "--threads", "1",
+           "--perturb", ",".join(cases), "--json", str(out)]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        # Without the sequence's path: the same failure on every sequence is reported once.
+        tail = " / ".join(r.stderr.strip().splitlines()[-2:]).replace(str(seq_dir), "SEQ")
+        return {}, f"plane_ground_eval SEQ --perturb ... failed (exit {r.returncode}): {tail}"
+    results = json.loads(out.read_text())["results"]
+    by_case = {}
+    for e in results:
+        if e.get("method", "planefit") == "planefit":
+            by_case[e.get("perturbation", "none")] = e
+    return by_case, None
+
+
+def run_perturb_peers(python, seq_dir, preset, height, peers, cases, tmp):
+    """The worker on every case at once; if it dies (a peer crashing on a perturbed scan), once per
+    case and peer, so that one crash costs only its own cell."""
+    def one(case_list, peer_list):
+        out = Path(tmp) / "peers_perturb.json"
+        if out.exists():
+            out.unlink()
+        cmd = [str(python), str(Path(__file__).resolve()), "--worker", str(seq_dir),
+               "--preset", preset, "--sensor-height", repr(height), "--peers", ",".join(peer_list),
+               "--perturb-cases", ",".join(case_list), "--out", str(out)]
+        r = subprocess.run(cmd, env=dict(os.environ, **SINGLE_THREAD_ENV),
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if r.returncode != 0:
+            tail = " / ".join(r.stderr.strip().splitlines()[-2:])
+            return None, f"worker exit status {r.returncode}" + (f": {tail}" if tail else "")
+        return json.loads(out.read_text()), None
+
+    w, err = one(cases, peers)
+    if w is not None:
+        return w
+    print(f"warning: peer worker on {seq_dir} failed ({err}); rerunning case by case",
+          file=sys.stderr)
+    merged = {"versions": {}, "cases": {}, "errors": {}, "self_check": []}
+    for case in cases:
+        for peer in peers:
+            w, err = one([case], [peer])
+            if w is None:
+                w = {"cases": {case: {"methods": {peer: {"error": err}}}}}
+            merged["versions"].update(w.get("versions", {}))
+            merged["errors"].update(w.get("errors", {}))
+            merged["self_check"] = w.get("self_check", merged["self_check"])
+            got = w["cases"][case]
+            entry = merged["cases"].setdefault(
+                case, {k: v for k, v in got.items() if k != "methods"})
+            entry.setdefault("methods", {}).update(got["methods"])
+    return merged
+
+
+def drive_perturb(args, binary, sequences):
+    cases, added_none = parse_perturb_list(args.perturb)
+    report = {
+        "mode": "perturb",
+        "machine": machine_info(),
+        "load_start": load_average(),
+        "python": platform.python_version(),
+        "rule": "patchwork++",
+        "perturbations": [PERTURBATION_BY_NAME[c] for c in cases],
+        "methods": list(PERTURB_METHODS),
+        "sequences": [name for name, _, _ in sequences],
+        "notes": [],
+        "checks": [],
+        "versions": {},
+        "results": [],
+    }
+    if added_none:
+        report["notes"].append("case none added: the changes are measured from it")
+    report["notes"].append("accuracy only: one scored pass per sequence and case (fresh objects, "
+                           "the scans in order), planefit --threads 1, no timing; linefit is not "
+                           "run in this mode (it cannot be told a sensor height)")
+    python, missing = ensure_venv(Path(args.venv), args.requirements)
+    peer_missing = [r for r in missing if r.split("==")[0].strip() in ("pypatchworkpp", "numpy")]
+    peers = [] if peer_missing else ["patchworkpp", "patchwork"]
+    for req, err in missing.items():
+        report["notes"].append(f"pip install {req} failed: {err}")
+    if peer_missing:
+        raise Failure("--perturb applies the perturbations in the peers' worker, which needs "
+                      f"numpy and pypatchworkpp: {', '.join(peer_missing)} did not install")
+    cells = {}  # (case, sequence, method) -> result
+    self_check = None
+    with tempfile.TemporaryDirectory(prefix="compare_peers_") as tmp:
+        for name, seq_dir, preset in sequences:
+            height = PRESETS[preset][0]
+            print(f"perturb {len(cases)} case(s): {name}", file=sys.stderr)
+            evals, eval_error = run_eval_perturb(binary, seq_dir, cases, tmp)
+            w = run_perturb_peers(python, seq_dir, preset, height, peers, cases, tmp)
+            report["versions"].update(w["versions"])
+            if self_check is None:
+                self_check = w["self_check"]
+            for case in cases:
+                entry = w["cases"].get(case, {"methods": {}})
+                points = entry.get("points")
+                for peer in peers:
+                    r = entry["methods"].get(peer) or {"error": w["errors"].get(peer, "not run")}
+                    r = dict(r, told_sensor_height_m=entry.get("told_sensor_height_m"))
+                    if points is not None:
+                        r["points_sum"] = sum(points)
+                    cells[(case, name, peer)] = r
+                e = evals.get(case)
+                if e is None:
+                    cells[(case, name, "planefit")] = {
+                        "error": eval_error or f"plane_ground_eval gave no result for {case}"}
+                    continue
+                r = {k: e[k] for k in ("frames", "precision", "recall", "f1", "accuracy")}
+                r["told_sensor_height_m"] = e.get("sensor_height_m")
+                for key in ("points_sum", "no_ground_frames", "warning_frames"):
+                    if key in e:
+                        r[key] = e[key]
+                cells[(case, name, "planefit")] = r
+                # The same perturbation on both sides: the same frames, the same point counts
+                # (the drops keep the same points) and the same told height.
+                if points is not None:
+                    check = {"sequence": name, "case": case, "frames_python": len(points),
+                             "frames_eval": e["frames"], "points_python": sum(points),
+                             "points_eval": e.get("points_sum"),
+                             "told_height_python": f32(told_height(PERTURBATION_BY_NAME[case],
+                                                                   height)),
+                             "told_height_eval": e.get("sensor_height_m")}
+                    check["ok"] = (
+                        check["frames_python"] == check["frames_eval"]
+                        and (check["points_eval"] is None
+                             or round(check["points_eval"]) == check["points_python"])
+                        and (check["told_height_eval"] is None
+                             or abs(check["told_height_eval"]
+                                    - check["told_height_python"]) < 1e-6))
+                    report["checks"].append(check)
+    report["load_end"] = load_average()
+    report["self_check_failures"] = self_check or []
+    for failure in report["self_check_failures"]:
+        report["notes"].append(f"perturbation self-check FAILED: {failure}")
+    bad = [c for c in report["checks"] if not c["ok"]]
+    for c in bad:
+        report["notes"].append(
+            f"{c['sequence']} {c['case']}: Python and plane_ground_eval DIFFER: frames "
+            f"{c['frames_python']} / {c['frames_eval']}, points {c['points_python']} / "
+            f"{c['points_eval']}, told height {c['told_height_python']} / {c['told_height_eval']}")
+    if report["checks"] and not any(c["points_eval"] is not None for c in report["checks"]):
+        report["notes"].append("plane_ground_eval's JSON gives no points_sum: point counts not "
+                               "compared")
+    for (case, seq, method), r in cells.items():
+        report["results"].append(dict(r, case=case, sequence=seq, method=method))
+    report["summary"] = perturb_summary(cases, report["sequences"], cells)
+    print_perturb_report(report, cases, cells)
+    if args.json:
+        Path(args.json).write_text(json.dumps(report, indent=2) + "\n")
+    return 0
+
+
+def perturb_summary(cases, seqs, cells):
+    """Per case and method: mean F1 over the sequences, its change from the method's own "none",
+    and the frames without any ground predicted (None where a sequence lacks the figure)."""
+    summary = []
+    for case in cases:
+        row = {"case": case, "mean_f1": {}, "change_from_none": {}, "no_ground_frames": {},
+               "frames": {}}
+        for m in PERTURB_METHODS:
+            rs = [cells.get((case, s, m), {"error": "missing"}) for s in seqs]
+            ok = all("error" not in r for r in rs)
+            row["mean_f1"][m] = sum(r["f1"] for r in rs) / len(rs) if ok and rs else None
+            row["frames"][m] = sum(r["frames"] for r in rs) if ok else None
+            row["no_ground_frames"][m] = (sum(r["no_ground_frames"] for r in rs)
+                                          if ok and all("no_ground_frames" in r for r in rs)
+                                          else None)
+        summary.append(row)
+    base = summary[0]["mean_f1"]  # "none" is always first
+    for row in summary:
+        for m in PERTURB_METHODS:
+            a, b = row["mean_f1"][m], base[m]
+            row["change_from_none"][m] = a - b if a is not None and b is not None else None
+    return summary
+
+
+def print_perturb_report(report, cases, cells):
+    m = report["machine"]
+    print(f"machine: {m['cpu']}, {m['cores']} cores ({m['usable_cores']} usable); load average "
+          f"{fmt_load(report['load_start'])} at start, {fmt_load(report['load_end'])} at end")
+    v = report["versions"]
+    print("peers: " + ", ".join(f"{k} {v[k]}" for k in ("pypatchworkpp", "numpy") if k in v)
+          + f"; python {report['python']}")
+    print(f"rule: {report['rule']}; perturbations of include/plane_ground/perturb.h (planefit: "
+          "plane_ground_eval --perturb; peers: the same in numpy); F1 in percent")
+    for note in report["notes"]:
+        print(f"note: {note}")
+    print("cells: planefit / Patchwork++ / PatchWork; 'change' = mean F1 minus the method's own "
+          "mean for none; 'no ground' = frames (of all sequences) with no point predicted ground")
+    print()
+    seqs = report["sequences"]
+
+    def f1_cell(values):
+        return "/".join(f"{100 * x:6.2f}" if x is not None else "   n/a" for x in values)
+
+    width = 20
+    header = f"{'case':<18} " + " ".join(f"{s:>{width}}" for s in seqs + ["mean"])
+    header += f" {'change':>{width}} {'no ground':>12}"
+    print(header)
+    print("-" * len(header))
+    for row in report["summary"]:
+        case = row["case"]
+        parts = []
+        for s in seqs:
+            parts.append(f1_cell([cells[(case, s, meth)].get("f1") for meth in PERTURB_METHODS]))
+        parts.append(f1_cell([row["mean_f1"][meth] for meth in PERTURB_METHODS]))
+        change = "/".join(f"{100 * row['change_from_none'][meth]:+6.2f}"
+                          if row["change_from_none"][meth] is not None else "   n/a"
+                          for meth in PERTURB_METHODS)
+        empty = "/".join(str(row["no_ground_frames"][meth])
+                         if row["no_ground_frames"][meth] is not None else "n/a"
+                         for meth in PERTURB_METHODS)
+        print(f"{case:<18} " + " ".join(f"{p:>{width}}" for p in parts)
+              + f" {change:>{width}} {empty:>12}")
+    frames = report["summary"][0]["frames"]
+    total = next((f for f in frames.values() if f is not None), None)
+    if total is not None:
+        print(f"({total} frames per case over the {len(seqs)} sequences)")
+    errors = sorted({(meth, r["error"]) for (c, s, meth), r in cells.items() if "error" in r})
+    for meth, err in errors:
+        print(f"not run: {LABEL.get(meth, meth)}: {err}")
+    n_ok = sum(c["ok"] for c in report["checks"])
+    print()
+    print(f"Python vs plane_ground_eval perturbations: {n_ok}/{len(report['checks'])} "
+          "(sequence, case) pairs agree on frames, point counts and told height; self-check "
+          + ("ok" if not report["self_check_failures"] else
+             f"{len(report['self_check_failures'])} FAILURE(S)"))
 
 
 if __name__ == "__main__":

@@ -1,12 +1,15 @@
 #include "methods.h"
 
 #include <stdexcept>
+#include <type_traits>
 
 #include <plane_ground/baseline_params.h>
 #include <plane_ground/gpf_ground_filter.h>
 #include <plane_ground/params_yaml.h>
 #include <plane_ground/plane_fit_ground_filter.h>
 #include <plane_ground/ransac_ground_filter.h>
+
+#include "cli.h"
 
 namespace plane_ground::tools {
 
@@ -21,6 +24,36 @@ std::string method_list() {
   return list;
 }
 
+bool parse_override_option(int argc, char** argv, int& i, MethodOverrides& overrides) {
+  const std::string a = argv[i];
+  if (a == "--sensor-height") {
+    // Any finite value: 0 or negative for a cloud whose origin is not the sensor (planefit; the
+    // baselines' validate() still asks for > 0).
+    overrides.sensor_height_m = parse_float(a, option_value(argc, argv, i));
+  } else if (a == "--sensor-pose") {
+    if (i + 6 >= argc)
+      throw UsageError("--sensor-pose needs six values: X Y Z (metres) ROLL PITCH YAW (degrees)");
+    float v[6];
+    for (float& value : v) value = parse_float(a, argv[++i]);
+    SensorPose pose;
+    pose.x_m = v[0], pose.y_m = v[1], pose.z_m = v[2];
+    pose.roll_deg = v[3], pose.pitch_deg = v[4], pose.yaw_deg = v[5];
+    overrides.sensor_pose = pose;
+  } else if (a == "--mount-estimation") {
+    const std::string mode = option_value(argc, argv, i);
+    try {
+      overrides.mount_estimation = parse_mount_estimation(mode);
+    } catch (const std::invalid_argument&) {
+      throw UsageError("--mount-estimation: '" + mode + "' (expected estimate or fixed)");
+    }
+  } else if (a == "--threads") {
+    overrides.num_threads = static_cast<int>(parse_int(a, option_value(argc, argv, i), 0, 4096));
+  } else {
+    return false;
+  }
+  return true;
+}
+
 namespace {
 
 // Defaults, then the preset's height, then the file, then the command line: the file may change
@@ -33,6 +66,10 @@ Params resolve(Params params, const std::string& yaml_text, const std::string& s
   if (!yaml_text.empty()) from_yaml(yaml_text, params, source);
   if (overrides.sensor_height_m) params.sensor_height_m = *overrides.sensor_height_m;
   if (overrides.num_threads) params.num_threads = *overrides.num_threads;
+  if constexpr (std::is_same_v<Params, PlaneFitParams>) {
+    if (overrides.sensor_pose) params.sensor_pose = *overrides.sensor_pose;
+    if (overrides.mount_estimation) params.mount_estimation = *overrides.mount_estimation;
+  }
   params.validate();
   return params;
 }
@@ -45,7 +82,10 @@ Method make_method(const std::string& name, const std::string& yaml_text, const 
   method.name = name;
   if (name == "planefit") {
     const PlaneFitParams params = resolve(PlaneFitParams{}, yaml_text, source, overrides);
-    method.filter = std::make_unique<PlaneFitGroundFilter<pcl::PointXYZ>>(params);
+    auto filter = std::make_unique<PlaneFitGroundFilter<pcl::PointXYZ>>(params);
+    // A pose on the command line has the last word, over a cloud's VIEWPOINT too.
+    if (overrides.sensor_pose) filter->setUseCloudSensorPose(false);
+    method.filter = std::move(filter);
     method.params_yaml = to_yaml(params);
     method.sensor_height_m = params.sensor_height_m;
     method.layout = params.effective_layout();

@@ -12,6 +12,7 @@
 #include <pcl/point_types.h>
 
 #include <plane_ground/area_grid.h>
+#include <plane_ground/plane_fit_params.h>
 
 namespace plane_ground::tools {
 
@@ -29,7 +30,20 @@ struct MethodOverrides {
   std::optional<float> sensor_height_m;
   /// OpenMP threads that win over the file (--threads).
   std::optional<int> num_threads;
+  /// The sensor's pose in the cloud's frame that wins over the file (--sensor-pose; planefit only,
+  /// the baselines have none). It also wins over a cloud's own pose (a .pcd VIEWPOINT): the filter
+  /// is told not to read the cloud's.
+  std::optional<SensorPose> sensor_pose;
+  /// How the mount is found, winning over the file (--mount-estimation; planefit only).
+  std::optional<MountEstimation> mount_estimation;
 };
+
+/// Parses the options both tools share that set MethodOverrides: `--sensor-height H` (metres, any
+/// finite value), `--sensor-pose X Y Z ROLL PITCH YAW` (metres, degrees), `--mount-estimation
+/// estimate|fixed` and `--threads N`. Advances i past the option's values.
+/// @return false (i unchanged) when argv[i] is none of them
+/// @throws UsageError (cli.h) for a missing or malformed value
+bool parse_override_option(int argc, char** argv, int& i, MethodOverrides& overrides);
 
 /// A ready filter and what the tools report about it.
 struct Method {
@@ -41,7 +55,8 @@ struct Method {
 };
 
 /// Builds method `name` from its defaults, the overrides' default sensor height, `yaml_text` (may
-/// be empty), then the other overrides.
+/// be empty), then the other overrides (sensor_pose and mount_estimation only where the method has
+/// them: planefit).
 /// @param source names the YAML in error messages (the --config file)
 /// @throws std::invalid_argument naming the method, key or field that is wrong.
 Method make_method(const std::string& name, const std::string& yaml_text, const std::string& source,

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <pcl/console/print.h>
@@ -19,9 +20,12 @@
 
 #include <unistd.h>
 
+#include <plane_ground/ground_segmenter.h>
 #include <plane_ground/io.h>
 #include <plane_ground/metrics.h>
 #include <plane_ground/params_yaml.h>
+#include <plane_ground/perturb.h>
+#include <plane_ground/plane_fit_ground_filter.h>
 
 #include "cli.h"
 #include "methods.h"
@@ -31,6 +35,28 @@ using namespace plane_ground;
 using namespace plane_ground::tools;
 
 namespace {
+
+// "none, height-1.0, ...": the standard suite's names, lines broken before `width` characters and
+// continued after `indent` spaces (usage text).
+std::string perturbation_list(std::size_t first_line_used = 0, std::size_t indent = 0,
+                              std::size_t width = 1000) {
+  std::string list;
+  std::size_t column = first_line_used;
+  const auto& suite = standard_perturbations();
+  for (std::size_t k = 0; k < suite.size(); ++k) {
+    const std::string item = suite[k].name + (k + 1 < suite.size() ? "," : "");
+    if (k > 0 && column + 1 + item.size() > width) {
+      list += "\n" + std::string(indent, ' ');
+      column = indent;
+    } else if (k > 0) {
+      list += ' ';
+      ++column;
+    }
+    list += item;
+    column += item.size();
+  }
+  return list;
+}
 
 void usage(std::ostream& out) {
   out << "Usage: plane_ground_eval ROOT [options]\n"
@@ -55,8 +81,20 @@ void usage(std::ostream& out) {
          "  --rule R             patchwork++ (default)|patchwork\n"
          "  --config P.yaml      parameters of the method (one method only; see\n"
          "                       plane_ground_segment --print-config)\n"
-         "  --sensor-height H    metres; default per preset (1.73, 1.84, 1.3) unless the config "
-         "sets it\n"
+         "  --sensor-height H    metres; default per preset (1.73, 1.84, 1.3) unless the config\n"
+         "                       sets it; any finite value for planefit, > 0 for the baselines\n"
+         "  --sensor-pose X Y Z ROLL PITCH YAW\n"
+         "                       the sensor's pose in the clouds' frame, metres and degrees\n"
+         "                       (planefit)\n"
+         "  --mount-estimation M estimate (default) or fixed: whether planefit's per-scan\n"
+         "                       estimate of the ground's height and tilt may override the\n"
+         "                       configured ones\n"
+         "  --perturb LIST       score every sequence once per mount perturbation, LIST being\n"
+         "                       comma-separated names or 'all': each case changes the height the\n"
+         "                       method is told (replacing the config's) and the points. Cases:\n"
+         "                       "
+      << perturbation_list(23, 23, 95)
+      << "\n"
          "  --threads N          OpenMP threads of the filters, 0 = all cores (default: the "
          "config's)\n"
          "  --shard I/N          only frames I, I+N, I+2N, ... of each sequence (sorted by name)\n"
@@ -67,7 +105,11 @@ void usage(std::ostream& out) {
          "\n"
          "Table columns (percent, the paper's order): precision, F1, recall, accuracy; ms/frame "
          "and Hz\n"
-         "time the filter call only. Points at exactly (0, 0, 0) are padding and are dropped.\n"
+         "time the filter call only; --perturb adds a case column. Points at exactly (0, 0, 0)\n"
+         "are padding and are dropped (before a perturbation). After the table, one line per\n"
+         "sequence, method and case counts the frames with no predicted ground and the frames\n"
+         "that raised each of planefit's scan warnings (no_ground, height_far_from_configured,\n"
+         "...); the JSON and CSV hold the counts too.\n"
          "Exit status: 0 success, 1 failure (bad or mismatched file), 2 bad command line.\n";
 }
 
@@ -77,12 +119,39 @@ struct Options {
   std::string labels = "auto";
   EvaluationRule rule = EvaluationRule::kPatchworkPlusPlus;
   std::string config;
-  std::optional<float> sensor_height_m;
-  std::optional<int> threads;
+  MethodOverrides overrides;  // --sensor-height, --sensor-pose, --mount-estimation, --threads
+  std::vector<const Perturbation*> perturbations;  // --perturb, in the suite's order
   std::size_t shard_index = 0, shard_count = 1;
   std::string json, csv;
   std::vector<std::string> merge;
 };
+
+// --perturb LIST: names of the standard suite, comma-separated, or "all"; the suite's order,
+// each once.
+std::vector<const Perturbation*> parse_perturbations(const std::string& list) {
+  std::set<std::string> wanted;
+  if (list != "all") {
+    std::size_t start = 0;
+    while (start <= list.size()) {
+      const std::size_t comma = std::min(list.find(',', start), list.size());
+      const std::string name = list.substr(start, comma - start);
+      if (name.empty()) throw UsageError("--perturb: empty name in '" + list + "'");
+      try {
+        find_perturbation(name);
+      } catch (const std::invalid_argument&) {
+        throw UsageError("--perturb: unknown case '" + name +
+                         "' (expected all or a comma-separated list of: " + perturbation_list() +
+                         ")");
+      }
+      wanted.insert(name);
+      start = comma + 1;
+    }
+  }
+  std::vector<const Perturbation*> cases;
+  for (const Perturbation& p : standard_perturbations())
+    if (list == "all" || wanted.count(p.name)) cases.push_back(&p);
+  return cases;
+}
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -117,12 +186,10 @@ Options parse(int argc, char** argv) {
       }
     } else if (a == "--config") {
       o.config = option_value(argc, argv, i);
-    } else if (a == "--sensor-height") {
-      const float h = parse_float(a, option_value(argc, argv, i));
-      if (!(h > 0.f)) throw UsageError("--sensor-height must be > 0 metres");
-      o.sensor_height_m = h;
-    } else if (a == "--threads") {
-      o.threads = static_cast<int>(parse_int(a, option_value(argc, argv, i), 0, 4096));
+    } else if (parse_override_option(argc, argv, i, o.overrides)) {
+      // --sensor-height, --sensor-pose, --mount-estimation, --threads
+    } else if (a == "--perturb") {
+      o.perturbations = parse_perturbations(option_value(argc, argv, i));
     } else if (a == "--shard") {
       const std::string s = option_value(argc, argv, i);
       const auto slash = s.find('/');
@@ -152,6 +219,11 @@ Options parse(int argc, char** argv) {
   if (!merging && o.root.empty()) throw UsageError("no ROOT given");
   if (!o.config.empty() && o.methods.size() > 1)
     throw UsageError("--config holds one method's parameters: use it with a single --method");
+  if ((o.overrides.sensor_pose || o.overrides.mount_estimation) &&
+      std::find(o.methods.begin(), o.methods.end(), "planefit") == o.methods.end())
+    throw UsageError("--sensor-pose and --mount-estimation apply to planefit only");
+  if (merging && !o.perturbations.empty())
+    throw UsageError("--perturb scores scans; --merge keeps the cases of its files apart");
   return o;
 }
 
@@ -256,9 +328,19 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
 // Results: MeanMetrics keeps sums, so shards add up to exactly what one run computes.
 struct Result {
   std::string sequence, method;
+  std::string perturbation;  // the --perturb case ("" without --perturb)
   MeanMetrics metrics;
   double ms_sum = 0, points_sum = 0;
-  float sensor_height_m = 0.f;
+  float sensor_height_m = 0.f;       // the height the method was told (m)
+  std::size_t no_ground_frames = 0;  // frames with no point predicted ground
+  // Frames whose planefit ScanDiagnosis raised each warning (all_scan_warnings() order); empty for
+  // the baselines, which have no diagnosis.
+  std::vector<std::size_t> warning_frames;
+
+  bool has_counts() const {
+    return no_ground_frames > 0 || std::any_of(warning_frames.begin(), warning_frames.end(),
+                                               [](std::size_t n) { return n > 0; });
+  }
 
   double ms_per_frame() const { return metrics.frames ? ms_sum / metrics.frames : 0.0; }
   double points_per_frame() const { return metrics.frames ? points_sum / metrics.frames : 0.0; }
@@ -307,7 +389,8 @@ void write_json(const std::string& path, EvaluationRule rule, const std::vector<
     const Result& r = results[i];
     const MeanMetrics& m = r.metrics;
     out << (i ? ",\n  " : "\n  ") << "{\"sequence\": " << json_string(r.sequence)
-        << ", \"method\": " << json_string(r.method) << ", \"frames\": " << m.frames
+        << ", \"method\": " << json_string(r.method)
+        << ", \"perturbation\": " << json_string(r.perturbation) << ", \"frames\": " << m.frames
         << ", \"points_per_frame\": " << number(r.points_per_frame())
         << ", \"precision\": " << number(m.precision()) << ", \"recall\": " << number(m.recall())
         << ", \"f1\": " << number(m.f1()) << ", \"accuracy\": " << number(m.accuracy())
@@ -316,7 +399,12 @@ void write_json(const std::string& path, EvaluationRule rule, const std::vector<
         << ", \"precision_sum\": " << number(m.precision_sum)
         << ", \"recall_sum\": " << number(m.recall_sum) << ", \"f1_sum\": " << number(m.f1_sum)
         << ", \"accuracy_sum\": " << number(m.accuracy_sum) << ", \"ms_sum\": " << number(r.ms_sum)
-        << ", \"points_sum\": " << number(r.points_sum) << "}";
+        << ", \"points_sum\": " << number(r.points_sum)
+        << ", \"no_ground_frames\": " << r.no_ground_frames << ", \"warning_frames\": {";
+    for (std::size_t k = 0; k < r.warning_frames.size(); ++k)
+      out << (k ? ", " : "") << json_string(to_string(all_scan_warnings()[k])) << ": "
+          << r.warning_frames[k];
+    out << "}}";
   }
   out << "\n]}\n";
   write_text(path, out.str());
@@ -324,30 +412,61 @@ void write_json(const std::string& path, EvaluationRule rule, const std::vector<
 
 void write_csv(const std::string& path, EvaluationRule rule, const std::vector<Result>& results) {
   std::ostringstream out;
-  out << "rule,sequence,method,frames,points_per_frame,precision,recall,f1,accuracy,ms_per_frame,"
-         "sensor_height_m,precision_sum,recall_sum,f1_sum,accuracy_sum,ms_sum,points_sum\n";
+  out << "rule,sequence,method,perturbation,frames,points_per_frame,precision,recall,f1,accuracy,"
+         "ms_per_frame,sensor_height_m,precision_sum,recall_sum,f1_sum,accuracy_sum,ms_sum,"
+         "points_sum,no_ground_frames";
+  // One column per warning: frames that raised it (empty for the baselines: no diagnosis).
+  for (const ScanWarning w : all_scan_warnings()) out << ",warning_" << to_string(w) << "_frames";
+  out << '\n';
   for (const Result& r : results) {
     const MeanMetrics& m = r.metrics;
-    out << to_string(rule) << ',' << r.sequence << ',' << r.method << ',' << m.frames << ','
-        << number(r.points_per_frame()) << ',' << number(m.precision()) << ',' << number(m.recall())
-        << ',' << number(m.f1()) << ',' << number(m.accuracy()) << ',' << number(r.ms_per_frame())
-        << ',' << number(r.sensor_height_m) << ',' << number(m.precision_sum) << ','
-        << number(m.recall_sum) << ',' << number(m.f1_sum) << ',' << number(m.accuracy_sum) << ','
-        << number(r.ms_sum) << ',' << number(r.points_sum) << '\n';
+    out << to_string(rule) << ',' << r.sequence << ',' << r.method << ',' << r.perturbation << ','
+        << m.frames << ',' << number(r.points_per_frame()) << ',' << number(m.precision()) << ','
+        << number(m.recall()) << ',' << number(m.f1()) << ',' << number(m.accuracy()) << ','
+        << number(r.ms_per_frame()) << ',' << number(r.sensor_height_m) << ','
+        << number(m.precision_sum) << ',' << number(m.recall_sum) << ',' << number(m.f1_sum) << ','
+        << number(m.accuracy_sum) << ',' << number(r.ms_sum) << ',' << number(r.points_sum) << ','
+        << r.no_ground_frames;
+    for (std::size_t k = 0; k < all_scan_warnings().size(); ++k) {
+      out << ',';
+      if (k < r.warning_frames.size()) out << r.warning_frames[k];
+    }
+    out << '\n';
   }
   write_text(path, out.str());
 }
 
 void print_table(EvaluationRule rule, const std::vector<Result>& results) {
+  // A case column when any result is of a perturbation (--perturb, or merged files of one).
+  const bool cases = std::any_of(results.begin(), results.end(),
+                                 [](const Result& r) { return !r.perturbation.empty(); });
   std::printf("rule: %s\n", to_string(rule));
-  std::printf("%-26s %-9s %6s %9s %7s %7s %8s %9s %8s\n", "sequence", "method", "frames",
-              "precision", "F1", "recall", "accuracy", "ms/frame", "Hz");
+  std::printf("%-26s %-9s ", "sequence", "method");
+  if (cases) std::printf("%-17s ", "case");
+  std::printf("%6s %9s %7s %7s %8s %9s %8s\n", "frames", "precision", "F1", "recall", "accuracy",
+              "ms/frame", "Hz");
   for (const Result& r : results) {
     const MeanMetrics& m = r.metrics;
     const double ms = r.ms_per_frame();
-    std::printf("%-26s %-9s %6zu %9.2f %7.2f %7.2f %8.2f %9.2f %8.1f\n", r.sequence.c_str(),
-                r.method.c_str(), m.frames, 100 * m.precision(), 100 * m.f1(), 100 * m.recall(),
-                100 * m.accuracy(), ms, ms > 0 ? 1000.0 / ms : 0.0);
+    std::printf("%-26s %-9s ", r.sequence.c_str(), r.method.c_str());
+    if (cases) std::printf("%-17s ", r.perturbation.c_str());
+    std::printf("%6zu %9.2f %7.2f %7.2f %8.2f %9.2f %8.1f\n", m.frames, 100 * m.precision(),
+                100 * m.f1(), 100 * m.recall(), 100 * m.accuracy(), ms, ms > 0 ? 1000.0 / ms : 0.0);
+  }
+  // Frames without ground and planefit's scan warnings, counted (never printed per frame).
+  for (const Result& r : results) {
+    if (!r.has_counts()) continue;
+    std::string line = r.sequence + " " + r.method;
+    if (!r.perturbation.empty()) line += " " + r.perturbation;
+    line += ": " + std::to_string(r.no_ground_frames) + " of " + std::to_string(r.metrics.frames) +
+            " frames with no predicted ground";
+    std::string warned;
+    for (std::size_t k = 0; k < r.warning_frames.size(); ++k)
+      if (r.warning_frames[k] > 0)
+        warned += (warned.empty() ? "" : ", ") + std::string(to_string(all_scan_warnings()[k])) +
+                  " " + std::to_string(r.warning_frames[k]);
+    if (!warned.empty()) line += "; warnings: " + warned;
+    std::printf("%s\n", line.c_str());
   }
 }
 
@@ -396,28 +515,46 @@ std::vector<Result> evaluate(const Options& o) {
     frames.push_back(shard_frames(s, o));
     total += frames.back().size();
   }
+  // Without --perturb, one pass as given (nullptr); with it, one per case.
+  std::vector<const Perturbation*> cases = o.perturbations;
+  if (cases.empty()) cases.push_back(nullptr);
   Progress progress(total);
   std::vector<Result> results;
   for (std::size_t q = 0; q < sequences.size(); ++q) {
     const Sequence& seq = sequences[q];
-    MethodOverrides overrides;
-    overrides.default_sensor_height_m = default_sensor_height(seq.preset);
-    overrides.sensor_height_m = o.sensor_height_m;
-    overrides.num_threads = o.threads;
-    // The rule's vegetation height test uses the dataset's sensor height, whatever a method uses.
-    const float scoring_height = o.sensor_height_m.value_or(default_sensor_height(seq.preset));
-    std::vector<Method> methods;
-    std::vector<Result> seq_results;
-    for (const std::string& name : o.methods) {
-      methods.push_back(make_method(name, yaml, o.config, overrides));
-      Result r;
-      r.sequence = seq.name;
-      r.method = name;
-      r.sensor_height_m = methods.back().sensor_height_m;
-      seq_results.push_back(r);
+    // The dataset's sensor height: what the rule's vegetation test and the perturbations use,
+    // whatever a method is told.
+    const float nominal = o.overrides.sensor_height_m.value_or(default_sensor_height(seq.preset));
+    // methods[c][m], seq_results[c][m]: case c, method m.
+    std::vector<std::vector<Method>> methods(cases.size());
+    std::vector<std::vector<Result>> seq_results(cases.size());
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      MethodOverrides overrides = o.overrides;
+      overrides.default_sensor_height_m = default_sensor_height(seq.preset);
+      if (cases[c]) overrides.sensor_height_m = cases[c]->told_height(nominal);
+      for (const std::string& name : o.methods) {
+        try {
+          methods[c].push_back(make_method(name, yaml, o.config, overrides));
+        } catch (const std::invalid_argument& e) {
+          if (!cases[c]) throw;
+          throw std::invalid_argument(
+              seq.name + ", " + name + ", case " + cases[c]->name + " (told sensor height " +
+              std::to_string(*overrides.sensor_height_m) + " m): " + e.what());
+        }
+        Result r;
+        r.sequence = seq.name;
+        r.method = name;
+        r.perturbation = cases[c] ? cases[c]->name : std::string();
+        r.sensor_height_m = methods[c].back().sensor_height_m;
+        if (dynamic_cast<const PlaneFitGroundFilter<pcl::PointXYZ>*>(
+                methods[c].back().filter.get()))
+          r.warning_frames.assign(all_scan_warnings().size(), 0);
+        seq_results[c].push_back(r);
+      }
     }
     const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-    std::vector<std::uint32_t> labels;
+    std::vector<float> points, perturbed;  // x, y, z of the frame's returns, padding dropped
+    std::vector<std::uint32_t> point_labels, labels;
     std::vector<std::uint8_t> predicted;
     pcl::Indices ground;
     for (const fs::path& scan_path : frames[q]) {
@@ -436,34 +573,54 @@ std::vector<Result> evaluate(const Options& o) {
                                  " labels for the " + std::to_string(scan.size()) + " points of " +
                                  scan_path.string());
       // (0, 0, 0) is padding for a missing return (RELLIS-3D): not a point to segment.
-      cloud->clear();
-      labels.clear();
+      points.clear();
+      point_labels.clear();
       for (std::size_t i = 0; i < scan.size(); ++i) {
         const float* p = &scan.xyzi[4 * i];
         if (p[0] == 0.f && p[1] == 0.f && p[2] == 0.f) continue;
-        cloud->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
-        labels.push_back(all_labels[i]);
+        points.insert(points.end(), p, p + 3);
+        point_labels.push_back(all_labels[i]);
       }
-      const PointView view = cloud->empty()
-                                 ? PointView()
-                                 : PointView(&(*cloud)[0].x, cloud->size(), sizeof(pcl::PointXYZ));
-      for (std::size_t m = 0; m < methods.size(); ++m) {
-        methods[m].filter->setInputCloud(cloud);
-        const auto start = std::chrono::steady_clock::now();
-        methods[m].filter->filter(ground);
-        const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                .count();
-        predicted.assign(cloud->size(), 0);
-        for (const auto i : ground) predicted[static_cast<std::size_t>(i)] = 1;
-        seq_results[m].metrics.add(
-            score_frame(view, predicted, labels, seq.preset, o.rule, scoring_height));
-        seq_results[m].ms_sum += ms;
-        seq_results[m].points_sum += static_cast<double>(cloud->size());
+      for (std::size_t c = 0; c < cases.size(); ++c) {
+        perturbed = points;
+        labels = point_labels;
+        if (cases[c]) apply_perturbation(*cases[c], nominal, 3, perturbed, labels);
+        cloud->clear();
+        cloud->reserve(labels.size());
+        for (std::size_t i = 0; i < labels.size(); ++i)
+          cloud->push_back(
+              pcl::PointXYZ(perturbed[3 * i], perturbed[3 * i + 1], perturbed[3 * i + 2]));
+        const PointView view =
+            cloud->empty() ? PointView()
+                           : PointView(&(*cloud)[0].x, cloud->size(), sizeof(pcl::PointXYZ));
+        for (std::size_t m = 0; m < methods[c].size(); ++m) {
+          Method& method = methods[c][m];
+          Result& result = seq_results[c][m];
+          method.filter->setInputCloud(cloud);
+          const auto start = std::chrono::steady_clock::now();
+          method.filter->filter(ground);
+          const double ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                  .count();
+          predicted.assign(cloud->size(), 0);
+          for (const auto i : ground) predicted[static_cast<std::size_t>(i)] = 1;
+          result.metrics.add(score_frame(view, predicted, labels, seq.preset, o.rule, nominal));
+          result.ms_sum += ms;
+          result.points_sum += static_cast<double>(cloud->size());
+          if (ground.empty()) ++result.no_ground_frames;
+          if (const auto* planefit =
+                  dynamic_cast<const PlaneFitGroundFilter<pcl::PointXYZ>*>(method.filter.get())) {
+            const ScanDiagnosis& diagnosis = planefit->getDiagnostics();
+            for (std::size_t k = 0; k < all_scan_warnings().size(); ++k)
+              if (diagnosis.has(all_scan_warnings()[k])) ++result.warning_frames[k];
+          }
+        }
       }
       progress.step(seq.name);
     }
-    results.insert(results.end(), seq_results.begin(), seq_results.end());
+    // Methods in Table 1 order, each method's cases in the suite's order.
+    for (std::size_t m = 0; m < o.methods.size(); ++m)
+      for (std::size_t c = 0; c < cases.size(); ++c) results.push_back(seq_results[c][m]);
   }
   return results;
 }
@@ -482,9 +639,19 @@ double get_number(const YAML::Node& entry, const char* key, const std::string& f
   }
 }
 
+// A count that older files (before --perturb and the warning counts) do not hold: 0 then.
+std::size_t get_count(const YAML::Node& entry, const char* key, const std::string& file) {
+  if (!entry[key]) return 0;
+  const double v = get_number(entry, key, file);
+  if (!(v >= 0) || v != std::floor(v))
+    throw std::runtime_error(file + ": '" + key + "' is not a count: " + entry[key].Scalar());
+  return static_cast<std::size_t>(v);
+}
+
 std::vector<Result> merge(const std::vector<std::string>& files, EvaluationRule& rule) {
   std::vector<Result> merged;
-  std::map<std::pair<std::string, std::string>, std::size_t> where;
+  // (sequence, method, case): results of different cases stay apart.
+  std::map<std::tuple<std::string, std::string, std::string>, std::size_t> where;
   std::optional<std::string> rule_name;
   for (const std::string& file : files) {
     YAML::Node root;
@@ -505,18 +672,37 @@ std::vector<Result> merge(const std::vector<std::string>& files, EvaluationRule&
     for (const YAML::Node& entry : root["results"]) {
       if (!entry["sequence"] || !entry["method"])
         throw std::runtime_error(file + ": a result lacks 'sequence' or 'method'");
-      const auto key =
-          std::make_pair(entry["sequence"].as<std::string>(), entry["method"].as<std::string>());
+      const std::string perturbation =
+          entry["perturbation"] ? entry["perturbation"].as<std::string>() : std::string();
+      const auto key = std::make_tuple(entry["sequence"].as<std::string>(),
+                                       entry["method"].as<std::string>(), perturbation);
+      const YAML::Node warnings = entry["warning_frames"];
+      if (warnings && !warnings.IsMap())
+        throw std::runtime_error(file + ": 'warning_frames' is not a mapping");
       auto it = where.find(key);
       if (it == where.end()) {
         it = where.emplace(key, merged.size()).first;
         Result r;
-        r.sequence = key.first;
-        r.method = key.second;
+        r.sequence = std::get<0>(key);
+        r.method = std::get<1>(key);
+        r.perturbation = perturbation;
         r.sensor_height_m = static_cast<float>(get_number(entry, "sensor_height_m", file));
+        if (warnings && warnings.size() > 0) r.warning_frames.assign(all_scan_warnings().size(), 0);
         merged.push_back(r);
       }
       Result& r = merged[it->second];
+      r.no_ground_frames += get_count(entry, "no_ground_frames", file);
+      if (warnings && warnings.size() > 0) {
+        if (r.warning_frames.empty()) r.warning_frames.assign(all_scan_warnings().size(), 0);
+        for (const auto& w : warnings) {
+          const std::string name = w.first.as<std::string>();
+          std::size_t k = 0;
+          while (k < all_scan_warnings().size() && name != to_string(all_scan_warnings()[k])) ++k;
+          if (k == all_scan_warnings().size())
+            throw std::runtime_error(file + ": unknown warning '" + name + "' in 'warning_frames'");
+          r.warning_frames[k] += get_count(warnings, name.c_str(), file);
+        }
+      }
       MeanMetrics shard;
       shard.frames = static_cast<std::size_t>(get_number(entry, "frames", file));
       shard.precision_sum = get_number(entry, "precision_sum", file);
@@ -534,14 +720,27 @@ std::vector<Result> merge(const std::vector<std::string>& files, EvaluationRule&
     const auto& names = method_names();
     return std::find(names.begin(), names.end(), m) - names.begin();
   };
+  // Cases in the suite's order ("" first: no perturbation; unknown names last).
+  auto case_rank = [](const std::string& name) -> std::ptrdiff_t {
+    if (name.empty()) return -1;
+    const auto& suite = standard_perturbations();
+    return std::find_if(suite.begin(), suite.end(),
+                        [&](const Perturbation& p) { return p.name == name; }) -
+           suite.begin();
+  };
   std::stable_sort(merged.begin(), merged.end(), [&](const Result& a, const Result& b) {
     if (a.sequence != b.sequence) return a.sequence < b.sequence;
-    return method_rank(a.method) < method_rank(b.method);
+    if (method_rank(a.method) != method_rank(b.method))
+      return method_rank(a.method) < method_rank(b.method);
+    return case_rank(a.perturbation) < case_rank(b.perturbation);
   });
   return merged;
 }
 
 int run(const Options& o) {
+  // The filter reports scan warnings through PCL_WARN; the evaluator counts them instead, so the
+  // progress output stays clean (run_tool() lowers the verbosity already; this says why here).
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   EvaluationRule rule = o.rule;
   const std::vector<Result> results = o.merge.empty() ? evaluate(o) : merge(o.merge, rule);
   print_table(rule, results);

@@ -15,8 +15,10 @@
 
 #include <plane_ground/bev.h>
 #include <plane_ground/cloud_io.h>
+#include <plane_ground/ground_segmenter.h>
 #include <plane_ground/metrics.h>
 #include <plane_ground/params_yaml.h>
+#include <plane_ground/plane_fit_ground_filter.h>
 
 #ifdef PLANE_GROUND_HAVE_SIM
 #include <plane_ground/sim/simulator.h>
@@ -53,7 +55,15 @@ void usage(std::ostream& out) {
          "  --ground G.pcd         also write the ground points alone\n"
          "  --nonground N.pcd      also write the non-ground points alone\n"
          "  --bev B.png            bird's-eye picture: ground, non-ground, area grid, scale bar\n"
-         "  --sensor-height H      sensor height above the ground, metres (overrides the config)\n"
+         "  --sensor-height H      sensor height above the ground, metres (overrides the config);\n"
+         "                         any finite value for planefit (0 or negative for a base_link\n"
+         "                         or map frame), > 0 for the baselines\n"
+         "  --sensor-pose X Y Z ROLL PITCH YAW\n"
+         "                         the sensor's pose in the cloud's frame, metres and degrees\n"
+         "                         (planefit; overrides the config and a .pcd VIEWPOINT, which is\n"
+         "                         used otherwise)\n"
+         "  --mount-estimation M   estimate (default: the scan's ground height and tilt win where\n"
+         "                         they contradict the configured ones) or fixed (planefit)\n"
          "  --threads N            OpenMP threads, 0 = all cores (overrides the config)\n"
          "  --label-type T         uint8 (default) or uint32 for the label field\n"
          "  --demo                 segment a built-in synthetic street scan; writes\n"
@@ -64,7 +74,10 @@ void usage(std::ostream& out) {
          "  --seed N               noise seed for --demo / --simulate (default 1)\n"
          "  -h, --help             this text\n"
          "\n"
-         "Prints one line: points in, ground, non-ground, milliseconds of the filter call.\n"
+         "Prints one line: points in, ground, non-ground, milliseconds of the filter call; for\n"
+         "planefit also the ground's height under the sensor and its tilt as the scan shows them.\n"
+         "planefit's warnings on the scan (no ground, ground far from the configured height,\n"
+         "most areas borrowed their plane, ...) go to stderr, one `warning: ...` line each.\n"
          "Exit status: 0 success, 1 failure (bad file, bad parameters), 2 bad command line.\n";
 }
 
@@ -104,13 +117,8 @@ Options parse(int argc, char** argv) {
       o.nonground_out = option_value(argc, argv, i);
     } else if (a == "--bev") {
       o.bev_out = option_value(argc, argv, i);
-    } else if (a == "--sensor-height") {
-      const float h = parse_float(a, option_value(argc, argv, i));
-      if (!(h > 0.f)) throw UsageError("--sensor-height must be > 0 metres");
-      o.overrides.sensor_height_m = h;
-    } else if (a == "--threads") {
-      o.overrides.num_threads =
-          static_cast<int>(parse_int(a, option_value(argc, argv, i), 0, 4096));
+    } else if (parse_override_option(argc, argv, i, o.overrides)) {
+      // --sensor-height, --sensor-pose, --mount-estimation, --threads
     } else if (a == "--label-type") {
       const std::string t = option_value(argc, argv, i);
       if (t == "uint8") {
@@ -142,6 +150,8 @@ Options parse(int argc, char** argv) {
   if (!o.simulate.empty() && o.output.empty())
     throw UsageError("--simulate needs -o OUT.pcd for the simulated scan");
   if (!o.sensor.empty() && o.simulate.empty()) throw UsageError("--sensor goes with --simulate");
+  if ((o.overrides.sensor_pose || o.overrides.mount_estimation) && o.method != "planefit")
+    throw UsageError("--sensor-pose and --mount-estimation apply to --method planefit only");
   return o;
 }
 
@@ -149,6 +159,7 @@ struct Segmented {
   pcl::Indices ground;
   std::vector<std::uint32_t> labels;  // one per point: 1 ground
   double ms = 0;
+  std::optional<ScanDiagnosis> diagnosis;  // planefit's
 };
 
 Segmented segment(Method& method, const pcl::PointCloud<pcl::PointXYZ>& xyz) {
@@ -162,7 +173,26 @@ Segmented segment(Method& method, const pcl::PointCloud<pcl::PointXYZ>& xyz) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   s.labels.assign(xyz.size(), 0u);
   for (const auto i : s.ground) s.labels[static_cast<std::size_t>(i)] = 1u;
+  if (const auto* planefit =
+          dynamic_cast<const PlaneFitGroundFilter<pcl::PointXYZ>*>(method.filter.get()))
+    s.diagnosis = planefit->getDiagnostics();
   return s;
+}
+
+// "; ground 1.74 m under the sensor (configured 1.73), tilt 0.6 deg", from planefit's diagnosis.
+std::string mount_summary(const ScanDiagnosis& d) {
+  char text[200];
+  if (!d.estimate_found) {
+    std::snprintf(text, sizeof text, "; no ground plane estimated (configured %.2f m)",
+                  static_cast<double>(d.configured_height_m));
+    return text;
+  }
+  std::snprintf(
+      text, sizeof text, "; ground %.2f m under the sensor (configured %.2f%s), tilt %.1f deg%s%s",
+      static_cast<double>(d.estimated_height_m), static_cast<double>(d.configured_height_m),
+      d.height_overridden ? ", estimate used" : "", static_cast<double>(d.estimated_tilt_deg),
+      d.levelled ? " (levelled)" : "", d.upside_down ? ", sensor upside down" : "");
+  return text;
 }
 
 pcl::Indices complement(const pcl::Indices& ground, std::size_t n) {
@@ -190,17 +220,27 @@ void write_outputs(const Options& o, const std::string& name, const std::string&
                    const std::string& bev, Method& method, const LoadedCloud& cloud,
                    const Segmented& s) {
   if (!output.empty()) {
+    // The input's VIEWPOINT (the sensor's pose) goes to every output.
+    const Eigen::Vector4f& origin = cloud.xyz.sensor_origin_;
+    const Eigen::Quaternionf& orientation = cloud.xyz.sensor_orientation_;
     const pcl::PCLPointCloud2 labelled = with_label_field(cloud.fields, s.labels, o.label_type);
-    write_pcd_binary(output, labelled);
-    if (!o.ground_out.empty()) write_pcd_binary(o.ground_out, select_points(labelled, s.ground));
+    write_pcd_binary(output, labelled, origin, orientation);
+    if (!o.ground_out.empty())
+      write_pcd_binary(o.ground_out, select_points(labelled, s.ground), origin, orientation);
     if (!o.nonground_out.empty())
       write_pcd_binary(o.nonground_out,
-                       select_points(labelled, complement(s.ground, cloud.xyz.size())));
+                       select_points(labelled, complement(s.ground, cloud.xyz.size())), origin,
+                       orientation);
   }
   if (!bev.empty()) write_bev(bev, method, cloud.xyz, s.labels);
-  std::printf("%s: %zu points in, %zu ground, %zu non-ground, %.2f ms (%s)\n", name.c_str(),
+  std::printf("%s: %zu points in, %zu ground, %zu non-ground, %.2f ms (%s)%s\n", name.c_str(),
               cloud.xyz.size(), s.ground.size(), cloud.xyz.size() - s.ground.size(), s.ms,
-              method.name.c_str());
+              method.name.c_str(), s.diagnosis ? mount_summary(*s.diagnosis).c_str() : "");
+  // The filter's own PCL_WARN is silenced (run()): each warning once, here, with its values.
+  if (s.diagnosis)
+    for (const ScanWarning w : all_scan_warnings())
+      if (s.diagnosis->has(w))
+        std::fprintf(stderr, "warning: %s\n", warning_message(*s.diagnosis, w).c_str());
 }
 
 #ifdef PLANE_GROUND_HAVE_SIM
@@ -236,6 +276,9 @@ void print_scores(const LoadedCloud& cloud, const sim::Scan& scan, const Segment
 #endif
 
 int run(const Options& o) {
+  // The filter reports its scan warnings through PCL_WARN too; this tool prints them itself
+  // (write_outputs), once each. (run_tool() lowers the verbosity already; this says why here.)
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   const std::string yaml = o.config.empty() ? std::string() : read_text_file(o.config);
   MethodOverrides overrides = o.overrides;
   Method method = make_method(o.method, yaml, o.config, overrides);

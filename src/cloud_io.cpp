@@ -159,15 +159,18 @@ LoadedCloud read_cloud(const std::string& path) {
                              "' (expected .pcd, .ply or KITTI .bin)");
   require_nonempty_file(path);
   LoadedCloud loaded;
+  pcd::Viewpoint viewpoint;
   if (ext == ".bin") {
     const KittiScan scan = read_kitti_bin(path);
     loaded.fields = packed_float_cloud({"x", "y", "z", "intensity"}, scan.xyzi.data(), scan.size(),
                                        static_cast<std::uint32_t>(scan.size()), 1);
   } else {
-    loaded.fields = ext == ".ply" ? read_ply_file(path) : pcd::read_pcd(path);
+    loaded.fields = ext == ".ply" ? read_ply_file(path) : pcd::read_pcd(path, viewpoint);
   }
   if (point_count(loaded.fields) == 0) throw std::runtime_error(path + ": holds no points");
   loaded.xyz = xyz_of(loaded.fields, path);
+  loaded.xyz.sensor_origin_ = viewpoint.origin;
+  loaded.xyz.sensor_orientation_ = viewpoint.orientation;
   return loaded;
 }
 
@@ -226,7 +229,8 @@ pcl::PCLPointCloud2 with_label_field(const pcl::PCLPointCloud2& cloud,
   return out;
 }
 
-void write_pcd_binary(const std::string& path, const pcl::PCLPointCloud2& cloud) {
+void write_pcd_binary(const std::string& path, const pcl::PCLPointCloud2& cloud,
+                      const Eigen::Vector4f& origin, const Eigen::Quaternionf& orientation) {
   if (point_count(cloud) == 0)
     throw std::runtime_error(path + ": refusing to write a cloud with no points");
   require_data_size(cloud, path);
@@ -237,7 +241,7 @@ void write_pcd_binary(const std::string& path, const pcl::PCLPointCloud2& cloud)
   int status = 0;
   try {
     pcl::PCDWriter writer;
-    status = writer.writeBinary(tmp.string(), cloud);
+    status = writer.writeBinary(tmp.string(), cloud, origin, orientation);
   } catch (const std::exception& e) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
@@ -258,8 +262,9 @@ void write_pcd_binary(const std::string& path, const pcl::PCLPointCloud2& cloud)
 }
 
 void write_labeled_pcd(const std::string& path, const pcl::PCLPointCloud2& cloud,
-                       const std::vector<std::uint32_t>& labels, LabelFieldType type) {
-  write_pcd_binary(path, with_label_field(cloud, labels, type));
+                       const std::vector<std::uint32_t>& labels, LabelFieldType type,
+                       const Eigen::Vector4f& origin, const Eigen::Quaternionf& orientation) {
+  write_pcd_binary(path, with_label_field(cloud, labels, type), origin, orientation);
 }
 
 pcl::PCLPointCloud2 select_points(const pcl::PCLPointCloud2& cloud, const pcl::Indices& indices) {

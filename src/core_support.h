@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +11,10 @@
 #include <plane_ground/point_view.h>
 
 namespace plane_ground::detail {
+
+/// The number of non-zero labels among `labels[0, n)` (src/select_entries.cpp, which the filters'
+/// impl/filter_support.hpp declares too).
+std::size_t count_nonzero(const std::uint8_t* labels, std::size_t n);
 
 /// OpenMP threads for a num_threads parameter: 0 means every core.
 inline int resolve_thread_count(int requested) {

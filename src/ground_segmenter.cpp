@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 #include <string>
 #include <type_traits>
 
@@ -14,6 +16,7 @@
 #include "compress_table.h"
 #include "core_support.h"
 #include "fast_math.h"
+#include "mount.h"
 #include "parallel.h"
 
 #if PLANE_GROUND_HAVE_AVX2_PATHS
@@ -51,12 +54,22 @@ constexpr float kDegToRad = static_cast<float>(M_PI / 180.0);
 
 using detail::EntryMap;
 
+// steady_clock for the step times: a few tens of nanoseconds per reading, seven per call.
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point& start) {
+  const Clock::time_point now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - start).count();
+  start = now;
+  return ms;
+}
+
 // Everything one area's fit needs to know, read-only.
 struct AreaContext {
   const PlaneFitParams& params;
   const Eigen::Vector3f& reference_normal;
   float min_range_m;
   float max_range_m;
+  float ground_height_m;  // the sensor's height above the ground in use: the prior or the estimate
 };
 
 // Column of a point for the vertical-structure check (step 5): a thin polar cell (azimuth x range),
@@ -228,14 +241,11 @@ void lookup_areas(const AreaGrid& grid, const RingTable& table, const float* ran
 }
 
 // One block of step 1 (at most kBlock entries from `first`): coordinates gathered into columns,
-// then a vector loop for the polar conversion and columns, then the areas' table lookups. With a
-// `histogram`, the block's entries at multiples of `stride` are added to it (ElevationBins), from
-// the coordinates and ranges already at hand.
+// then a vector loop for the polar conversion and columns, then the areas' table lookups.
 PLANE_GROUND_VECTOR_CLONES
 void polar_block(const PointView& points, const EntryMap& map, std::size_t first, std::size_t n,
                  const AreaGrid& grid, const RingTable& rings, const ColumnGrid& columns,
-                 std::uint32_t* area_ids, std::uint32_t* column_of, std::size_t stride,
-                 std::uint32_t* histogram) {
+                 std::uint32_t* area_ids, std::uint32_t* column_of) {
   float x[kBlock], y[kBlock], z[kBlock];
   for (std::size_t i = 0; i < n; ++i) {
     const float* p = points.xyz(map.point(first + i));
@@ -256,54 +266,212 @@ void polar_block(const PointView& points, const EntryMap& map, std::size_t first
     column_of[i] = columns.cell(r, t);
   }
   lookup_areas(grid, rings, range, turns, finite, n, area_ids);
-  if (histogram == nullptr) return;
-  // The sampled entries' elevations as a vector loop; the increments follow.
-  using B = ElevationBins;
-  float sampled_range[kBlock], sampled_z[kBlock];
-  int bins[kBlock];
-  std::size_t m = 0;
-  for (std::size_t i = (stride - first % stride) % stride; i < n; i += stride, ++m)
-    sampled_range[m] = range[i], sampled_z[m] = z[i];
-  for (std::size_t k = 0; k < m; ++k) {
-    const float r = sampled_range[k], height = sampled_z[k];
-    // Only beyond 5 m (nearer returns are skewed by the lasers' offsets from the sensor origin)
-    // and finite (non-finite entries have range 0). The ratio is taken on 1 elsewhere, so no lane
-    // divides by zero or overflows the cast.
-    const bool use = (r > 5.f) & (r <= std::numeric_limits<float>::max());
-    const float elevation_deg = detail::atan_fast(use ? height / r : 0.f) * (1.f / kDegToRad);
-    const float bin = (elevation_deg - B::kLowestDeg) / B::kBinDeg;
-    bins[k] = use ? static_cast<int>(bin) : -1;
-  }
-  for (std::size_t k = 0; k < m; ++k)
-    if (bins[k] >= 0 && bins[k] < B::kBins) ++histogram[bins[k]];
 }
 
 void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
-                  const ColumnGrid& columns, bool with_histogram, int threads, Workspace& ws) {
+                  const ColumnGrid& columns, int threads, Workspace& ws) {
   ws.area_ids.resize(map.entry_count);
   ws.column_of.resize(map.entry_count);
   const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
   std::uint32_t* area_ids = ws.area_ids.data();
   std::uint32_t* column_of = ws.column_of.data();
-  // One elevation histogram per thread, summed in thread order (integers: exact in any order).
-  const auto rows = static_cast<std::size_t>(std::max(1, threads));
-  constexpr auto kBins = static_cast<std::size_t>(ElevationBins::kBins);
-  ws.elevation_histogram.assign(with_histogram ? rows * kBins : 0, 0);
-  const std::size_t stride = ElevationBins::stride(map.entry_count);
   const RingTable rings = RingTable::make(grid);
   detail::parallel_for(blocks, threads, [&](std::int64_t block) {
     const std::size_t first = static_cast<std::size_t>(block * kBlock);
     const std::size_t n = std::min<std::size_t>(kBlock, map.entry_count - first);
-    // On one thread the loop is serial: omp_get_thread_num() would be the caller's own.
-    const auto row = static_cast<std::size_t>(threads > 1 ? omp_get_thread_num() : 0);
-    std::uint32_t* histogram =
-        with_histogram ? ws.elevation_histogram.data() + row * kBins : nullptr;
-    polar_block(points, map, first, n, grid, rings, columns, area_ids + first, column_of + first,
-                stride, histogram);
+    polar_block(points, map, first, n, grid, rings, columns, area_ids + first, column_of + first);
   });
-  for (std::size_t row = 1; with_histogram && row < rows; ++row)
-    for (std::size_t bin = 0; bin < kBins; ++bin)
-      ws.elevation_histogram[bin] += ws.elevation_histogram[row * kBins + bin];
+}
+
+// The sensor frame of a cloud: p_sensor = to_sensor (p_cloud - origin).
+struct SensorFrame {
+  bool identity;
+  Eigen::Matrix3f to_sensor;
+  Eigen::Vector3f origin;
+};
+
+// What estimate_beam_spacing() (below) reads off an elevation histogram.
+struct BeamStructure {
+  float spacing_deg = 0.f;
+  int separated_peaks = 0;  // neighbouring peaks with a valley between them: how clear it is
+};
+BeamStructure estimate_beam_spacing(const std::uint32_t* histogram);
+
+// One sampled point's elevation (degrees, as seen from the origin) into the beam spacing's
+// histogram (ElevationBins). Only beyond 5 m: nearer returns are skewed by the lasers' offsets from
+// the sensor origin.
+void add_elevation(float x, float y, float z, std::uint32_t* histogram) {
+  using B = ElevationBins;
+  const float r = std::sqrt(x * x + y * y);
+  if (r > 5.f && r <= std::numeric_limits<float>::max()) {
+    const float elevation_deg = detail::atan_fast(z / r) * (1.f / kDegToRad);
+    const float bin = (elevation_deg - B::kLowestDeg) / B::kBinDeg;
+    const int b = static_cast<int>(bin);  // |bin| < 1400: in range
+    if (b >= 0 && b < B::kBins) ++histogram[b];
+  }
+}
+
+// The same for points [0, n) of columns, as a vector loop for the bins (the ratio is taken on 1
+// where a point is not used, so no lane divides by zero), then the increments.
+PLANE_GROUND_VECTOR_CLONES
+void add_elevations(const float* x, const float* y, const float* z, std::size_t n,
+                    std::uint32_t* histogram) {
+  using B = ElevationBins;
+  constexpr std::size_t kChunk = 256;
+  int bins[kChunk];
+  for (std::size_t first = 0; first < n; first += kChunk) {
+    const std::size_t m = std::min(kChunk, n - first);
+    for (std::size_t k = 0; k < m; ++k) {
+      const float px = x[first + k], py = y[first + k], pz = z[first + k];
+      const float r = std::sqrt(px * px + py * py);
+      const bool use = (r > 5.f) & (r <= std::numeric_limits<float>::max());
+      const float elevation_deg = detail::atan_fast(use ? pz / r : 0.f) * (1.f / kDegToRad);
+      const float bin = (elevation_deg - B::kLowestDeg) / B::kBinDeg;
+      bins[k] = use ? static_cast<int>(bin) : -1;
+    }
+    for (std::size_t k = 0; k < m; ++k)
+      if (bins[k] >= 0 && bins[k] < B::kBins) ++histogram[bins[k]];
+  }
+}
+
+// The mount step's sample of the scan, every ElevationBins::stride()-th entry, in the sensor frame
+// (about the sensor, whatever frame the cloud is in), kept in ws.elevation_sample: the elevation
+// histogram of the beam spacing (ws.elevation_histogram) from all of it, and the points the mount
+// estimate fits (ws.mount_points, an even share of the sampled points between min_range_m and
+// max_range_m of the sensor, at most about kMountPoints). Returns the number of those points.
+std::size_t sample_scan(const PointView& points, const EntryMap& map, const SensorFrame& sensor,
+                        float min_range_m, float max_range_m, Workspace& ws) {
+  using B = ElevationBins;
+  constexpr std::size_t kMountPoints = 512;
+  ws.elevation_histogram.assign(B::kBins, 0);
+  const std::size_t stride = B::stride(map.entry_count);
+  const std::size_t sampled = (map.entry_count + stride - 1) / stride;
+  const std::size_t every = std::max<std::size_t>(1, sampled / kMountPoints);
+  ws.mount_points.resize(sampled / every + 1);
+  ws.elevation_sample.resize(sampled);
+  float *mx = ws.mount_points.x.data(), *my = ws.mount_points.y.data(),
+        *mz = ws.mount_points.z.data();
+  float *ex = ws.elevation_sample.x.data(), *ey = ws.elevation_sample.y.data(),
+        *ez = ws.elevation_sample.z.data();
+  const float min_r2 = min_range_m * min_range_m, max_r2 = max_range_m * max_range_m;
+  std::size_t kept = 0, finite = 0;
+  for (std::size_t s = 0; s < sampled; ++s) {
+    const float* raw = points.xyz(map.point(s * stride));
+    float x = raw[0], y = raw[1], z = raw[2];
+    constexpr float kMax = std::numeric_limits<float>::max();
+    if (!((std::fabs(x) <= kMax) & (std::fabs(y) <= kMax) & (std::fabs(z) <= kMax))) continue;
+    if (!sensor.identity) {
+      const Eigen::Vector3f q = sensor.to_sensor * (Eigen::Vector3f(x, y, z) - sensor.origin);
+      x = q.x(), y = q.y(), z = q.z();
+    }
+    ex[finite] = x, ey[finite] = y, ez[finite++] = z;
+    const float r2 = x * x + y * y + z * z;
+    if (s % every == 0 && r2 >= min_r2 && r2 <= max_r2) mx[kept] = x, my[kept] = y, mz[kept++] = z;
+  }
+  ws.elevation_sample_size = finite;
+  add_elevations(ex, ey, ez, finite, ws.elevation_histogram.data());
+  return kept;
+}
+
+// The beam spacing (degrees) of the clearest of the elevation histograms taken about `candidates`
+// origins with `candidates` axes (the sample points p seen as rotation (p - origin)): the one with
+// the lowest entropy, the first on a tie. Candidate 0 is the sensor frame itself, whose histogram
+// sample_scan() made; without `sensor_frame` it does not count (its origin lies on the ground). The
+// sensor's beams lie on cones about its own axis and origin; a cloud rotated away from the sensor's
+// axes, or whose origin is not the sensor, smears them (nuScenes frames in a vehicle frame: 0.67
+// degrees instead of 1.30; rotated 20 degrees about x: 0.48). The entropy (nats) of an elevation
+// histogram: the more its returns pile up on a few beams' elevations, the lower.
+double histogram_entropy(const std::uint32_t* histogram) {
+  double total = 0, sum = 0;
+  for (int b = 0; b < ElevationBins::kBins; ++b) total += histogram[b];
+  if (total <= 0) return 0;
+  for (int b = 0; b < ElevationBins::kBins; ++b)
+    if (histogram[b] > 0) {
+      const double p = histogram[b] / total;
+      sum -= p * std::log(p);
+    }
+  return sum;
+}
+
+float clearest_beam_spacing(const Eigen::Matrix3f* rotations, const Eigen::Vector3f* origins,
+                            const bool* refine_axes, std::size_t candidates, bool sensor_frame,
+                            Workspace& ws) {
+  BeamStructure best;
+  double best_entropy = std::numeric_limits<double>::infinity();
+  if (sensor_frame) {
+    best = estimate_beam_spacing(ws.elevation_histogram.data());
+    if (candidates <= 1) return best.spacing_deg;
+    best_entropy = histogram_entropy(ws.elevation_histogram.data());
+  }
+  const float *x = ws.elevation_sample.x.data(), *y = ws.elevation_sample.y.data(),
+              *z = ws.elevation_sample.z.data();
+  std::uint32_t histogram[ElevationBins::kBins];
+  // The histogram of every `step`-th sample point seen with `rotation` about `origin`.
+  auto fill = [&](const Eigen::Matrix3f& rotation, const Eigen::Vector3f& origin,
+                  std::size_t step) {
+    std::fill(histogram, histogram + ElevationBins::kBins, 0u);
+    for (std::size_t k = 0; k < ws.elevation_sample_size; k += step) {
+      const Eigen::Vector3f q = rotation * (Eigen::Vector3f(x[k], y[k], z[k]) - origin);
+      add_elevation(q.x(), q.y(), q.z(), histogram);
+    }
+  };
+  for (std::size_t c = 1; c < candidates; ++c) {
+    Eigen::Matrix3f rotation = rotations[c];
+    if (refine_axes[c]) {
+      // Levelled axes are the ground's, which may lie a degree or two off the sensor's own: find
+      // the sensor's by descending the entropy in tilt, on a quarter of the sample, in steps of 1,
+      // 0.5 and 0.25 degrees about the two horizontal axes.
+      constexpr std::size_t kSearchStep = 4;
+      fill(rotation, origins[c], kSearchStep);
+      double here = histogram_entropy(histogram);
+      for (const float step_deg : {1.f, 0.5f, 0.25f}) {
+        for (int moves = 0; moves < 4; ++moves) {
+          bool moved = false;
+          for (const Eigen::Vector3f& axis :
+               {Eigen::Vector3f::UnitX().eval(), Eigen::Vector3f::UnitY().eval()}) {
+            for (const float sign : {1.f, -1.f}) {
+              const Eigen::Matrix3f tried =
+                  Eigen::AngleAxisf(sign * step_deg * kDegToRad, axis).toRotationMatrix() *
+                  rotation;
+              fill(tried, origins[c], kSearchStep);
+              const double entropy = histogram_entropy(histogram);
+              if (entropy < here) here = entropy, rotation = tried, moved = true;
+            }
+          }
+          if (!moved) break;
+        }
+      }
+    }
+    fill(rotation, origins[c], 1);
+    const double entropy = histogram_entropy(histogram);
+    if (entropy < best_entropy) best = estimate_beam_spacing(histogram), best_entropy = entropy;
+  }
+  return best.spacing_deg;
+}
+
+// Every entry's point in the working frame (p_working = rotation p + shift), packed 3 floats per
+// entry into `out`.
+void transform_entries(const PointView& points, const EntryMap& map,
+                       const Eigen::Matrix3f& rotation, const Eigen::Vector3f& shift, int threads,
+                       std::vector<float>& out) {
+  if (out.size() < 3 * map.entry_count) out.resize(3 * map.entry_count);
+  float* o = out.data();
+  const float r00 = rotation(0, 0), r01 = rotation(0, 1), r02 = rotation(0, 2);
+  const float r10 = rotation(1, 0), r11 = rotation(1, 1), r12 = rotation(1, 2);
+  const float r20 = rotation(2, 0), r21 = rotation(2, 1), r22 = rotation(2, 2);
+  const float sx = shift.x(), sy = shift.y(), sz = shift.z();
+  const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
+  detail::parallel_for(blocks, threads, [&](std::int64_t block) {
+    const std::size_t first = static_cast<std::size_t>(block * kBlock);
+    const std::size_t end = std::min<std::size_t>(first + kBlock, map.entry_count);
+    for (std::size_t e = first; e < end; ++e) {
+      const float* p = points.xyz(map.point(e));
+      const float x = p[0], y = p[1], z = p[2];
+      o[3 * e] = r00 * x + r01 * y + r02 * z + sx;
+      o[3 * e + 1] = r10 * x + r11 * y + r12 * z + sy;
+      o[3 * e + 2] = r20 * x + r21 * y + r22 * z + sz;
+    }
+  });
 }
 
 // The entries grouped by area (a stable counting sort: ascending within an area, so the order is
@@ -665,13 +833,13 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
 
 // The scan's ground prior for the first ring: a plane fitted to the lowest points all around the
 // sensor in the first ring, so that a tilted mount or a sensor height a little off still starts the
-// ring-to-ring chain on the real ground. Falls back to z = -sensor_height. The sectors' local fits
+// ring-to-ring chain on the real ground. Falls back to z = -ground height. The sectors' local fits
 // run on up to `threads` threads, each summing its inliers; the sums are merged in sector order, so
 // the plane is the same on any number of threads.
 Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const PointView& cloud,
                             const EntryMap& map, Workspace& ws, int threads) {
   const PlaneFitParams& prm = ctx.params;
-  const Plane horizontal = horizontal_plane(prm.sensor_height_m);
+  const Plane horizontal = horizontal_plane(ctx.ground_height_m);
   if (!prm.enable_fitting_point_screening) return horizontal;
   // Every kStride-th point of an area is plenty for one plane across the whole first ring, and the
   // first ring holds a third of a scan's points.
@@ -700,7 +868,7 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
   Plane prior = fit_plane(acc);
   if (prior.fit_point_count < prm.min_fit_points ||
       normal_angle(prior, Eigen::Vector3f::UnitZ()) > prm.max_normal_angle_deg * kDegToRad ||
-      std::fabs(prior.height_at(0.f, 0.f) + prm.sensor_height_m) > prm.prediction_margin_m)
+      std::fabs(prior.height_at(0.f, 0.f) + ctx.ground_height_m) > prm.prediction_margin_m)
     return horizontal;
   prior.status = AreaStatus::kFitted;
   return prior;
@@ -712,7 +880,7 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
 // spacing. A few thousand returns beyond 5 m suffice (nearer ones are skewed by the lasers' offsets
 // from the sensor origin). 0 when the scan shows no beam structure (fewer than half of the
 // neighbouring peaks separated by a valley under half their height).
-float estimate_beam_spacing(const std::uint32_t* histogram) {
+BeamStructure estimate_beam_spacing(const std::uint32_t* histogram) {
   using B = ElevationBins;
   constexpr float kBinDeg = B::kBinDeg;
   constexpr int kBins = B::kBins;
@@ -726,7 +894,7 @@ float estimate_beam_spacing(const std::uint32_t* histogram) {
     smooth[i] = previous + 2.f * static_cast<float>(histogram[i]) + next;
     if (smooth[i] > 0.f) occupied_sum += smooth[i], ++occupied;
   }
-  if (occupied == 0) return 0.f;
+  if (occupied == 0) return {};
   const float floor = 0.5f * occupied_sum / static_cast<float>(occupied);
   constexpr int kHalfWindow = 2;
   float spacing[kBins];
@@ -746,9 +914,9 @@ float estimate_beam_spacing(const std::uint32_t* histogram) {
     }
     last_peak = i;
   }
-  if (peaks < 3 || 2 * separated < peaks) return 0.f;
+  if (peaks < 3 || 2 * separated < peaks) return {0.f, separated};
   std::nth_element(spacing, spacing + peaks / 2, spacing + peaks);
-  return spacing[peaks / 2];
+  return {spacing[peaks / 2], separated};
 }
 
 // An area's labels written to its entries: labels[entries[k]] = point_label[k]. Scans come beam
@@ -918,45 +1086,29 @@ bool wedges_are_independent(const AreaGrid& grid, const std::vector<std::uint32_
   return true;
 }
 
-}  // namespace
-
-void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitParams& params,
-                    Workspace& ws, SegmentationResult& result) {
-  params.validate();
-  const EntryMap map = detail::checked_entries("segment_ground", points, indices);
-  if (map.entry_count > 0xFFFFFFF0u)
-    throw std::invalid_argument("segment_ground: more than 4294967280 entries");
-  ensure_grid(params, ws);
+// Steps 1-5 on the cloud in the working frame (sensor at the origin, the ground roughly level
+// ground_height_m below it), once the mount step has filled the elevation histogram.
+void segment_in_working_frame(const PointView& points, const EntryMap& map,
+                              const PlaneFitParams& params, float ground_height_m,
+                              float estimated_beam_spacing_deg, int threads, Workspace& ws,
+                              SegmentationResult& result) {
   const AreaGrid& grid = ws.grid;
-  const int threads = detail::resolve_thread_count(params.num_threads);
-  if (ws.scratch.size() < static_cast<std::size_t>(threads)) ws.scratch.resize(threads);
-
   // Step 1: area division, then a counting sort by area.
   const ColumnGrid columns = ColumnGrid::make(params, grid.max_range_m());
-  // steady_clock: a few tens of nanoseconds per reading, six readings per call.
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point& start) {
-    const Clock::time_point now = Clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - start).count();
-    start = now;
-    return ms;
-  };
   Clock::time_point mark = Clock::now();
   SegmentationResult::StepTimes& step_ms = result.step_ms;
-  const bool estimate_beam = !(params.beam_spacing_deg > 0.f);
-  assign_areas(points, map, grid, columns, estimate_beam, threads, ws);
+  assign_areas(points, map, grid, columns, threads, ws);
   step_ms.areas_ms = since(mark);
   const bool copy_points = threads <= 1;
   sort_into_areas(points, map, grid.area_count(), copy_points, threads, ws);
   step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
-  // The column check's gap (step 5) needs the beam spacing before the first area is labelled
-  // (its histogram was filled by the polar pass), and the fits need the ground prior.
-  result.beam_spacing_deg = estimate_beam ? estimate_beam_spacing(ws.elevation_histogram.data())
-                                          : params.beam_spacing_deg;
-  step_ms.beam_ms = since(mark);
+  // The column check's gap (step 5) needs the beam spacing (the mount step's) before the first
+  // area is labelled, and the fits need the ground prior.
+  result.beam_spacing_deg =
+      params.beam_spacing_deg > 0.f ? params.beam_spacing_deg : estimated_beam_spacing_deg;
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
-  AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m()};
+  AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m(), ground_height_m};
   const Plane prior = estimate_ground_prior(ctx, grid, points, map, ws, threads);
   step_ms.prior_ms = since(mark);
   const float gap_per_metre = params.column_gap_beams * result.beam_spacing_deg * kDegToRad;
@@ -1018,6 +1170,157 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   }
 
   step_ms.fits_ms = since(mark);
+}
+
+// The diagnosis's counts and warnings, once the labels are known.
+void diagnose(const PlaneFitParams& params, const SegmentationResult& result, ScanDiagnosis& d) {
+  for (const Plane& plane : result.planes) {
+    switch (plane.status) {
+      case AreaStatus::kEmpty:
+        ++d.empty_areas;
+        break;
+      case AreaStatus::kFitted:
+        ++d.fitted_areas;
+        break;
+      case AreaStatus::kBorrowed:
+        ++d.borrowed_areas;
+        break;
+      case AreaStatus::kRejectedNormal:
+      case AreaStatus::kRejectedHeight:
+        ++d.rejected_areas;
+        break;
+    }
+  }
+  const auto entries = static_cast<std::uint32_t>(result.ground.size());
+  d.finite_count = entries - result.non_finite_count;
+  d.ground_count =
+      static_cast<std::uint32_t>(detail::count_nonzero(result.ground.data(), result.ground.size()));
+  d.ground_fraction = d.finite_count > 0
+                          ? static_cast<float>(d.ground_count) / static_cast<float>(d.finite_count)
+                          : 0.f;
+  d.beam_spacing_deg = result.beam_spacing_deg;
+  // A handful of points is no scan to warn about.
+  constexpr std::uint32_t kMinPoints = 100;
+  auto raise = [&](ScanWarning w) { d.warnings |= static_cast<std::uint32_t>(w); };
+  if (d.finite_count < kMinPoints) return;
+  if (d.ground_count == 0) raise(ScanWarning::kNoGround);
+  if (!d.estimate_found) raise(ScanWarning::kNoGroundPlaneFound);
+  if (d.estimate_found &&
+      std::fabs(d.estimated_height_m - d.configured_height_m) > params.mount_height_tolerance_m)
+    raise(ScanWarning::kHeightFarFromConfigured);
+  if (d.estimate_found && d.estimated_tilt_deg > params.max_normal_angle_deg)
+    raise(ScanWarning::kTiltBeyondScreening);
+  const std::uint32_t with_points = d.fitted_areas + d.borrowed_areas + d.rejected_areas;
+  if (with_points >= 4 && 4 * d.fitted_areas < with_points) raise(ScanWarning::kMostAreasBorrowed);
+}
+
+}  // namespace
+
+void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitParams& params,
+                    Workspace& ws, SegmentationResult& result) {
+  segment_ground(points, indices, params, params.sensor_pose, ws, result);
+}
+
+void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitParams& params,
+                    const SensorPose& pose, Workspace& ws, SegmentationResult& result) {
+  params.validate();
+  const EntryMap map = detail::checked_entries("segment_ground", points, indices);
+  if (map.entry_count > 0xFFFFFFF0u)
+    throw std::invalid_argument("segment_ground: more than 4294967280 entries");
+  ensure_grid(params, ws);
+  const AreaGrid& grid = ws.grid;
+  const int threads = detail::resolve_thread_count(params.num_threads);
+  if (ws.scratch.size() < static_cast<std::size_t>(threads)) ws.scratch.resize(threads);
+  Clock::time_point mark = Clock::now();
+
+  // The mount: the sensor frame from the pose, then the ground's height and tilt from a sample of
+  // the scan in it, against what the parameters say.
+  const Eigen::Matrix3f pose_rotation = pose.rotation();
+  const SensorFrame sensor{pose.is_identity(), pose_rotation.transpose(), pose.translation()};
+  const std::size_t mount_count =
+      sample_scan(points, map, sensor, grid.min_range_m(), grid.max_range_m(), ws);
+  result.step_ms.sample_ms = since(mark);
+  // The up axis the configuration implies, in the sensor frame: the cloud frame's z.
+  const Eigen::Vector3f configured_up = sensor.to_sensor.col(2);
+  const detail::MountEstimate estimate = detail::estimate_mount(
+      ws.mount_points.view(0, mount_count), configured_up, params.sensor_height_m);
+  ScanDiagnosis& d = result.diagnosis;
+  d = ScanDiagnosis{};
+  d.configured_height_m = params.sensor_height_m;
+  d.estimate_found = estimate.found;
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  d.estimated_height_m = estimate.found ? estimate.height_m : kNaN;
+  d.estimated_up = estimate.found ? estimate.up : configured_up;
+  d.estimated_tilt_deg =
+      estimate.found ? std::acos(std::clamp(estimate.up.dot(configured_up), -1.f, 1.f)) / kDegToRad
+                     : kNaN;
+  d.upside_down = estimate.found && estimate.up.dot(configured_up) < 0.f;
+  const bool estimating = params.mount_estimation == MountEstimation::kEstimate && estimate.found;
+  d.height_overridden = estimating && std::fabs(estimate.height_m - params.sensor_height_m) >
+                                          params.mount_height_tolerance_m;
+  d.used_height_m = d.height_overridden ? estimate.height_m : params.sensor_height_m;
+  d.levelled = estimating && d.estimated_tilt_deg > params.mount_level_tilt_deg;
+
+  // The working frame: the sensor at the origin, the cloud's axes, or (levelled) the axes turned by
+  // the least rotation that takes the ground's normal to +z.
+  Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity();
+  if (d.levelled) {
+    const Eigen::Vector3f up_in_cloud = pose_rotation * estimate.up;
+    rotation = Eigen::Quaternionf::FromTwoVectors(up_in_cloud, Eigen::Vector3f::UnitZ())
+                   .toRotationMatrix();
+  }
+  const Eigen::Vector3f shift = -(rotation * pose.translation());
+  result.working_rotation = rotation;
+  result.working_translation = shift;
+  const bool transformed = d.levelled || !shift.isZero(0.f);
+  if (transformed) transform_entries(points, map, rotation, shift, threads, ws.frame_points);
+  result.step_ms.mount_ms = since(mark);
+
+  // The beam spacing, from the elevations about the sensor. Where the scan contradicts the
+  // configuration, the elevations are also taken as the other reading of it would have them: a
+  // height overridden may be a frame whose origin is not the sensor (a base_link cloud: the sensor
+  // sits the prior's height above the ground found), a tilt may be a cloud turned away from the
+  // sensor's axes (then the levelled axes are the sensor's). The clearest beam structure wins.
+  float beam_spacing_deg = 0.f;
+  if (!(params.beam_spacing_deg > 0.f)) {
+    // An origin on the ground is no sensor's (a base_link frame), and seen from it the ground's
+    // returns all pile up near 0 degrees: a low entropy that is no beam structure.
+    constexpr float kLowestSensor = 0.3f;  // m
+    const bool origin_may_be_sensor =
+        !(d.height_overridden && std::fabs(estimate.height_m) < kLowestSensor);
+    Eigen::Matrix3f rotations[4];
+    Eigen::Vector3f origins[4];
+    bool refine_axes[4];
+    std::size_t candidates = 0;
+    // A sample point q (sensor frame) in the levelled axes: p_working - shift = rotation R q.
+    const Eigen::Matrix3f levelled_axes_of_sensor = rotation * pose_rotation;
+    const Eigen::Vector3f prior_sensor = (params.sensor_height_m - estimate.height_m) * estimate.up;
+    for (const bool levelled_axes : {false, true}) {
+      if (levelled_axes && !d.levelled) continue;
+      for (const bool prior_origin : {false, true}) {
+        if (prior_origin && !d.height_overridden) continue;
+        if (levelled_axes && !prior_origin && !origin_may_be_sensor) continue;
+        rotations[candidates] =
+            levelled_axes ? levelled_axes_of_sensor : Eigen::Matrix3f::Identity();
+        origins[candidates] = prior_origin ? prior_sensor : Eigen::Vector3f::Zero();
+        refine_axes[candidates] = levelled_axes;
+        ++candidates;
+      }
+    }
+    beam_spacing_deg = clearest_beam_spacing(rotations, origins, refine_axes, candidates,
+                                             origin_may_be_sensor, ws);
+  }
+  result.step_ms.beam_ms = since(mark);
+
+  if (transformed) {
+    const PointView working = PointView::packed(ws.frame_points.data(), map.entry_count);
+    segment_in_working_frame(working, EntryMap{IndexSpan{}, map.entry_count}, params,
+                             d.used_height_m, beam_spacing_deg, threads, ws, result);
+  } else {
+    segment_in_working_frame(points, map, params, d.used_height_m, beam_spacing_deg, threads, ws,
+                             result);
+  }
+  diagnose(params, result, d);
 }
 
 SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params,

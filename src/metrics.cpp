@@ -136,7 +136,9 @@ Truth ground_truth(std::uint32_t label, LabelPreset preset, EvaluationRule rule,
 }
 
 double Confusion::precision() const {
-  return ratio(true_positive, true_positive + false_positive, 1.0);
+  // Nothing predicted ground: right only when there was no ground to find.
+  const double if_none_predicted = true_positive + false_negative == 0 ? 1.0 : 0.0;
+  return ratio(true_positive, true_positive + false_positive, if_none_predicted);
 }
 double Confusion::recall() const {
   return ratio(true_positive, true_positive + false_negative, 1.0);

@@ -34,6 +34,18 @@ std::string format_float(float v) {
   return s;
 }
 
+// The sensor pose's fields, for both directions (a nested mapping under sensor_pose).
+template <typename V>
+void visit_pose(V& v, SensorPose& pose) {
+  v.field("x_m", pose.x_m, "m: the sensor's origin in the cloud's frame");
+  v.field("y_m", pose.y_m, "m: the sensor's origin in the cloud's frame");
+  v.field("z_m", pose.z_m, "m: e.g. 1.73 for a base_link cloud of a sensor 1.73 m up");
+  v.field("roll_deg", pose.roll_deg, "deg: rotation about the cloud frame's x axis");
+  v.field("pitch_deg", pose.pitch_deg, "deg: rotation about the cloud frame's y axis");
+  v.field("yaw_deg", pose.yaw_deg,
+          "deg: rotation about the cloud frame's z axis; R = Rz(yaw) Ry(pitch) Rx(roll)");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Writing: one "key: value  # comment" line per field, nested mappings indented by two spaces.
 class Writer {
@@ -51,6 +63,14 @@ class Writer {
   }
   void field(const char* key, bool& v, const char* comment) {
     line(key, v ? "true" : "false", comment);
+  }
+  void field(const char* key, MountEstimation& v, const char* comment) {
+    line(key, to_string(v), comment);
+  }
+  void field(const char* key, SensorPose& pose, const char* comment) {
+    out_ << pad() << key << ":  # " << comment << '\n';
+    Writer nested(out_, indent_ + 2);
+    visit_pose(nested, pose);
   }
   void field(const char* key, AreaLayout& layout, const char* comment) {
     out_ << pad() << key << ":  # " << comment << '\n';
@@ -132,6 +152,25 @@ class Reader {
     } else {
       fail(key, n, "expected true or false", s);
     }
+  }
+  void field(const char* key, MountEstimation& v, const char*) {
+    const YAML::Node n = take(key);
+    if (!n) return;
+    const std::string s = scalar(n, key, "estimate or fixed");
+    try {
+      v = parse_mount_estimation(s);
+    } catch (const std::invalid_argument&) {
+      fail(key, n, "expected estimate or fixed", s);
+    }
+  }
+  void field(const char* key, SensorPose& pose, const char*) {
+    const YAML::Node n = take(key);
+    if (!n) return;
+    if (!n.IsMap())
+      fail(key, n, "expected a mapping (x_m, y_m, z_m, roll_deg, pitch_deg, yaw_deg)", "");
+    Reader nested(n, source_, path(key) + ".");
+    visit_pose(nested, pose);
+    nested.reject_unknown();
   }
   void field(const char* key, AreaLayout& layout, const char*) {
     const YAML::Node n = take(key);
@@ -223,7 +262,19 @@ class Reader {
 template <typename V>
 void visit(V& v, PlaneFitParams& p) {
   v.field("sensor_height_m", p.sensor_height_m,
-          "m: sensor height above the ground under it; prior for the first ring and reflections");
+          "m: height of the sensor's origin above the ground under it (the first ring's prior); "
+          "any finite value, 0 or negative for a base_link or map frame");
+  v.field("sensor_pose", p.sensor_pose,
+          "the sensor's pose in the cloud's frame, p_cloud = R p_sensor + t (identity: the "
+          "cloud is in the sensor frame)");
+  v.field("mount_estimation", p.mount_estimation,
+          "estimate (the scan's ground height and tilt win where they contradict sensor_height_m "
+          "and the pose) or fixed (those are taken as true; the estimate only warns)");
+  v.field("mount_height_tolerance_m", p.mount_height_tolerance_m,
+          "m: an estimated ground height further than this from sensor_height_m contradicts it");
+  v.field(
+      "mount_level_tilt_deg", p.mount_level_tilt_deg,
+      "deg: an estimated ground tilt beyond this is levelled (points rotated about the sensor)");
   v.field("layout", p.layout, "area division (step 1)");
   v.field("enable_area_division", p.enable_area_division,
           "bool: false = one area over the whole range (ablation)");

@@ -46,6 +46,7 @@ struct Header {
   Encoding encoding = Encoding::kAscii;
   std::size_t data_offset = 0;  // first byte after the DATA line
   std::size_t lines = 0;        // header lines, for ascii line numbers
+  Viewpoint viewpoint;          // VIEWPOINT, the orientation normalized (PCL's defaults if none)
 };
 
 bool is_padding(const pcl::PCLPointField& f) {
@@ -199,11 +200,20 @@ Header parse_header(const std::string& path, std::string_view text, std::uint64_
       if (args != 7)
         invalid(path, at + "VIEWPOINT needs 7 values (tx ty tz qw qx qy qz), found " +
                           std::to_string(args));
+      double v[7];
       for (std::size_t i = 1; i < tokens.size(); ++i) {
-        double v = 0;
-        if (!parse_number(tokens[i], v) || !std::isfinite(v))
+        if (!parse_number(tokens[i], v[i - 1]) || !std::isfinite(v[i - 1]))
           invalid(path, at + "VIEWPOINT value " + shown(tokens[i]) + " is not a finite number");
       }
+      // PCL's reader: origin (tx, ty, tz, 0), orientation Quaternionf(qw, qx, qy, qz).
+      h.viewpoint.origin = Eigen::Vector4f(static_cast<float>(v[0]), static_cast<float>(v[1]),
+                                           static_cast<float>(v[2]), 0.f);
+      const double norm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+      if (!(norm > 1e-6) || !std::isfinite(norm))
+        invalid(path, at + "VIEWPOINT orientation (qw qx qy qz) is zero, not a rotation");
+      h.viewpoint.orientation =
+          Eigen::Quaternionf(static_cast<float>(v[3] / norm), static_cast<float>(v[4] / norm),
+                             static_cast<float>(v[5] / norm), static_cast<float>(v[6] / norm));
     } else if (key == "DATA") {
       one_arg("DATA");
       if (tokens[1] == "ascii") {
@@ -446,6 +456,11 @@ std::string lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uin
 }
 
 pcl::PCLPointCloud2 read_pcd(const std::string& path) {
+  Viewpoint ignored;
+  return read_pcd(path, ignored);
+}
+
+pcl::PCLPointCloud2 read_pcd(const std::string& path, Viewpoint& viewpoint) {
   std::error_code ec;
   const std::uint64_t file_size = fs::file_size(path, ec);
   if (ec) throw std::runtime_error(path + ": cannot read its size (" + ec.message() + ")");
@@ -546,6 +561,7 @@ pcl::PCLPointCloud2 read_pcd(const std::string& path) {
     read_ascii(path, h, body, cloud);
   }
   cloud.is_dense = all_finite(cloud, h);
+  viewpoint = h.viewpoint;
   return cloud;
 }
 

@@ -8,9 +8,20 @@
 #include <cstdint>
 #include <string>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 #include <pcl/PCLPointCloud2.h>
 
 namespace plane_ground::pcd {
+
+/// A file's VIEWPOINT (the sensor's pose in the cloud's frame), as PCL's reader returns it and as a
+/// pcl::PointCloud carries it: origin (tx, ty, tz, 0) and orientation (qw, qx, qy, qz), here
+/// normalized. PCL's defaults (0, the identity) when the file has no VIEWPOINT line.
+struct Viewpoint {
+  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
+};
 
 /// Reads a .pcd file: DATA ascii, binary or binary_compressed (PCD v0.7 header; VERSION and
 /// VIEWPOINT optional, COUNT defaults to 1, a missing WIDTH is POINTS with HEIGHT 1).
@@ -25,8 +36,12 @@ namespace plane_ground::pcd {
 /// Stricter than PCL: any malformed number, a repeated or unknown header line, an ascii line with
 /// the wrong number of values, fewer points than promised or a corrupt LZF block is an error,
 /// where PCL guesses, skips or reads out of bounds.
+/// A VIEWPOINT's orientation is normalized (PCL keeps it as written); one of norm 0 is an error.
 /// @throws std::runtime_error whose one-line message starts with `path`
 pcl::PCLPointCloud2 read_pcd(const std::string& path);
+
+/// The same, and the file's VIEWPOINT into `viewpoint`.
+pcl::PCLPointCloud2 read_pcd(const std::string& path, Viewpoint& viewpoint);
 
 /// LZF decompression (the format of liblzf and pcl::lzfDecompress) of `in` into exactly
 /// `out_size` bytes at `out`, every read and write bounds-checked.

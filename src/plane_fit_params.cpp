@@ -18,7 +18,19 @@ bool finite_non_negative(float v) {
 }  // namespace
 
 void PlaneFitParams::validate() const {
-  require(finite_positive(sensor_height_m), "sensor_height_m", "must be finite and > 0");
+  // Any finite height: 0 or below for a cloud whose origin is on or under the ground.
+  require(std::isfinite(sensor_height_m), "sensor_height_m", "must be finite");
+  for (const float v : {sensor_pose.x_m, sensor_pose.y_m, sensor_pose.z_m, sensor_pose.roll_deg,
+                        sensor_pose.pitch_deg, sensor_pose.yaw_deg})
+    require(std::isfinite(v), "sensor_pose", "must hold finite numbers");
+  require(
+      mount_estimation == MountEstimation::kEstimate || mount_estimation == MountEstimation::kFixed,
+      "mount_estimation", "must be estimate or fixed");
+  require(finite_positive(mount_height_tolerance_m), "mount_height_tolerance_m",
+          "must be finite and > 0");
+  require(std::isfinite(mount_level_tilt_deg) && mount_level_tilt_deg >= 0.f &&
+              mount_level_tilt_deg <= 180.f,
+          "mount_level_tilt_deg", "must be in [0, 180] degrees");
   layout.validate("PlaneFitParams.layout");
   require(lowest_point_count >= 1, "lowest_point_count", "must be >= 1");
   require(finite_non_negative(seed_height_margin_m), "seed_height_margin_m",

@@ -34,6 +34,9 @@ add_test(NAME consumer_installed_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_installed_package PROPERTIES TIMEOUT 900)
 plane_ground_add_test(test_real_data test_real_data.cpp)
+plane_ground_add_test(test_mount_real_data test_mount_real_data.cpp)
+plane_ground_add_test(test_mount test_mount.cpp)
+target_link_libraries(test_mount PRIVATE plane_ground_sim)
 plane_ground_add_test(test_ransac_ground_filter test_ransac_ground_filter.cpp)
 target_link_libraries(test_ransac_ground_filter PRIVATE plane_ground_sim)
 plane_ground_add_test(test_gpf_ground_filter test_gpf_ground_filter.cpp)
@@ -42,6 +45,7 @@ plane_ground_add_test(test_baselines_real_data test_baselines_real_data.cpp)
 plane_ground_add_test(test_cloud_io test_cloud_io.cpp)
 plane_ground_add_test(test_params_yaml test_params_yaml.cpp)
 plane_ground_add_test(test_metrics test_metrics.cpp)
+plane_ground_add_test(test_perturb test_perturb.cpp)
 plane_ground_add_test(test_bev test_bev.cpp)
 plane_ground_add_test(test_simulator test_simulator.cpp)
 target_link_libraries(test_simulator PRIVATE plane_ground_sim)
@@ -52,7 +56,7 @@ target_link_libraries(test_scenarios PRIVATE plane_ground_sim)
 if(PLANE_GROUND_BUILD_EXAMPLES)  # the tools are defined later (examples/), known at generate time
   add_executable(json_metrics_close json_metrics_close.cpp)
   target_link_libraries(json_metrics_close PRIVATE yaml-cpp)
-  foreach(mode errors config_round_trip demo simulate real_pcd eval shard_merge)
+  foreach(mode errors config_round_trip demo simulate real_pcd eval shard_merge perturb)
     add_test(NAME tools_cli_${mode}
              COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSEGMENT=$<TARGET_FILE:plane_ground_segment>
                      -DEVAL=$<TARGET_FILE:plane_ground_eval>

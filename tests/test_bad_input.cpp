@@ -407,7 +407,10 @@ void expect_rejected(const std::function<void(Params&)>& spoil, const std::strin
 
 TEST(BadParams, PlaneFitParamsNameTheField) {
   using P = PlaneFitParams;
-  expect_rejected<P>([](P& p) { p.sensor_height_m = -1.f; }, "sensor_height_m");
+  expect_rejected<P>([](P& p) { p.sensor_height_m = kInf; }, "sensor_height_m");
+  expect_rejected<P>([](P& p) { p.sensor_pose.pitch_deg = kNaN; }, "sensor_pose");
+  expect_rejected<P>([](P& p) { p.mount_height_tolerance_m = 0.f; }, "mount_height_tolerance_m");
+  expect_rejected<P>([](P& p) { p.mount_level_tilt_deg = -1.f; }, "mount_level_tilt_deg");
   expect_rejected<P>([](P& p) { p.sensor_height_m = kNaN; }, "sensor_height_m");
   expect_rejected<P>([](P& p) { p.distance_threshold_m = -0.1f; }, "distance_threshold_m");
   expect_rejected<P>([](P& p) { p.distance_threshold_m = kNaN; }, "distance_threshold_m");

@@ -149,6 +149,62 @@ TEST_F(CloudIo, DoubleCoordinatesAreRead) {
   EXPECT_EQ(loaded.xyz[1].y, 4.f);
 }
 
+TEST_F(CloudIo, ViewpointBecomesTheSensorPose) {
+  // VIEWPOINT tx ty tz qw qx qy qz: a sensor 1.73 m above a base_link origin, pitched 10 degrees
+  // about y (qw = cos 5 deg, qy = sin 5 deg).
+  const float qw = std::cos(5.f * static_cast<float>(M_PI) / 180.f);
+  const float qy = std::sin(5.f * static_cast<float>(M_PI) / 180.f);
+  std::ofstream(path("v.pcd")) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                  "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0.5 -0.25 1.73 "
+                               << std::to_string(qw) << " 0 " << std::to_string(qy)
+                               << " 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n";
+  const plane_ground::LoadedCloud loaded = plane_ground::read_cloud(path("v.pcd"));
+  EXPECT_EQ(loaded.xyz.sensor_origin_, Eigen::Vector4f(0.5f, -0.25f, 1.73f, 0.f));
+  EXPECT_NEAR(loaded.xyz.sensor_orientation_.w(), qw, 1e-6f);
+  EXPECT_NEAR(loaded.xyz.sensor_orientation_.x(), 0.f, 1e-6f);
+  EXPECT_NEAR(loaded.xyz.sensor_orientation_.y(), qy, 1e-6f);
+  EXPECT_NEAR(loaded.xyz.sensor_orientation_.z(), 0.f, 1e-6f);
+  EXPECT_NEAR(loaded.xyz.sensor_orientation_.norm(), 1.f, 1e-6f);
+
+  // A quaternion written unnormalized is normalized (PCL keeps it as written, which is no
+  // rotation); one of norm 0 is an error.
+  std::ofstream(path("scaled.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n"
+                                       "VIEWPOINT 0 0 0 2 0 0 2\nDATA ascii\n1 2 3\n";
+  const auto scaled = plane_ground::read_cloud(path("scaled.pcd")).xyz.sensor_orientation_;
+  EXPECT_NEAR(scaled.w(), std::sqrt(0.5f), 1e-6f);
+  EXPECT_NEAR(scaled.z(), std::sqrt(0.5f), 1e-6f);
+  std::ofstream(path("zero_q.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n"
+                                       "VIEWPOINT 0 0 0 0 0 0 0\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(error_of(path("zero_q.pcd")).find("VIEWPOINT orientation"), std::string::npos);
+
+  // Written back (binary) with the pose, it reads back the same; PCL's reader agrees.
+  const std::string out = path("out.pcd");
+  plane_ground::write_pcd_binary(out, loaded.fields, loaded.xyz.sensor_origin_,
+                                 loaded.xyz.sensor_orientation_);
+  const plane_ground::LoadedCloud again = plane_ground::read_cloud(out);
+  EXPECT_EQ(again.xyz.sensor_origin_, loaded.xyz.sensor_origin_);
+  EXPECT_TRUE(again.xyz.sensor_orientation_.coeffs().isApprox(
+      loaded.xyz.sensor_orientation_.coeffs(), 1e-6f));
+  pcl::PointCloud<pcl::PointXYZ> by_pcl;
+  ASSERT_EQ(pcl::io::loadPCDFile(out, by_pcl), 0);
+  EXPECT_EQ(by_pcl.sensor_origin_, loaded.xyz.sensor_origin_);
+  EXPECT_TRUE(
+      by_pcl.sensor_orientation_.coeffs().isApprox(loaded.xyz.sensor_orientation_.coeffs(), 1e-6f));
+
+  // No VIEWPOINT, and KITTI .bin: PCL's defaults (which the filter reads as "no pose given").
+  std::ofstream(path("plain.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n"
+                                      "DATA ascii\n1 2 3\n";
+  const auto plain = plane_ground::read_cloud(path("plain.pcd")).xyz;
+  EXPECT_EQ(plain.sensor_origin_, Eigen::Vector4f::Zero());
+  EXPECT_TRUE(plain.sensor_orientation_.coeffs().isApprox(Eigen::Quaternionf::Identity().coeffs()));
+  {
+    std::ofstream bin(path("k.bin"), std::ios::binary);
+    const float v[4] = {1.f, 2.f, 3.f, 0.f};
+    bin.write(reinterpret_cast<const char*>(v), sizeof(v));
+  }
+  EXPECT_EQ(plane_ground::read_cloud(path("k.bin")).xyz.sensor_origin_, Eigen::Vector4f::Zero());
+}
+
 TEST_F(CloudIo, BadFilesAreErrorsNamingTheFile) {
   EXPECT_NE(error_of(path("missing.pcd")).find("no such file"), std::string::npos);
   std::ofstream(path("empty.pcd")).close();

@@ -273,6 +273,28 @@ TEST(GroundSegmenter, WorkspaceReuseGivesIdenticalResultsAndStopsAllocating) {
   }
   expect_identical(fresh, result, "steady state");
 
+  // ... and so does a scan in another frame: a pose (the transform into the working frame) and
+  // a tilt that is levelled (the beam spacing's search over axes).
+  {
+    sim::Scenario tilted = sim::scenario("urban_flat");
+    tilted.mount.pitch_deg = 15.f;
+    const sim::Scan c = sim::simulate(tilted, 11);
+    PlaneFitParams posed = params;
+    posed.sensor_pose.z_m = 1.f;
+    posed.sensor_pose.yaw_deg = 20.f;
+    Workspace other;
+    SegmentationResult out;
+    segment_ground(view_of(c), {}, posed, other, out);
+    ASSERT_TRUE(out.diagnosis.levelled);
+    const std::vector<std::uint8_t> first = out.ground;
+    const std::size_t start = g_allocations.load();
+    segment_ground(view_of(c), {}, posed, other, out);
+    if (kCountsAllocations) {
+      EXPECT_EQ(g_allocations.load() - start, 0u) << "heap allocations in a levelled, posed call";
+    }
+    EXPECT_EQ(out.ground, first);
+  }
+
   // A changed layout is picked up (the grid is rebuilt, not reused stale).
   PlaneFitParams coarse = params;
   coarse.layout.zones = {{80.f, 8, 16}};

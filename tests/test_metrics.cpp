@@ -127,6 +127,42 @@ TEST(Metrics, EmptyCountsHaveDocumentedValues) {
   EXPECT_DOUBLE_EQ(all_wrong.accuracy(), 0.0);
 }
 
+TEST(Metrics, NothingPredictedGroundIsPreciseOnlyWithoutGround) {
+  // Ground to find, none predicted: not "100% precise".
+  Confusion missed;
+  missed.false_negative = 5;
+  missed.true_negative = 7;
+  EXPECT_DOUBLE_EQ(missed.precision(), 0.0);
+  EXPECT_DOUBLE_EQ(missed.recall(), 0.0);
+  EXPECT_DOUBLE_EQ(missed.f1(), 0.0);
+  EXPECT_DOUBLE_EQ(missed.accuracy(), 7.0 / 12.0);
+  // No ground to find and none predicted: every claim (none) was right.
+  Confusion no_ground;
+  no_ground.true_negative = 4;
+  EXPECT_DOUBLE_EQ(no_ground.precision(), 1.0);
+  EXPECT_DOUBLE_EQ(no_ground.recall(), 1.0);
+  EXPECT_DOUBLE_EQ(no_ground.f1(), 1.0);
+  // A frame mean counts a missed frame as 0 precision.
+  MeanMetrics mean;
+  Confusion found;
+  found.true_positive = 3;
+  mean.add(found);
+  mean.add(missed);
+  EXPECT_DOUBLE_EQ(mean.precision(), 0.5);
+  EXPECT_DOUBLE_EQ(mean.f1(), 0.5);
+}
+
+TEST(Metrics, ScoredFrameWithoutGroundPredictions) {
+  // Two road points, one car point, nothing predicted ground.
+  const std::vector<float> xyz = {5, 0, -1.7f, 6, 0, -1.7f, 4, 1, -0.5f};
+  const Confusion c = plane_ground::score_frame(PointView::packed(xyz.data(), 3), {0, 0, 0},
+                                                {40, 40, 10}, LabelPreset::kSemanticKitti,
+                                                EvaluationRule::kPatchworkPlusPlus, 1.73f);
+  EXPECT_EQ(c.false_negative, 2u);
+  EXPECT_EQ(c.true_negative, 1u);
+  EXPECT_DOUBLE_EQ(c.precision(), 0.0);
+}
+
 TEST(Metrics, MeanIsOverFramesAndMergesExactly) {
   Confusion a;  // P 1/2, R 1, accuracy 1/2
   a.true_positive = 1;

@@ -13,6 +13,7 @@ namespace {
 
 using plane_ground::AreaLayout;
 using plane_ground::GpfParams;
+using plane_ground::MountEstimation;
 using plane_ground::PlaneFitParams;
 using plane_ground::RansacParams;
 
@@ -71,6 +72,46 @@ TEST(ParamsYaml, PlaneFitRoundTripsDefaultsAndChangedValues) {
   EXPECT_TRUE(same_layout(q.layout, p.layout));
 }
 
+TEST(ParamsYaml, MountFieldsRoundTrip) {
+  PlaneFitParams p;
+  p.sensor_height_m = -0.25f;  // any finite value: a base_link cloud's origin under the sensor
+  p.sensor_pose.x_m = 0.94f;
+  p.sensor_pose.y_m = -0.1f;
+  p.sensor_pose.z_m = 1.7300001f;
+  p.sensor_pose.roll_deg = 0.5f;
+  p.sensor_pose.pitch_deg = -3.25f;
+  p.sensor_pose.yaw_deg = 179.9f;
+  p.mount_estimation = MountEstimation::kFixed;
+  p.mount_height_tolerance_m = 0.45f;
+  p.mount_level_tilt_deg = 1.5f;
+  expect_round_trip(p);
+  const std::string yaml = plane_ground::to_yaml(p);
+  EXPECT_NE(yaml.find("\nsensor_pose:  # "), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("\n  pitch_deg: -3.25  # deg"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("\nmount_estimation: fixed  # "), std::string::npos) << yaml;
+  PlaneFitParams q;
+  plane_ground::from_yaml(yaml, q);
+  EXPECT_EQ(q.sensor_height_m, -0.25f);
+  EXPECT_EQ(q.sensor_pose.x_m, 0.94f);
+  EXPECT_EQ(q.sensor_pose.y_m, -0.1f);
+  EXPECT_EQ(q.sensor_pose.z_m, 1.7300001f);
+  EXPECT_EQ(q.sensor_pose.roll_deg, 0.5f);
+  EXPECT_EQ(q.sensor_pose.pitch_deg, -3.25f);
+  EXPECT_EQ(q.sensor_pose.yaw_deg, 179.9f);
+  EXPECT_EQ(q.mount_estimation, MountEstimation::kFixed);
+  EXPECT_EQ(q.mount_height_tolerance_m, 0.45f);
+  EXPECT_EQ(q.mount_level_tilt_deg, 1.5f);
+
+  // A partial pose keeps the other fields; a height of 0 is a valid value.
+  PlaneFitParams r = p;
+  plane_ground::from_yaml(
+      "sensor_height_m: 0\nsensor_pose:\n  z_m: 2.0\nmount_estimation: estimate\n", r);
+  EXPECT_EQ(r.sensor_height_m, 0.f);
+  EXPECT_EQ(r.sensor_pose.z_m, 2.f);
+  EXPECT_EQ(r.sensor_pose.pitch_deg, -3.25f);
+  EXPECT_EQ(r.mount_estimation, MountEstimation::kEstimate);
+}
+
 TEST(ParamsYaml, BaselinesRoundTrip) {
   RansacParams r;
   r.max_iterations = 77;
@@ -96,15 +137,16 @@ TEST(ParamsYaml, BaselinesRoundTrip) {
 TEST(ParamsYaml, StructsHaveTheFieldsTheYamlKnows) {
   // A field added to a struct changes its size: then add it to src/params_yaml.cpp (visit()) and
   // update these sizes and the counts below. (x86-64 with libstdc++.)
-  EXPECT_EQ(sizeof(PlaneFitParams), 128u) << "PlaneFitParams changed: update src/params_yaml.cpp";
+  EXPECT_EQ(sizeof(PlaneFitParams), 160u) << "PlaneFitParams changed: update src/params_yaml.cpp";
   EXPECT_EQ(sizeof(RansacParams), 20u) << "RansacParams changed: update src/params_yaml.cpp";
   EXPECT_EQ(sizeof(GpfParams), 72u) << "GpfParams changed: update src/params_yaml.cpp";
 }
 
 TEST(ParamsYaml, EveryFieldIsWrittenWithAComment) {
-  // Field counts of the structs (layout counts as layout + min_range_m + zones): when a struct
-  // gains a field, add it to src/params_yaml.cpp and here.
-  EXPECT_EQ(field_lines(plane_ground::to_yaml(PlaneFitParams{})), 3u + 25u);
+  // Field counts of the structs (layout counts as layout + min_range_m + zones, sensor_pose as
+  // sensor_pose + its six fields): when a struct gains a field, add it to src/params_yaml.cpp and
+  // here.
+  EXPECT_EQ(field_lines(plane_ground::to_yaml(PlaneFitParams{})), 3u + 7u + 28u);
   EXPECT_EQ(field_lines(plane_ground::to_yaml(RansacParams{})), 5u);
   EXPECT_EQ(field_lines(plane_ground::to_yaml(GpfParams{})), 3u + 8u);
 }
@@ -144,6 +186,9 @@ TEST(ParamsYaml, UnknownKeysAreErrorsNamingTheKey) {
   EXPECT_NE(e.find("'layout.max_range_m'"), std::string::npos) << e;
   e = error_of("layout:\n  zones:\n    - {outer_radius_m: 20, rings: 2, sectors: 8, tilt: 1}\n");
   EXPECT_NE(e.find("'layout.zones[0].tilt'"), std::string::npos) << e;
+  e = error_of("sensor_pose:\n  z_m: 1.7\n  heading_deg: 3\n");
+  EXPECT_NE(e.find("'sensor_pose.heading_deg'"), std::string::npos) << e;
+  EXPECT_NE(e.find(":3:"), std::string::npos) << "line number missing: " << e;
 }
 
 TEST(ParamsYaml, BadValuesAreErrorsNamingTheKey) {
@@ -164,6 +209,19 @@ TEST(ParamsYaml, BadValuesAreErrorsNamingTheKey) {
   EXPECT_NE(e.find("'layout.zones[0].sectors'"), std::string::npos) << e;
   e = error_of("layout:\n  zones:\n    - {outer_radius_m: 20, rings: x, sectors: 2}\n");
   EXPECT_NE(e.find("'layout.zones[0].rings'"), std::string::npos) << e;
+  e = error_of("distance_threshold_m: 0.2\nmount_estimation: guess\n");
+  EXPECT_NE(e.find("cfg.yaml:2: key 'mount_estimation': expected estimate or fixed, got 'guess'"),
+            std::string::npos)
+      << e;
+  e = error_of("mount_estimation: [estimate]\n");
+  EXPECT_NE(e.find("'mount_estimation'"), std::string::npos) << e;
+  e = error_of("sensor_pose: 1.73\n");
+  EXPECT_NE(e.find("'sensor_pose'"), std::string::npos) << e;
+  e = error_of("sensor_pose:\n  pitch_deg: steep\n");
+  EXPECT_NE(e.find("'sensor_pose.pitch_deg'"), std::string::npos) << e;
+  EXPECT_NE(e.find("steep"), std::string::npos) << e;
+  e = error_of("sensor_pose:\n  z_m: .inf\n");  // well-typed, but validate() rejects it
+  EXPECT_NE(e.find("sensor_pose"), std::string::npos) << e;
   // Well-typed but unusable: validate() names the field.
   e = error_of("max_normal_angle_deg: 120\n");
   EXPECT_NE(e.find("max_normal_angle_deg"), std::string::npos) << e;

@@ -285,6 +285,30 @@ TEST_F(PcdReader, EmptyCloudsReadAsPclReadsThem) {
   }
 }
 
+TEST_F(PcdReader, ViewpointIsReturnedAsPclReturnsIt) {
+  // VIEWPOINT tx ty tz qw qx qy qz: origin (tx, ty, tz, 0), orientation (qw, qx, qy, qz).
+  write("view.pcd",
+        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+        "VIEWPOINT 0.5 -1 1.73 0.5 0.5 0.5 0.5\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  plane_ground::pcd::Viewpoint viewpoint;
+  read_pcd(path("view.pcd"), viewpoint);
+  EXPECT_EQ(viewpoint.origin, Eigen::Vector4f(0.5f, -1.f, 1.73f, 0.f));
+  EXPECT_EQ(viewpoint.orientation.coeffs(), Eigen::Vector4f(0.5f, 0.5f, 0.5f, 0.5f));  // x y z w
+  pcl::PCLPointCloud2 by_pcl;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  ASSERT_EQ(pcl::PCDReader().read(path("view.pcd"), by_pcl, origin, orientation, version), 0);
+  EXPECT_EQ(viewpoint.origin, origin);
+  EXPECT_EQ(viewpoint.orientation.coeffs(), orientation.coeffs());
+  // Without a VIEWPOINT line: PCL's defaults.
+  write("no_view.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
+  viewpoint.origin.setOnes();
+  read_pcd(path("no_view.pcd"), viewpoint);
+  EXPECT_EQ(viewpoint.origin, Eigen::Vector4f::Zero());
+  EXPECT_EQ(viewpoint.orientation.coeffs(), Eigen::Quaternionf::Identity().coeffs());
+}
+
 TEST_F(PcdReader, HandWrittenHeadersFollowTheFormat) {
   // No VERSION, VIEWPOINT or COUNT, comments, blank lines, CRLF line ends, tabs, nan and inf,
   // no WIDTH (WIDTH = POINTS, HEIGHT 1), trailing lines after the points.
@@ -457,6 +481,8 @@ TEST_F(PcdReader, BadHeaderLinesAreErrors) {
        "VIEWPOINT needs 7 values (tx ty tz qw qx qy qz), found 6"},
       {"viewpoint_nan.pcd", f + "VIEWPOINT 0 0 nan 1 0 0 0\n" + pts + body,
        "VIEWPOINT value 'nan' is not a finite number"},
+      {"viewpoint_zero_q.pcd", f + "VIEWPOINT 1 2 3 0 0 0 0\n" + pts + body,
+       "VIEWPOINT orientation (qw qx qy qz) is zero, not a rotation"},
       {"data_two.pcd", f + pts + "DATA ascii binary\n1 2 3\n", "DATA needs one value, found 2"},
       {"data_kind.pcd", f + pts + "DATA Binary\n1 2 3\n",
        "DATA 'Binary' is not ascii, binary or binary_compressed"},

@@ -428,7 +428,8 @@ TEST(PlaneFitGroundFilter, SettersValidate) {
   EXPECT_THROW(filter.setDistanceThreshold(0.f), std::invalid_argument);
   EXPECT_THROW(filter.setDistanceThreshold(std::numeric_limits<float>::quiet_NaN()),
                std::invalid_argument);
-  EXPECT_THROW(filter.setSensorHeight(0.f), std::invalid_argument);
+  EXPECT_THROW(filter.setSensorHeight(std::numeric_limits<float>::quiet_NaN()),
+               std::invalid_argument);
   EXPECT_THROW(filter.setSensorHeight(std::numeric_limits<float>::infinity()),
                std::invalid_argument);
   EXPECT_THROW(filter.setNumberOfThreads(-1), std::invalid_argument);

@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -23,6 +26,9 @@ namespace plane_ground {
 struct LoadedCloud {
   /// x, y, z (metres, as stored; float32 or float64 in the file), point for point in file order;
   /// width and height as in the file (organized clouds stay organized, invalid returns stay NaN).
+  /// A `.pcd` file's VIEWPOINT is its `sensor_origin_` (tx, ty, tz, 0) and `sensor_orientation_`
+  /// (qw, qx, qy, qz, normalized), which PlaneFitGroundFilter takes as the sensor's pose; PCL's
+  /// defaults (0, the identity) without one, and for `.ply` and KITTI `.bin`.
   pcl::PointCloud<pcl::PointXYZ> xyz;
   /// Every field of the file as PCL's readers decode it (KITTI `.bin`: x, y, z, intensity
   /// float32).
@@ -58,13 +64,19 @@ pcl::PCLPointCloud2 with_label_field(const pcl::PCLPointCloud2& cloud,
 
 /// Writes `cloud` as a binary `.pcd`: first to a temporary file beside `path`, then renamed over
 /// it, so a reader never sees a half-written file and a failed write leaves no partial output.
+/// `origin` and `orientation` are its VIEWPOINT (pass a read cloud's sensor_origin_ and
+/// sensor_orientation_ to keep them).
 /// @throws std::runtime_error naming the file if it cannot be written.
-void write_pcd_binary(const std::string& path, const pcl::PCLPointCloud2& cloud);
+void write_pcd_binary(const std::string& path, const pcl::PCLPointCloud2& cloud,
+                      const Eigen::Vector4f& origin = Eigen::Vector4f::Zero(),
+                      const Eigen::Quaternionf& orientation = Eigen::Quaternionf::Identity());
 
 /// with_label_field() then write_pcd_binary(): the tools' labelled output (1 ground, 0 non-ground).
 void write_labeled_pcd(const std::string& path, const pcl::PCLPointCloud2& cloud,
                        const std::vector<std::uint32_t>& labels,
-                       LabelFieldType type = LabelFieldType::kUint8);
+                       LabelFieldType type = LabelFieldType::kUint8,
+                       const Eigen::Vector4f& origin = Eigen::Vector4f::Zero(),
+                       const Eigen::Quaternionf& orientation = Eigen::Quaternionf::Identity());
 
 /// The points `indices` of `cloud` (all fields), unorganized (height 1).
 /// @throws std::invalid_argument if an index is out of range.

@@ -38,7 +38,9 @@ class GroundFilterBase : public pcl::FilterIndices<PointT> {
   }
   const Params& getParams() const { return params_; }
 
-  /// Sensor height above the ground (metres). @throws std::invalid_argument unless finite and > 0.
+  /// Sensor height above the ground (metres). @throws std::invalid_argument unless the method
+  /// accepts it: finite for PlaneFitGroundFilter (0 and negative included: a frame whose origin is
+  /// on or under the ground), finite and > 0 for the baselines.
   void setSensorHeight(float height_m) {
     Params params = params_;
     params.sensor_height_m = height_m;

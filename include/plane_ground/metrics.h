@@ -43,7 +43,9 @@ Truth ground_truth(std::uint32_t label, LabelPreset preset, EvaluationRule rule,
 struct Confusion {
   std::uint64_t true_positive = 0, false_positive = 0, true_negative = 0, false_negative = 0;
 
-  /// TP / (TP + FP); 1 when nothing was predicted ground (no false claim was made).
+  /// TP / (TP + FP). When nothing was predicted ground (TP + FP = 0): 1 if the frame has no ground
+  /// to find (TP + FN = 0), else 0 (a frame that found none of its ground is not "100% precise";
+  /// its F1 is 0 too).
   double precision() const;
   /// TP / (TP + FN); 1 when there is no ground to find.
   double recall() const;

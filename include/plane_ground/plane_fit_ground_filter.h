@@ -5,6 +5,9 @@
 /// buffers across calls); separate filter objects are independent and may run concurrently.
 #pragma once
 
+#include <array>
+#include <chrono>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,12 +56,38 @@ class PlaneFitGroundFilter : public GroundFilterBase<PointT, PlaneFitParams> {
   /// The area grid the last call used (to map getPlanes() entries to rings and sectors).
   const AreaGrid& getAreaGrid() const { return workspace_.grid; }
 
+  /// The last call's diagnosis: area counts, the ground height and tilt estimated from the scan
+  /// against the configured ones, the beam spacing used, the ground fraction and the warnings.
+  /// Each warning is also reported through PCL_WARN, at most once per warning kind every
+  /// setWarningInterval() seconds (a 10 Hz stream does not flood the log).
+  const ScanDiagnosis& getDiagnostics() const { return this->result_.diagnosis; }
+
+  /// Take the sensor's pose from the input cloud's `sensor_origin_` and `sensor_orientation_`
+  /// (a PCD file's VIEWPOINT) whenever they are not the identity (default true); the parameters'
+  /// sensor_pose is used otherwise.
+  void setUseCloudSensorPose(bool use) { use_cloud_pose_ = use; }
+  bool getUseCloudSensorPose() const { return use_cloud_pose_; }
+
+  /// Least time between two PCL_WARN messages of one warning kind (seconds, default 10; 0 reports
+  /// every scan's warnings). Warnings are always in getDiagnostics().
+  void setWarningInterval(double seconds) { warning_interval_s_ = seconds; }
+  double getWarningInterval() const { return warning_interval_s_; }
+
  protected:
   void segment(const PointView& points, const pcl::Indices& entries,
                SegmentationResult& result) override;
 
  private:
+  // PCL_WARN for the last result's warnings, rate-limited per kind.
+  void report_warnings(const ScanDiagnosis& diagnosis);
+
   Workspace workspace_;
+  bool use_cloud_pose_ = true;
+  double warning_interval_s_ = 10.0;
+  static constexpr std::size_t kWarningKinds = 5;
+  std::array<std::chrono::steady_clock::time_point, kWarningKinds> last_warned_{};
+  std::array<bool, kWarningKinds> warned_once_{};
+  std::array<std::uint32_t, kWarningKinds> suppressed_{};
 };
 
 }  // namespace plane_ground

@@ -5,17 +5,71 @@
 #include <cstdint>
 #include <string>
 
+#include <Eigen/Core>
+
 #include <plane_ground/area_grid.h>
 
 namespace plane_ground {
+
+/// Where the sensor sits in the frame the cloud is expressed in: the cloud's points are
+/// p_cloud = R p_sensor + t, with R = Rz(yaw) Ry(pitch) Rx(roll) (rotations about the cloud's fixed
+/// x, y, z axes, applied in that order) and t = (x_m, y_m, z_m). Identity (the default) means the
+/// cloud is in the sensor frame. A ROS `base_link` cloud of a sensor on a 1.73 m roof rack has
+/// z_m = 1.73. Elevation angles, the polar area grid and the beam-spacing estimate are taken about
+/// the sensor, so a cloud in a vehicle or map frame segments as it would in the sensor's own.
+struct SensorPose {
+  float x_m = 0.f;        ///< sensor origin in the cloud's frame (m)
+  float y_m = 0.f;        ///< sensor origin in the cloud's frame (m)
+  float z_m = 0.f;        ///< sensor origin in the cloud's frame (m)
+  float roll_deg = 0.f;   ///< rotation about the cloud frame's x axis (degrees)
+  float pitch_deg = 0.f;  ///< rotation about the cloud frame's y axis (degrees)
+  float yaw_deg = 0.f;    ///< rotation about the cloud frame's z axis (degrees)
+
+  /// True when the pose is exactly the identity (the cloud is in the sensor frame).
+  bool is_identity() const;
+  /// R of p_cloud = R p_sensor + t.
+  Eigen::Matrix3f rotation() const;
+  /// t of p_cloud = R p_sensor + t (m).
+  Eigen::Vector3f translation() const { return {x_m, y_m, z_m}; }
+  /// The pose of a rotation matrix (orthonormal, det +1) and a translation (m), as roll, pitch and
+  /// yaw; e.g. a PCL cloud's sensor_origin_ and sensor_orientation_.
+  static SensorPose from(const Eigen::Matrix3f& rotation, const Eigen::Vector3f& translation);
+};
+
+/// How the mount (the ground's height under the sensor and its tilt) is found.
+enum class MountEstimation : std::uint8_t {
+  /// Estimated from every scan: the estimate overrides sensor_height_m and the pose's tilt where
+  /// the
+  /// scan contradicts them (by more than mount_height_tolerance_m or mount_level_tilt_deg).
+  kEstimate = 0,
+  /// sensor_height_m and sensor_pose are taken as true. The estimate still runs, for the diagnosis
+  /// and its warnings only.
+  kFixed,
+};
+
+/// "estimate" or "fixed".
+const char* to_string(MountEstimation mode);
+/// Parses "estimate" or "fixed". @throws std::invalid_argument for anything else.
+MountEstimation parse_mount_estimation(const std::string& text);
 
 /// Every parameter of PlaneFitGroundFilter. Lengths in metres, angles in degrees, in the sensor
 /// frame (z up). The defaults suit a roof-mounted 64-beam sensor (KITTI); set sensor_height_m per
 /// sensor.
 struct PlaneFitParams {
-  float sensor_height_m = 1.73f;  ///< height of the sensor above the ground under it (m): the prior
-                                  ///< for the first ring's ground and for reflection rejection
-  AreaLayout layout;              ///< area division (step 1)
+  float sensor_height_m = 1.73f;  ///< height of the sensor (its origin) above the ground under it
+                                  ///< (m): the prior for the first ring's ground. Any finite value:
+                                  ///< 0 or negative for a cloud whose origin is not the sensor
+                                  ///< (a base_link or map frame) when sensor_pose is not given
+  SensorPose sensor_pose;         ///< the sensor's pose in the cloud's frame (default identity)
+  MountEstimation mount_estimation =
+      MountEstimation::kEstimate;  ///< estimate the ground's height and tilt per scan (default) or
+                                   ///< take sensor_height_m and sensor_pose as fixed
+  float mount_height_tolerance_m = 0.3f;  ///< an estimated ground height further than this from
+                                          ///< sensor_height_m contradicts it (m)
+  float mount_level_tilt_deg = 3.f;       ///< an estimated tilt of the ground beyond this from the
+                                          ///< sensor's z axis is levelled (degrees): the points are
+                                          ///< rotated about the sensor so that the ground is level
+  AreaLayout layout;                      ///< area division (step 1)
 
   // --- the paper's ablation switches -------------------------------------------------------------
   bool enable_area_division = true;  ///< false: one area over the whole range (one plane per scan)

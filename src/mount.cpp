@@ -1,0 +1,279 @@
+// The mount of a scan: the sensor's pose in the cloud's frame (a parameter), and the ground's
+// height under the sensor and its tilt (estimated from the scan), with the diagnosis that turns
+// what a scan's segmentation found into named warnings.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include <plane_ground/ground_segmenter.h>
+#include <plane_ground/plane_fit_params.h>
+
+#include "mount.h"
+
+namespace plane_ground {
+
+namespace {
+constexpr float kDegToRad = static_cast<float>(M_PI / 180.0);
+}  // namespace
+
+bool SensorPose::is_identity() const {
+  return x_m == 0.f && y_m == 0.f && z_m == 0.f && roll_deg == 0.f && pitch_deg == 0.f &&
+         yaw_deg == 0.f;
+}
+
+Eigen::Matrix3f SensorPose::rotation() const {
+  // In double, so that a pose read back from a rotation gives the same matrix to float precision.
+  constexpr double kDeg = M_PI / 180.0;
+  return (Eigen::AngleAxisd(yaw_deg * kDeg, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch_deg * kDeg, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll_deg * kDeg, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix()
+      .cast<float>();
+}
+
+SensorPose SensorPose::from(const Eigen::Matrix3f& rotation, const Eigen::Vector3f& translation) {
+  const Eigen::Matrix3d r = rotation.cast<double>();
+  // R = Rz(yaw) Ry(pitch) Rx(roll): r(2,0) = -sin(pitch).
+  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  double roll, yaw;
+  if (std::fabs(r(2, 0)) < 1.0 - 1e-9) {
+    roll = std::atan2(r(2, 1), r(2, 2));
+    yaw = std::atan2(r(1, 0), r(0, 0));
+  } else {  // gimbal lock: only roll - yaw (or roll + yaw) is defined; put it all in yaw
+    roll = 0.0;
+    yaw = std::atan2(-r(0, 1), r(1, 1));
+  }
+  constexpr double kRad = 180.0 / M_PI;
+  SensorPose pose;
+  pose.x_m = translation.x(), pose.y_m = translation.y(), pose.z_m = translation.z();
+  pose.roll_deg = static_cast<float>(roll * kRad);
+  pose.pitch_deg = static_cast<float>(pitch * kRad);
+  pose.yaw_deg = static_cast<float>(yaw * kRad);
+  // A rotation within float rounding of the identity is the identity (a PCL cloud's default
+  // orientation read back through a quaternion).
+  auto snap = [](float& v, float tiny) {
+    if (std::fabs(v) < tiny) v = 0.f;
+  };
+  snap(pose.roll_deg, 1e-4f), snap(pose.pitch_deg, 1e-4f), snap(pose.yaw_deg, 1e-4f);
+  return pose;
+}
+
+const char* to_string(MountEstimation mode) {
+  switch (mode) {
+    case MountEstimation::kEstimate:
+      return "estimate";
+    case MountEstimation::kFixed:
+      return "fixed";
+  }
+  return "?";
+}
+
+MountEstimation parse_mount_estimation(const std::string& text) {
+  if (text == "estimate") return MountEstimation::kEstimate;
+  if (text == "fixed") return MountEstimation::kFixed;
+  throw std::invalid_argument("mount estimation must be 'estimate' or 'fixed', got '" + text + "'");
+}
+
+const char* to_string(ScanWarning warning) {
+  switch (warning) {
+    case ScanWarning::kNoGround:
+      return "no_ground";
+    case ScanWarning::kHeightFarFromConfigured:
+      return "height_far_from_configured";
+    case ScanWarning::kMostAreasBorrowed:
+      return "most_areas_borrowed";
+    case ScanWarning::kTiltBeyondScreening:
+      return "tilt_beyond_screening";
+    case ScanWarning::kNoGroundPlaneFound:
+      return "no_ground_plane_found";
+  }
+  return "?";
+}
+
+const std::vector<ScanWarning>& all_scan_warnings() {
+  static const std::vector<ScanWarning> all{
+      ScanWarning::kNoGround, ScanWarning::kHeightFarFromConfigured,
+      ScanWarning::kMostAreasBorrowed, ScanWarning::kTiltBeyondScreening,
+      ScanWarning::kNoGroundPlaneFound};
+  return all;
+}
+
+std::string warning_message(const ScanDiagnosis& d, ScanWarning warning) {
+  char text[320];
+  switch (warning) {
+    case ScanWarning::kNoGround:
+      std::snprintf(text, sizeof text,
+                    "no ground found: 0 of %u finite points labelled ground (%u areas fitted, "
+                    "%u borrowed, %u rejected)",
+                    d.finite_count, d.fitted_areas, d.borrowed_areas, d.rejected_areas);
+      break;
+    case ScanWarning::kHeightFarFromConfigured:
+      std::snprintf(
+          text, sizeof text,
+          "ground far from the configured height: sensor_height_m is %.2f m, the scan "
+          "fits %.2f m%s",
+          static_cast<double>(d.configured_height_m), static_cast<double>(d.estimated_height_m),
+          d.height_overridden ? " (used instead)" : " (not used: mount_estimation fixed)");
+      break;
+    case ScanWarning::kMostAreasBorrowed:
+      std::snprintf(text, sizeof text,
+                    "most areas borrowed their plane: %u fitted, %u borrowed, %u rejected of %u "
+                    "areas with points",
+                    d.fitted_areas, d.borrowed_areas, d.rejected_areas,
+                    d.fitted_areas + d.borrowed_areas + d.rejected_areas);
+      break;
+    case ScanWarning::kTiltBeyondScreening:
+      std::snprintf(text, sizeof text,
+                    "ground tilted %.1f degrees from the sensor's z axis, beyond the normal "
+                    "screening's max_normal_angle_deg%s",
+                    static_cast<double>(d.estimated_tilt_deg),
+                    d.levelled ? " (levelled)" : " (not levelled: mount_estimation fixed)");
+      break;
+    case ScanWarning::kNoGroundPlaneFound:
+      std::snprintf(text, sizeof text,
+                    "no ground plane found in the scan: sensor_height_m %.2f m and the pose are "
+                    "used as given",
+                    static_cast<double>(d.configured_height_m));
+      break;
+  }
+  return text;
+}
+
+}  // namespace plane_ground
+
+namespace plane_ground::detail {
+
+namespace {
+
+// A fixed-seed generator (xorshift32): the same hypotheses for the same sample, on every call.
+struct Xorshift {
+  std::uint32_t state = 0x9E3779B9u;
+  std::uint32_t below(std::uint32_t n) {
+    state ^= state << 13, state ^= state >> 17, state ^= state << 5;
+    return static_cast<std::uint32_t>((static_cast<std::uint64_t>(state) * n) >> 32);
+  }
+};
+
+// How the sample lies about the plane n . p + d = 0: points within `band` of it, and points
+// more than kOffPlane above and below it. A vector loop.
+constexpr float kOffPlane = 0.3f;  // m
+struct Sides {
+  std::uint32_t in_band = 0, above = 0, below = 0;
+};
+Sides count_sides(const PointColumns& p, const Eigen::Vector3f& n, float d, float band) {
+  const float nx = n.x(), ny = n.y(), nz = n.z();
+  std::uint32_t in_band = 0, above = 0, below = 0;
+  for (std::size_t k = 0; k < p.size; ++k) {
+    const float s = nx * p.x[k] + ny * p.y[k] + nz * p.z[k] + d;
+    in_band += std::fabs(s) < band;
+    above += s > kOffPlane;
+    below += s < -kOffPlane;
+  }
+  return {in_band, above, below};
+}
+
+}  // namespace
+
+MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& configured_up,
+                             float prior_height_m) {
+  MountEstimate estimate;
+  const std::size_t n = points.size;
+  // Fewer points than this fix no plane worth trusting.
+  constexpr std::uint32_t kMinInliers = 20;
+  if (n < kMinInliers) return estimate;
+  constexpr int kHypotheses = 256;
+  constexpr float kBand = 0.2f;  // m: ground noise and a little slope, not a kerb step's worth more
+  // The cloud's origin is above the ground by a positive prior (below it by a negative one). A
+  // frame whose origin lies on the ground (base_link) puts it within noise of the plane; a frame
+  // is never upside down, but a sensor hung upside down is, and is then clearly above the ground.
+  constexpr float kOriginSlack = 0.15f;   // m
+  constexpr float kMinHungHeight = 0.3f;  // m
+  const float min_cos = std::cos(kMaxTiltDeg * kDegToRad);
+  const auto size = static_cast<std::uint32_t>(n);
+  auto origin_side_ok = [&](const Eigen::Vector3f& up, float height_of_origin) {
+    const bool flipped = up.dot(configured_up) < 0.f;
+    if (prior_height_m < 0.f) return !flipped && height_of_origin < kOriginSlack;
+    return flipped ? height_of_origin > kMinHungHeight : height_of_origin > -kOriginSlack;
+  };
+  // Score of a side: the points in the band less twice the points beyond the other side of it.
+  // Things stand on the ground; little lies under it (reflections). So a layer of car bonnets and
+  // roofs, with the road under it, scores low facing up (the simulator's crowded street: 119 points
+  // in the band of the bonnets, 68 under them, against 43 on the road and none under it); facing
+  // down it would put the sensor under the ground.
+  constexpr std::int64_t kUnderWeight = 2;
+  std::int64_t best = 0;
+  Eigen::Vector3f best_up = configured_up;
+  float best_d = 0.f;
+  auto consider = [&](const Eigen::Vector3f& normal, float d) {
+    const Sides sides = count_sides(points, normal, d, kBand);
+    const std::int64_t facing_normal = static_cast<std::int64_t>(sides.in_band) -
+                                       kUnderWeight * static_cast<std::int64_t>(sides.below);
+    const std::int64_t facing_away = static_cast<std::int64_t>(sides.in_band) -
+                                     kUnderWeight * static_cast<std::int64_t>(sides.above);
+    if (facing_normal > best && origin_side_ok(normal, d))
+      best = facing_normal, best_up = normal, best_d = d;
+    if (facing_away > best && origin_side_ok(-normal, -d))
+      best = facing_away, best_up = -normal, best_d = -d;
+  };
+  // Level hypotheses first: a plane square to the configured up axis at each peak of the points'
+  // heights along it. They find the ground of a level mount however little of the scan it is
+  // (a crowded street: a tenth of the sample), whatever the height or the frame's origin.
+  constexpr int kHeightBins = 200;  // 0.1 m bins over +-10 m
+  constexpr float kHeightBin = 0.1f, kLowestHeight = -10.f;
+  std::uint32_t heights[kHeightBins] = {};
+  for (std::size_t k = 0; k < n; ++k) {
+    const float h = configured_up.x() * points.x[k] + configured_up.y() * points.y[k] +
+                    configured_up.z() * points.z[k];
+    const float bin = (h - kLowestHeight) / kHeightBin;
+    if (bin >= 0.f && bin < static_cast<float>(kHeightBins)) ++heights[static_cast<int>(bin)];
+  }
+  for (int b = 0; b < kHeightBins; ++b) {
+    const std::uint32_t here = heights[b];
+    const std::uint32_t left = b > 0 ? heights[b - 1] : 0,
+                        right = b + 1 < kHeightBins ? heights[b + 1] : 0;
+    if (here < kMinInliers / 4 || here < left || here <= right) continue;
+    const float h = kLowestHeight + (static_cast<float>(b) + 0.5f) * kHeightBin;
+    consider(configured_up, -h);
+  }
+  // Then tilted ones: planes through three sample points at least ~1 m apart, within the tilt
+  // cone. A third of the points on the ground gives an all-ground triple every 27 draws: 256 draws
+  // miss none with a probability under 1e-4.
+  Xorshift random;
+  for (int h = 0; h < kHypotheses; ++h) {
+    const std::uint32_t i = random.below(size), j = random.below(size), k = random.below(size);
+    const Eigen::Vector3f a(points.x[i], points.y[i], points.z[i]);
+    const Eigen::Vector3f b(points.x[j], points.y[j], points.z[j]);
+    const Eigen::Vector3f c(points.x[k], points.y[k], points.z[k]);
+    Eigen::Vector3f normal = (b - a).cross(c - a);
+    const float norm = normal.norm();
+    if (!(norm > 1.f)) continue;  // collinear, repeated or too close together
+    normal /= norm;
+    if (std::fabs(normal.dot(configured_up)) < min_cos) continue;  // a wall or a steep face
+    consider(normal, -normal.dot(a));
+  }
+  if (best < kMinInliers) return estimate;
+  // Least squares on the inliers, in a narrowing band: the last fit sees little of the grass and
+  // kerbs that lie within the first.
+  Plane plane;
+  plane.normal = best_up;
+  plane.d = best_d;
+  for (const float band : {kBand, 0.12f, 0.08f}) {
+    const CovarianceAccumulator inliers = accumulate_near_plane(points, plane, band);
+    if (inliers.count() < kMinInliers) break;
+    Plane fitted = fit_plane(inliers);  // oriented +z: back to the chosen side
+    if (fitted.normal.dot(best_up) < 0.f) fitted.normal = -fitted.normal, fitted.d = -fitted.d;
+    if (std::fabs(fitted.normal.dot(configured_up)) < min_cos) break;
+    plane = fitted;
+  }
+  estimate.found = true;
+  estimate.up = plane.normal.normalized();
+  estimate.height_m = plane.d;
+  estimate.inliers = count_sides(points, estimate.up, plane.d, kBand).in_band;
+  return estimate;
+}
+
+}  // namespace plane_ground::detail
