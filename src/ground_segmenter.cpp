@@ -373,35 +373,49 @@ std::size_t sample_scan(const PointView& points, const EntryMap& map, const Sens
   return kept;
 }
 
-// The beam spacing (degrees) of the clearest of the elevation histograms taken about `candidates`
-// origins with `candidates` axes (the sample points p seen as rotation (p - origin)): the one with
-// the lowest entropy, the first on a tie. Candidate 0 is the sensor frame itself, whose histogram
-// sample_scan() made; without `sensor_frame` it does not count (its origin lies on the ground). The
-// sensor's beams lie on cones about its own axis and origin; a cloud rotated away from the sensor's
-// axes, or whose origin is not the sensor, smears them (nuScenes frames in a vehicle frame: 0.67
-// degrees instead of 1.30; rotated 20 degrees about x: 0.48). The entropy (nats) of an elevation
-// histogram: the more its returns pile up on a few beams' elevations, the lower.
-double histogram_entropy(const std::uint32_t* histogram) {
-  double total = 0, sum = 0;
-  for (int b = 0; b < ElevationBins::kBins; ++b) total += histogram[b];
+// How little beam structure an elevation histogram shows (lower: clearer): its entropy (nats)
+// less that of the same histogram smoothed over a degree, i.e. minus the information it holds at
+// scales finer than a degree. Beams stand out as narrow peaks, which the smoothing levels; a
+// smeared histogram is smooth already. The plain entropy would not do: seen from an origin nearer
+// the ground than the sensor, the ground's returns crowd towards 0 degrees, which lowers it without
+// any beam showing (KITTI told a height 1 m low chose such an origin).
+double histogram_blur(const std::uint32_t* histogram) {
+  constexpr int kBins = ElevationBins::kBins, kHalfWindow = 5;  // 11 bins of 0.1 degrees
+  double total = 0;
+  for (int b = 0; b < kBins; ++b) total += histogram[b];
   if (total <= 0) return 0;
-  for (int b = 0; b < ElevationBins::kBins; ++b)
+  double raw = 0, smooth = 0, window = 0;
+  for (int b = 0; b < kHalfWindow && b < kBins; ++b) window += histogram[b];
+  for (int b = 0; b < kBins; ++b) {
+    if (b + kHalfWindow < kBins) window += histogram[b + kHalfWindow];
+    if (b - kHalfWindow - 1 >= 0) window -= histogram[b - kHalfWindow - 1];
     if (histogram[b] > 0) {
       const double p = histogram[b] / total;
-      sum -= p * std::log(p);
+      raw -= p * std::log(p);
     }
-  return sum;
+    // The smoothed histogram, normalised: each bin the mean of its window.
+    const double q = window / (2 * kHalfWindow + 1) / total;
+    if (q > 0) smooth -= q * std::log(q);
+  }
+  return raw - smooth;
 }
 
+// The beam spacing (degrees) of the clearest of the elevation histograms taken about `candidates`
+// origins with `candidates` axes (the sample points p seen as rotation (p - origin)): the one with
+// the least blur (histogram_blur()), the first on a tie. Candidate 0 is the sensor frame itself,
+// whose histogram sample_scan() made; without `sensor_frame` it does not count (its origin lies on
+// the ground). The sensor's beams lie on cones about its own axis and origin; a cloud rotated away
+// from the sensor's axes, or whose origin is not the sensor, smears them (nuScenes frames in a
+// vehicle frame: 0.67 degrees instead of 1.30; rotated 20 degrees about x: 0.48).
 float clearest_beam_spacing(const Eigen::Matrix3f* rotations, const Eigen::Vector3f* origins,
                             const bool* refine_axes, std::size_t candidates, bool sensor_frame,
                             Workspace& ws) {
   BeamStructure best;
-  double best_entropy = std::numeric_limits<double>::infinity();
+  double best_blur = std::numeric_limits<double>::infinity();
   if (sensor_frame) {
     best = estimate_beam_spacing(ws.elevation_histogram.data());
     if (candidates <= 1) return best.spacing_deg;
-    best_entropy = histogram_entropy(ws.elevation_histogram.data());
+    best_blur = histogram_blur(ws.elevation_histogram.data());
   }
   const float *x = ws.elevation_sample.x.data(), *y = ws.elevation_sample.y.data(),
               *z = ws.elevation_sample.z.data();
@@ -419,11 +433,11 @@ float clearest_beam_spacing(const Eigen::Matrix3f* rotations, const Eigen::Vecto
     Eigen::Matrix3f rotation = rotations[c];
     if (refine_axes[c]) {
       // Levelled axes are the ground's, which may lie a degree or two off the sensor's own: find
-      // the sensor's by descending the entropy in tilt, on a quarter of the sample, in steps of 1,
+      // the sensor's by descending the blur in tilt, on a quarter of the sample, in steps of 1,
       // 0.5 and 0.25 degrees about the two horizontal axes.
       constexpr std::size_t kSearchStep = 4;
       fill(rotation, origins[c], kSearchStep);
-      double here = histogram_entropy(histogram);
+      double here = histogram_blur(histogram);
       for (const float step_deg : {1.f, 0.5f, 0.25f}) {
         for (int moves = 0; moves < 4; ++moves) {
           bool moved = false;
@@ -434,8 +448,8 @@ float clearest_beam_spacing(const Eigen::Matrix3f* rotations, const Eigen::Vecto
                   Eigen::AngleAxisf(sign * step_deg * kDegToRad, axis).toRotationMatrix() *
                   rotation;
               fill(tried, origins[c], kSearchStep);
-              const double entropy = histogram_entropy(histogram);
-              if (entropy < here) here = entropy, rotation = tried, moved = true;
+              const double blur = histogram_blur(histogram);
+              if (blur < here) here = blur, rotation = tried, moved = true;
             }
           }
           if (!moved) break;
@@ -443,8 +457,8 @@ float clearest_beam_spacing(const Eigen::Matrix3f* rotations, const Eigen::Vecto
       }
     }
     fill(rotation, origins[c], 1);
-    const double entropy = histogram_entropy(histogram);
-    if (entropy < best_entropy) best = estimate_beam_spacing(histogram), best_entropy = entropy;
+    const double blur = histogram_blur(histogram);
+    if (blur < best_blur) best = estimate_beam_spacing(histogram), best_blur = blur;
   }
   return best.spacing_deg;
 }
@@ -1284,29 +1298,30 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   float beam_spacing_deg = 0.f;
   if (!(params.beam_spacing_deg > 0.f)) {
     // An origin on the ground is no sensor's (a base_link frame), and seen from it the ground's
-    // returns all pile up near 0 degrees: a low entropy that is no beam structure.
+    // returns all pile up near 0 degrees, which no beam structure is.
     constexpr float kLowestSensor = 0.3f;  // m
     const bool origin_may_be_sensor =
         !(d.height_overridden && std::fabs(estimate.height_m) < kLowestSensor);
-    Eigen::Matrix3f rotations[4];
-    Eigen::Vector3f origins[4];
-    bool refine_axes[4];
+    // Candidate 0 is the sensor frame as configured; the others, (axes, origin, whether to
+    // search the axes near them), in a fixed order.
+    constexpr std::size_t kMaxCandidates = 4;
+    Eigen::Matrix3f rotations[kMaxCandidates];
+    Eigen::Vector3f origins[kMaxCandidates];
+    bool refine_axes[kMaxCandidates];
     std::size_t candidates = 0;
+    auto add = [&](const Eigen::Matrix3f& axes, const Eigen::Vector3f& origin, bool refine) {
+      rotations[candidates] = axes, origins[candidates] = origin;
+      refine_axes[candidates++] = refine;
+    };
+    const Eigen::Matrix3f sensor_axes = Eigen::Matrix3f::Identity();
     // A sample point q (sensor frame) in the levelled axes: p_working - shift = rotation R q.
-    const Eigen::Matrix3f levelled_axes_of_sensor = rotation * pose_rotation;
+    const Eigen::Matrix3f levelled_axes = rotation * pose_rotation;
+    const Eigen::Vector3f origin = Eigen::Vector3f::Zero();
     const Eigen::Vector3f prior_sensor = (params.sensor_height_m - estimate.height_m) * estimate.up;
-    for (const bool levelled_axes : {false, true}) {
-      if (levelled_axes && !d.levelled) continue;
-      for (const bool prior_origin : {false, true}) {
-        if (prior_origin && !d.height_overridden) continue;
-        if (levelled_axes && !prior_origin && !origin_may_be_sensor) continue;
-        rotations[candidates] =
-            levelled_axes ? levelled_axes_of_sensor : Eigen::Matrix3f::Identity();
-        origins[candidates] = prior_origin ? prior_sensor : Eigen::Vector3f::Zero();
-        refine_axes[candidates] = levelled_axes;
-        ++candidates;
-      }
-    }
+    add(sensor_axes, origin, false);
+    if (d.height_overridden) add(sensor_axes, prior_sensor, false);
+    if (d.levelled && origin_may_be_sensor) add(levelled_axes, origin, true);
+    if (d.levelled && d.height_overridden) add(levelled_axes, prior_sensor, true);
     beam_spacing_deg = clearest_beam_spacing(rotations, origins, refine_axes, candidates,
                                              origin_may_be_sensor, ws);
   }
