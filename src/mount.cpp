@@ -95,6 +95,7 @@ const char* to_string(ScanWarning warning) {
 }
 
 const std::vector<ScanWarning>& all_scan_warnings() {
+  static_assert(kScanWarningKinds == 5, "all_scan_warnings() lists every kind");
   static const std::vector<ScanWarning> all{
       ScanWarning::kNoGround, ScanWarning::kHeightFarFromConfigured,
       ScanWarning::kMostAreasBorrowed, ScanWarning::kTiltBeyondScreening,

@@ -18,14 +18,17 @@ struct MountEstimate {
   std::uint32_t inliers = 0;          ///< sample points within the band of the plane
 };
 
-/// The dominant ground-like plane of `points` (sensor frame, metres): the plane within
-/// kMaxTiltDeg of the sensor's z axis or of its opposite that holds the most points within a thin
-/// band, found by a fixed-seed RANSAC over at most a few hundred points and refitted to its
-/// inliers by least squares. Its side is the one the off-plane points lie on (obstacles stand on
-/// the ground, reflections below it are few); when neither side holds clearly more, the side
-/// where the sensor is (for a prior height above 0), else the one facing +z. Deterministic, and
-/// allocation-free: `points` is scratch it may reorder.
-/// @param prior_height_m sensor_height_m, for the side when the points do not tell
+/// The ground plane of `points` (sensor frame, metres; a few hundred of the scan's), within
+/// kMaxTiltDeg of the configured up axis or of its opposite. Hypotheses: level planes at the peaks
+/// of the points' heights along that axis, and planes through three random points (a fixed seed).
+/// Each is scored on either side as the points within a thin band of it less twice the points
+/// beyond it on the other side (things stand on the ground; little lies under it), among the sides
+/// that leave the cloud's origin where the prior says (above the ground for a prior >= 0, within
+/// noise of it for a base_link frame, clearly above it for an upside-down sensor; below it for a
+/// negative prior). The best is refitted to its inliers by least squares in narrowing bands.
+/// Deterministic and allocation-free.
+/// @param configured_up the cloud frame's z axis in the sensor frame
+/// @param prior_height_m sensor_height_m, for which side of the ground the origin may be on
 MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& configured_up,
                              float prior_height_m);
 

@@ -6,6 +6,7 @@
 /// given: calls with different Workspace / Result objects may run concurrently.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,6 +29,9 @@ enum class ScanWarning : std::uint32_t {
                                    ///< than max_normal_angle_deg
   kNoGroundPlaneFound = 1u << 4,   ///< the mount estimate found no ground plane in the scan
 };
+
+/// The number of ScanWarning kinds (bits 0 .. kScanWarningKinds - 1).
+constexpr std::size_t kScanWarningKinds = 5;
 
 /// Short name of a warning ("no_ground", "height_far_from_configured", ...).
 const char* to_string(ScanWarning warning);

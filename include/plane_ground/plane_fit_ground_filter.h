@@ -84,10 +84,9 @@ class PlaneFitGroundFilter : public GroundFilterBase<PointT, PlaneFitParams> {
   Workspace workspace_;
   bool use_cloud_pose_ = true;
   double warning_interval_s_ = 10.0;
-  static constexpr std::size_t kWarningKinds = 5;
-  std::array<std::chrono::steady_clock::time_point, kWarningKinds> last_warned_{};
-  std::array<bool, kWarningKinds> warned_once_{};
-  std::array<std::uint32_t, kWarningKinds> suppressed_{};
+  std::array<std::chrono::steady_clock::time_point, kScanWarningKinds> last_warned_{};
+  std::array<bool, kScanWarningKinds> warned_once_{};
+  std::array<std::uint32_t, kScanWarningKinds> suppressed_{};
 };
 
 }  // namespace plane_ground

@@ -51,7 +51,7 @@ void PlaneFitGroundFilter<PointT>::report_warnings(const ScanDiagnosis& diagnosi
   if (diagnosis.ok()) return;
   const auto now = std::chrono::steady_clock::now();
   const std::vector<ScanWarning>& kinds = all_scan_warnings();
-  for (std::size_t k = 0; k < kinds.size() && k < kWarningKinds; ++k) {
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
     if (!diagnosis.has(kinds[k])) continue;
     const double since = std::chrono::duration<double>(now - last_warned_[k]).count();
     if (warned_once_[k] && since < warning_interval_s_) {
