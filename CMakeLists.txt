@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.16)
 # C is enabled on purpose: on Debian 12, PCL's io component pulls in VTK, whose config looks for
-# MPI::MPI_C and fails unless the C language is enabled (see DESIGN.md, "Known pitfall").
+# MPI::MPI_C and fails unless the C language is enabled (see docs/ARCHITECTURE.md, "Known pitfall").
 project(plane_ground VERSION 0.1.0 LANGUAGES C CXX)
 
 if(CMAKE_PROJECT_NAME STREQUAL PROJECT_NAME)

@@ -1,6 +1,6 @@
 /// @file counting_allocator.h
 /// @brief Counts every heap allocation of the benchmark process, so a benchmark can report how many
-/// allocations one scan costs in steady state (DESIGN.md: after the first scan, zero).
+/// allocations one scan costs in steady state (docs/ARCHITECTURE.md: after the first scan, zero).
 ///
 /// counting_allocator.cpp replaces the global operator new / delete (every form) and, on glibc, the
 /// C allocator (malloc, calloc, realloc, memalign, posix_memalign, aligned_alloc), forwarding to

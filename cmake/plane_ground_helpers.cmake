@@ -1,6 +1,6 @@
 # Small helpers shared by the project's CMake files.
 
-# Warnings per target, never global (STYLE.md, kiss-icp).
+# Warnings per target, never global (docs/ARCHITECTURE.md "Style", kiss-icp).
 function(plane_ground_set_warnings target)
   target_compile_options(${target} PRIVATE
     $<$<OR:$<CXX_COMPILER_ID:GNU>,$<CXX_COMPILER_ID:Clang>>:-Wall -Wextra -Wpedantic -Wno-unknown-pragmas>)

@@ -1,5 +1,5 @@
 // plane_ground_segment: segments the ground out of one scan file and writes it labelled.
-// See usage() for the options; DESIGN.md "Tools" for what it is for.
+// See usage() for the options; docs/ARCHITECTURE.md "Tools" for what it is for.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

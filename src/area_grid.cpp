@@ -31,7 +31,7 @@ void AreaLayout::validate(const char* prefix_text) const {
   std::uint64_t areas = 0;
   for (std::size_t i = 0; i < zones.size(); ++i) {
     // Built only on error: validate() runs on every segment_ground() call, whose steady state
-    // allocates nothing (DESIGN.md).
+    // allocates nothing (docs/ARCHITECTURE.md).
     const auto name = [&] { return prefix() + ".zones[" + std::to_string(i) + "]"; };
     const Zone& zone = zones[i];
     if (!std::isfinite(zone.outer_radius_m) || zone.outer_radius_m <= inner)

@@ -760,10 +760,10 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
       screen ? prm.prediction_margin_m : std::numeric_limits<float>::infinity();
 
   // Candidates: points inside the fitting range and, when screening, neither deep below the
-  // predicted ground (reflections, DESIGN.md step 2) nor far above it (cue 2: the ground already
-  // found, so a car roof cannot seed the plane). Gathered once, contiguously, with their height
-  // above the prior, so the iterations below stream through them.
-  // Height above the prior = signed distance / n.z (n.z > 0: the prior passed normal screening).
+  // predicted ground (reflections, docs/ARCHITECTURE.md step 2) nor far above it (cue 2: the ground
+  // already found, so a car roof cannot seed the plane). Gathered once, contiguously, with their
+  // height above the prior, so the iterations below stream through them. Height above the prior =
+  // signed distance / n.z (n.z > 0: the prior passed normal screening).
   const float nx = prior.normal.x(), ny = prior.normal.y(), nz = prior.normal.z(), nd = prior.d;
   const float inverse_nz = 1.f / std::max(nz, 1e-3f);
   const float min_r2 = ctx.min_range_m * ctx.min_range_m,
@@ -1061,7 +1061,7 @@ void label_area(const AreaContext& ctx, const PointColumns& area, std::uint32_t 
 
 void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
   // Compared with the wanted layout without building it: copying the zones would allocate on every
-  // call, and the steady state allocates nothing (DESIGN.md).
+  // call, and the steady state allocates nothing (docs/ARCHITECTURE.md).
   const bool divided = params.enable_area_division;
   const Zone single{params.layout.max_range_m(), 1, 1};  // effective_layout() without division
   const std::size_t zone_count = divided ? params.layout.zones.size() : 1;

@@ -1,5 +1,6 @@
-// Explicit instantiations of PlaneFitGroundFilter for the common PCL point types (DESIGN.md,
-// "Instantiation"); other point types include impl/plane_fit_ground_filter.hpp themselves.
+// Explicit instantiations of PlaneFitGroundFilter for the common PCL point types
+// (docs/ARCHITECTURE.md, "Instantiation"); other point types include
+// impl/plane_fit_ground_filter.hpp themselves.
 #include <pcl/point_types.h>
 
 #include <plane_ground/impl/plane_fit_ground_filter.hpp>

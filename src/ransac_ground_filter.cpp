@@ -1,5 +1,6 @@
-// Explicit instantiations of RansacGroundFilter for the common PCL point types (DESIGN.md,
-// "Instantiation"); other point types include impl/ransac_ground_filter.hpp themselves.
+// Explicit instantiations of RansacGroundFilter for the common PCL point types
+// (docs/ARCHITECTURE.md, "Instantiation"); other point types include impl/ransac_ground_filter.hpp
+// themselves.
 #include <plane_ground/impl/instantiate.h>
 #include <plane_ground/impl/ransac_ground_filter.hpp>
 

@@ -1,6 +1,6 @@
-// Bad files never crash the readers (DESIGN.md "Bad input", issue 7): every reader throws
-// std::runtime_error naming the file and the problem, and write_pcd_binary() leaves no partial
-// output behind. The tools' side (exit codes, one line naming the file) is
+// Bad files never crash the readers (docs/ARCHITECTURE.md "Bad input", issue 7): every reader
+// throws std::runtime_error naming the file and the problem, and write_pcd_binary() leaves no
+// partial output behind. The tools' side (exit codes, one line naming the file) is
 // test_bad_files_cli.cmake.
 //
 // | file                                         | outcome                                       |

@@ -1,6 +1,6 @@
-// Bad input never crashes (DESIGN.md "Bad input", issue 7): every ground filter (planefit, ransac,
-// gpf, rgpf) and both cores on degenerate clouds, bad indices and absurd parameters. Each case has
-// one defined outcome, asserted below:
+// Bad input never crashes (docs/ARCHITECTURE.md "Bad input", issue 7): every ground filter
+// (planefit, ransac, gpf, rgpf) and both cores on degenerate clouds, bad indices and absurd
+// parameters. Each case has one defined outcome, asserted below:
 //
 // | input                                  | outcome (every filter unless noted) |
 // |----------------------------------------|----------------------------------------------------------|
@@ -82,7 +82,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kSensorHeight = 1.73f;
 
-// The four methods of PAPER.md Table 1, as the typed suite's parameter.
+// The four methods of docs/ARCHITECTURE.md Table 1, as the typed suite's parameter.
 struct Planefit {
   static FilterPtr make() { return std::make_unique<PlaneFitGroundFilter<pcl::PointXYZ>>(true); }
   static constexpr bool kOnePointIsGround = true;

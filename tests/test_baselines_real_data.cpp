@@ -1,7 +1,7 @@
-// The baselines of the paper's comparison set (PAPER.md Table 1: RANSAC, GPF, R-GPF) on the real
-// labelled scans of ../shared/data, through their PCL filters, with default parameters (sensor
-// height per sensor), scored per frame under the Patchwork++ rule and averaged over each sequence.
-// The floors sit just under what each baseline reaches, so a regression fails.
+// The baselines of the paper's comparison set (docs/ARCHITECTURE.md Table 1: RANSAC, GPF, R-GPF) on
+// the real labelled scans of ../shared/data, through their PCL filters, with default parameters
+// (sensor height per sensor), scored per frame under the Patchwork++ rule and averaged over each
+// sequence. The floors sit just under what each baseline reaches, so a regression fails.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -66,7 +66,7 @@ MeanMetrics run_sequence(const fs::path& dir, LabelPreset preset, float sensor_h
 
 void report_and_check(const char* method, const std::string& sequence, const MeanMetrics& m,
                       const Floors& floors) {
-  // PAPER.md Table 1 column order: precision, F1, recall, accuracy.
+  // docs/ARCHITECTURE.md Table 1 column order: precision, F1, recall, accuracy.
   std::printf("| %-6s | %-20s | %6.2f | %6.2f | %6.2f | %6.2f |\n", method, sequence.c_str(),
               100 * m.precision(), 100 * m.f1(), 100 * m.recall(), 100 * m.accuracy());
   ASSERT_GT(m.frames, 0u);

@@ -1,6 +1,7 @@
-// segment_ground (the method, DESIGN.md steps 1-5) on simulated scenes with exact labels: each
-// ablation switch is shown to matter (on vs off on the scene it exists for), thread count and
-// Workspace reuse do not change the output, bad input gives a defined result or a clear error.
+// segment_ground (the method, docs/ARCHITECTURE.md steps 1-5) on simulated scenes with exact
+// labels: each ablation switch is shown to matter (on vs off on the scene it exists for), thread
+// count and Workspace reuse do not change the output, bad input gives a defined result or a clear
+// error.
 //
 // The defaults are still being tuned: floors sit well below the figures seen (printed by each
 // test), and the ablation tests assert relations between on and off rather than exact numbers.
@@ -264,7 +265,7 @@ TEST(GroundSegmenter, WorkspaceReuseGivesIdenticalResultsAndStopsAllocating) {
   segment_ground(view_of(a), {}, params, ws, result);
   expect_identical(fresh, result, "after another scan");
 
-  // Steady state (DESIGN.md): the same scan again allocates nothing on the heap.
+  // Steady state (docs/ARCHITECTURE.md): the same scan again allocates nothing on the heap.
   const std::size_t before = g_allocations.load();
   segment_ground(view_of(a), {}, params, ws, result);
   const std::size_t allocations = g_allocations.load() - before;

@@ -1,9 +1,9 @@
-// The scenario suite: every ground filter (PlaneFitGroundFilter and the baselines of PAPER.md
-// Table 1: RANSAC, GPF, R-GPF) on every built-in simulator scenario (plane_ground/sim/simulator.h),
-// scored against the simulator's exact labels under the Patchwork++ rule. The simulated scans are
-// deterministic (fixed seed), so each (method, scenario) pair has a floor on precision and F1 just
-// under what it reaches today: a change that costs a method a point or two on any scenario fails
-// here. The summary test prints the whole table (ctest -V shows it).
+// The scenario suite: every ground filter (PlaneFitGroundFilter and the baselines of
+// docs/ARCHITECTURE.md Table 1: RANSAC, GPF, R-GPF) on every built-in simulator scenario
+// (plane_ground/sim/simulator.h), scored against the simulator's exact labels under the Patchwork++
+// rule. The simulated scans are deterministic (fixed seed), so each (method, scenario) pair has a
+// floor on precision and F1 just under what it reaches today: a change that costs a method a point
+// or two on any scenario fails here. The summary test prints the whole table (ctest -V shows it).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

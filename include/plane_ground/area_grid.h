@@ -1,7 +1,7 @@
 /// @file area_grid.h
-/// @brief Area division by projection distance (PAPER.md step 1, Fig. 2): concentric zones over the
-/// range r = hypot(x, y), each split into rings and sectors, finer near the sensor where points are
-/// dense and coarser far away where they are sparse.
+/// @brief Area division by projection distance (docs/ARCHITECTURE.md step 1, Fig. 2): concentric
+/// zones over the range r = hypot(x, y), each split into rings and sectors, finer near the sensor
+/// where points are dense and coarser far away where they are sparse.
 #pragma once
 
 #include <algorithm>

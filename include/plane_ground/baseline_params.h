@@ -1,7 +1,7 @@
 /// @file baseline_params.h
-/// @brief Parameters of the baselines of the paper's comparison set (PAPER.md Table 1): RANSAC (one
-/// plane per scan), GPF (Zermas et al. 2017) and R-GPF (GPF per region, as in ERASOR, Lim et al.
-/// 2021).
+/// @brief Parameters of the baselines of the paper's comparison set (docs/ARCHITECTURE.md Table 1):
+/// RANSAC (one plane per scan), GPF (Zermas et al. 2017) and R-GPF (GPF per region, as in ERASOR,
+/// Lim et al. 2021).
 #pragma once
 
 #include <cstdint>

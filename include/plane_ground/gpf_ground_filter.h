@@ -1,6 +1,6 @@
 /// @file gpf_ground_filter.h
-/// @brief GpfGroundFilter: the GPF (Zermas et al. 2017) and R-GPF (ERASOR) baselines of PAPER.md
-/// Table 1 as a drop-in PCL filter.
+/// @brief GpfGroundFilter: the GPF (Zermas et al. 2017) and R-GPF (ERASOR) baselines of
+/// docs/ARCHITECTURE.md Table 1 as a drop-in PCL filter.
 ///
 /// Thread safety: one filter object must not be used from two threads at once (it reuses its
 /// buffers across calls); separate filter objects are independent and may run concurrently.

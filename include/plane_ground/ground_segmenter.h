@@ -179,7 +179,7 @@ struct Workspace {
                                     ///< when the cloud is not in a level sensor frame
 };
 
-/// Segments ground (DESIGN.md "The method", steps 1-5).
+/// Segments ground (docs/ARCHITECTURE.md "The method", steps 1-5).
 /// @param points  the cloud, metres, sensor frame, z up
 /// @param indices entries to segment (nullptr data = every point); duplicates are segmented as
 ///                often as they appear

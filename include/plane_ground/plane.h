@@ -10,7 +10,7 @@
 
 namespace plane_ground {
 
-/// Why an area got the plane it has (DESIGN.md, "The method", steps 2-4).
+/// Why an area got the plane it has (docs/ARCHITECTURE.md, "The method", steps 2-4).
 enum class AreaStatus : std::uint8_t {
   kEmpty = 0,       ///< no points in the area: nothing to fit or classify
   kFitted,          ///< plane fitted to the area's own screened points and accepted
@@ -164,8 +164,9 @@ CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Pl
 
 /// Fits a plane to the accumulated points: the normal is the eigenvector of the covariance's
 /// smallest eigenvalue (Eigen's closed-form SelfAdjointEigenSolver::computeDirect), oriented up,
-/// and d = -n . centroid (DESIGN.md step 3). Needs at least 3 points; with fewer, returns a plane
-/// whose fit_point_count says so and whose normal is +z through the mean (or the origin).
+/// and d = -n . centroid (docs/ARCHITECTURE.md step 3). Needs at least 3 points; with fewer,
+/// returns a plane whose fit_point_count says so and whose normal is +z through the mean (or the
+/// origin).
 Plane fit_plane(const CovarianceAccumulator& points);
 
 /// Angle (radians) between a plane's normal and a unit reference normal.

@@ -20,8 +20,9 @@
 
 namespace plane_ground {
 
-/// Ground segmentation by plane fitting per area (Wang et al. 2023; see PAPER.md): `filter()` keeps
-/// the ground points, `setNegative(true)` keeps the non-ground (obstacle) points. Works on
+/// Ground segmentation by plane fitting per area (Wang et al. 2023; see docs/ARCHITECTURE.md):
+/// `filter()` keeps the ground points, `setNegative(true)` keeps the non-ground (obstacle) points.
+/// Works on
 /// `*indices_` when setIndices() was called, fills the removed indices when constructed with
 /// `extract_removed_indices = true`, and keeps the cloud organized with setKeepOrganized(true).
 /// Non-finite points are never ground.

@@ -1,5 +1,5 @@
 /// @file plane_fit_params.h
-/// @brief Parameters of the plane-fitting ground segmentation (PAPER.md, DESIGN.md "The method").
+/// @brief Parameters of the plane-fitting ground segmentation (docs/ARCHITECTURE.md, "The method").
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 /// @file ransac_ground_filter.h
-/// @brief RansacGroundFilter: the RANSAC baseline (one ground plane per scan, PAPER.md Table 1) as
-/// a drop-in PCL filter.
+/// @brief RansacGroundFilter: the RANSAC baseline (one ground plane per scan, docs/ARCHITECTURE.md
+/// Table 1) as a drop-in PCL filter.
 ///
 /// Thread safety: one filter object must not be used from two threads at once (it reuses its
 /// buffers across calls); separate filter objects are independent and may run concurrently.

@@ -1,4 +1,4 @@
-# A downstream project that uses an INSTALLED plane_ground exactly as DESIGN.md tells users to:
+# A downstream project that uses an INSTALLED plane_ground exactly as docs/ARCHITECTURE.md tells users to:
 # find_package + the namespaced target, nothing else. tests/consumer_test.cmake builds and runs it
 # against a fresh install, so a broken install or export fails ctest (consumer_installed_package).
 cmake_minimum_required(VERSION 3.16)

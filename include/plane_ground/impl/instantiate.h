@@ -1,5 +1,5 @@
 /// @file impl/instantiate.h
-/// @brief The point types every plane_ground filter is precompiled for (DESIGN.md,
+/// @brief The point types every plane_ground filter is precompiled for (docs/ARCHITECTURE.md,
 /// "Instantiation"), as one list shared by the filters' `extern template` declarations.
 #pragma once
 
