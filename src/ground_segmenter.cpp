@@ -241,11 +241,15 @@ void lookup_areas(const AreaGrid& grid, const RingTable& table, const float* ran
 }
 
 // One block of step 1 (at most kBlock entries from `first`): coordinates gathered into columns,
-// then a vector loop for the polar conversion and columns, then the areas' table lookups.
+// then a vector loop for the polar conversion and columns, then the areas' table lookups. With a
+// `histogram`, the block's entries at multiples of `stride` are added to it (ElevationBins), from
+// the coordinates and ranges already at hand: when the cloud is in the sensor frame, the beam
+// spacing's histogram costs next to nothing here.
 PLANE_GROUND_VECTOR_CLONES
 void polar_block(const PointView& points, const EntryMap& map, std::size_t first, std::size_t n,
                  const AreaGrid& grid, const RingTable& rings, const ColumnGrid& columns,
-                 std::uint32_t* area_ids, std::uint32_t* column_of) {
+                 std::uint32_t* area_ids, std::uint32_t* column_of, std::size_t stride,
+                 std::uint32_t* histogram) {
   float x[kBlock], y[kBlock], z[kBlock];
   for (std::size_t i = 0; i < n; ++i) {
     const float* p = points.xyz(map.point(first + i));
@@ -266,21 +270,55 @@ void polar_block(const PointView& points, const EntryMap& map, std::size_t first
     column_of[i] = columns.cell(r, t);
   }
   lookup_areas(grid, rings, range, turns, finite, n, area_ids);
+  if (histogram == nullptr) return;
+  // The sampled entries' elevations as a vector loop; the increments follow.
+  using B = ElevationBins;
+  float sampled_range[kBlock], sampled_z[kBlock];
+  int bins[kBlock];
+  std::size_t m = 0;
+  for (std::size_t i = (stride - first % stride) % stride; i < n; i += stride, ++m)
+    sampled_range[m] = range[i], sampled_z[m] = z[i];
+  for (std::size_t k = 0; k < m; ++k) {
+    const float r = sampled_range[k], height = sampled_z[k];
+    // Only beyond 5 m (nearer returns are skewed by the lasers' offsets from the sensor origin)
+    // and finite (non-finite entries have range 0). The ratio is taken on 1 elsewhere, so no lane
+    // divides by zero or overflows the cast.
+    const bool use = (r > 5.f) & (r <= std::numeric_limits<float>::max());
+    const float elevation_deg = detail::atan_fast(use ? height / r : 0.f) * (1.f / kDegToRad);
+    const float bin = (elevation_deg - B::kLowestDeg) / B::kBinDeg;
+    bins[k] = use ? static_cast<int>(bin) : -1;
+  }
+  for (std::size_t k = 0; k < m; ++k)
+    if (bins[k] >= 0 && bins[k] < B::kBins) ++histogram[bins[k]];
 }
 
+// Step 1 over every entry; with `with_histogram`, the beam spacing's elevation histogram into
+// ws.elevation_histogram too (one row per thread, summed in thread order: integers, exact).
 void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
-                  const ColumnGrid& columns, int threads, Workspace& ws) {
+                  const ColumnGrid& columns, bool with_histogram, int threads, Workspace& ws) {
   ws.area_ids.resize(map.entry_count);
   ws.column_of.resize(map.entry_count);
   const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
   std::uint32_t* area_ids = ws.area_ids.data();
   std::uint32_t* column_of = ws.column_of.data();
+  const auto rows = static_cast<std::size_t>(std::max(1, threads));
+  constexpr auto kBins = static_cast<std::size_t>(ElevationBins::kBins);
+  if (with_histogram) ws.elevation_histogram.assign(rows * kBins, 0);
+  const std::size_t stride = ElevationBins::stride(map.entry_count);
   const RingTable rings = RingTable::make(grid);
   detail::parallel_for(blocks, threads, [&](std::int64_t block) {
     const std::size_t first = static_cast<std::size_t>(block * kBlock);
     const std::size_t n = std::min<std::size_t>(kBlock, map.entry_count - first);
-    polar_block(points, map, first, n, grid, rings, columns, area_ids + first, column_of + first);
+    // On one thread the loop is serial: omp_get_thread_num() would be the caller's own.
+    const auto row = static_cast<std::size_t>(threads > 1 ? omp_get_thread_num() : 0);
+    std::uint32_t* histogram =
+        with_histogram ? ws.elevation_histogram.data() + row * kBins : nullptr;
+    polar_block(points, map, first, n, grid, rings, columns, area_ids + first, column_of + first,
+                stride, histogram);
   });
+  for (std::size_t row = 1; with_histogram && row < rows; ++row)
+    for (std::size_t bin = 0; bin < kBins; ++bin)
+      ws.elevation_histogram[bin] += ws.elevation_histogram[row * kBins + bin];
 }
 
 // The sensor frame of a cloud: p_sensor = to_sensor (p_cloud - origin).
@@ -334,27 +372,48 @@ void add_elevations(const float* x, const float* y, const float* z, std::size_t 
   }
 }
 
-// The mount step's sample of the scan, every ElevationBins::stride()-th entry, in the sensor frame
-// (about the sensor, whatever frame the cloud is in), kept in ws.elevation_sample: the elevation
-// histogram of the beam spacing (ws.elevation_histogram) from all of it, and the points the mount
-// estimate fits (ws.mount_points, an even share of the sampled points between min_range_m and
-// max_range_m of the sensor, at most about kMountPoints). Returns the number of those points.
-std::size_t sample_scan(const PointView& points, const EntryMap& map, const SensorFrame& sensor,
-                        float min_range_m, float max_range_m, Workspace& ws) {
-  using B = ElevationBins;
+// The points the mount estimate fits (ws.mount_points), in the sensor frame (about the sensor,
+// whatever frame the cloud is in): about kMountPoints entries evenly spread through the entry list,
+// those between min_range_m and max_range_m of the sensor. Returns their number.
+std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
+                                const SensorFrame& sensor, float min_range_m, float max_range_m,
+                                Workspace& ws) {
   constexpr std::size_t kMountPoints = 512;
-  ws.elevation_histogram.assign(B::kBins, 0);
-  const std::size_t stride = B::stride(map.entry_count);
-  const std::size_t sampled = (map.entry_count + stride - 1) / stride;
-  const std::size_t every = std::max<std::size_t>(1, sampled / kMountPoints);
-  ws.mount_points.resize(sampled / every + 1);
-  ws.elevation_sample.resize(sampled);
+  // Every `every`-th entry of the beam spacing's sample (ElevationBins): its stride is odd, so the
+  // points do not all come from every other beam of a cloud stored firing by firing.
+  const std::size_t sample_stride = ElevationBins::stride(map.entry_count);
+  const std::size_t sampled = (map.entry_count + sample_stride - 1) / sample_stride;
+  const std::size_t stride = sample_stride * std::max<std::size_t>(1, sampled / kMountPoints);
+  ws.mount_points.resize(map.entry_count / stride + 1);
   float *mx = ws.mount_points.x.data(), *my = ws.mount_points.y.data(),
         *mz = ws.mount_points.z.data();
+  const float min_r2 = min_range_m * min_range_m, max_r2 = max_range_m * max_range_m;
+  std::size_t kept = 0;
+  for (std::size_t e = 0; e < map.entry_count; e += stride) {
+    const float* raw = points.xyz(map.point(e));
+    float x = raw[0], y = raw[1], z = raw[2];
+    if (!sensor.identity) {
+      const Eigen::Vector3f q = sensor.to_sensor * (Eigen::Vector3f(x, y, z) - sensor.origin);
+      x = q.x(), y = q.y(), z = q.z();
+    }
+    const float r2 = x * x + y * y + z * z;  // false for NaN and infinity below
+    if (r2 >= min_r2 && r2 <= max_r2) mx[kept] = x, my[kept] = y, mz[kept++] = z;
+  }
+  return kept;
+}
+
+// The beam spacing's sample of the scan, every ElevationBins::stride()-th entry in the sensor
+// frame, into ws.elevation_sample (non-finite points left out), and with `with_histogram` its
+// elevation histogram into ws.elevation_histogram: for a cloud not in the sensor frame, or to take
+// the elevations about other origins and axes too (clearest_beam_spacing()).
+void sample_elevations(const PointView& points, const EntryMap& map, const SensorFrame& sensor,
+                       bool with_histogram, Workspace& ws) {
+  const std::size_t stride = ElevationBins::stride(map.entry_count);
+  const std::size_t sampled = (map.entry_count + stride - 1) / stride;
+  ws.elevation_sample.resize(sampled);
   float *ex = ws.elevation_sample.x.data(), *ey = ws.elevation_sample.y.data(),
         *ez = ws.elevation_sample.z.data();
-  const float min_r2 = min_range_m * min_range_m, max_r2 = max_range_m * max_range_m;
-  std::size_t kept = 0, finite = 0;
+  std::size_t finite = 0;
   for (std::size_t s = 0; s < sampled; ++s) {
     const float* raw = points.xyz(map.point(s * stride));
     float x = raw[0], y = raw[1], z = raw[2];
@@ -365,12 +424,11 @@ std::size_t sample_scan(const PointView& points, const EntryMap& map, const Sens
       x = q.x(), y = q.y(), z = q.z();
     }
     ex[finite] = x, ey[finite] = y, ez[finite++] = z;
-    const float r2 = x * x + y * y + z * z;
-    if (s % every == 0 && r2 >= min_r2 && r2 <= max_r2) mx[kept] = x, my[kept] = y, mz[kept++] = z;
   }
   ws.elevation_sample_size = finite;
+  if (!with_histogram) return;
+  ws.elevation_histogram.assign(ElevationBins::kBins, 0);
   add_elevations(ex, ey, ez, finite, ws.elevation_histogram.data());
-  return kept;
 }
 
 // How little beam structure an elevation histogram shows (lower: clearer): its entropy (nats)
@@ -403,10 +461,11 @@ double histogram_blur(const std::uint32_t* histogram) {
 // The beam spacing (degrees) of the clearest of the elevation histograms taken about `candidates`
 // origins with `candidates` axes (the sample points p seen as rotation (p - origin)): the one with
 // the least blur (histogram_blur()), the first on a tie. Candidate 0 is the sensor frame itself,
-// whose histogram sample_scan() made; without `sensor_frame` it does not count (its origin lies on
-// the ground). The sensor's beams lie on cones about its own axis and origin; a cloud rotated away
-// from the sensor's axes, or whose origin is not the sensor, smears them (nuScenes frames in a
-// vehicle frame: 0.67 degrees instead of 1.30; rotated 20 degrees about x: 0.48).
+// whose histogram is ws.elevation_histogram already; without `sensor_frame` it does not count (its
+// origin lies on the ground). The sensor's beams lie on cones about its own axis and origin; a
+// cloud rotated away from the sensor's axes, or whose origin is not the sensor, smears them
+// (nuScenes frames in a vehicle frame: 0.67 degrees instead of 1.30; rotated 20 degrees about x:
+// 0.48).
 float clearest_beam_spacing(const Eigen::Matrix3f* rotations, const Eigen::Vector3f* origins,
                             const bool* refine_axes, std::size_t candidates, bool sensor_frame,
                             Workspace& ws) {
@@ -1101,26 +1160,28 @@ bool wedges_are_independent(const AreaGrid& grid, const std::vector<std::uint32_
 }
 
 // Steps 1-5 on the cloud in the working frame (sensor at the origin, the ground roughly level
-// ground_height_m below it), once the mount step has filled the elevation histogram.
+// ground_height_m below it). `beam_spacing()` gives the beam spacing once the polar pass is done
+// (which fills the elevation histogram when `histogram_in_polar_pass`).
+template <typename BeamSpacing>
 void segment_in_working_frame(const PointView& points, const EntryMap& map,
                               const PlaneFitParams& params, float ground_height_m,
-                              float estimated_beam_spacing_deg, int threads, Workspace& ws,
-                              SegmentationResult& result) {
+                              bool histogram_in_polar_pass, BeamSpacing&& beam_spacing, int threads,
+                              Workspace& ws, SegmentationResult& result) {
   const AreaGrid& grid = ws.grid;
   // Step 1: area division, then a counting sort by area.
   const ColumnGrid columns = ColumnGrid::make(params, grid.max_range_m());
   Clock::time_point mark = Clock::now();
   SegmentationResult::StepTimes& step_ms = result.step_ms;
-  assign_areas(points, map, grid, columns, threads, ws);
+  assign_areas(points, map, grid, columns, histogram_in_polar_pass, threads, ws);
   step_ms.areas_ms = since(mark);
   const bool copy_points = threads <= 1;
   sort_into_areas(points, map, grid.area_count(), copy_points, threads, ws);
   step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
-  // The column check's gap (step 5) needs the beam spacing (the mount step's) before the first
-  // area is labelled, and the fits need the ground prior.
-  result.beam_spacing_deg =
-      params.beam_spacing_deg > 0.f ? params.beam_spacing_deg : estimated_beam_spacing_deg;
+  // The column check's gap (step 5) needs the beam spacing before the first area is labelled, and
+  // the fits need the ground prior.
+  result.beam_spacing_deg = beam_spacing();
+  step_ms.beam_ms = since(mark);
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
   AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m(), ground_height_m};
   const Plane prior = estimate_ground_prior(ctx, grid, points, map, ws, threads);
@@ -1252,12 +1313,11 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   const Eigen::Matrix3f pose_rotation = pose.rotation();
   const SensorFrame sensor{pose.is_identity(), pose_rotation.transpose(), pose.translation()};
   const std::size_t mount_count =
-      sample_scan(points, map, sensor, grid.min_range_m(), grid.max_range_m(), ws);
-  result.step_ms.sample_ms = since(mark);
+      sample_mount_points(points, map, sensor, grid.min_range_m(), grid.max_range_m(), ws);
   // The up axis the configuration implies, in the sensor frame: the cloud frame's z.
   const Eigen::Vector3f configured_up = sensor.to_sensor.col(2);
   const detail::MountEstimate estimate = detail::estimate_mount(
-      ws.mount_points.view(0, mount_count), configured_up, params.sensor_height_m);
+      ws.mount_points.view(0, mount_count), configured_up, params.sensor_height_m, threads);
   ScanDiagnosis& d = result.diagnosis;
   d = ScanDiagnosis{};
   d.configured_height_m = params.sensor_height_m;
@@ -1290,13 +1350,21 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   if (transformed) transform_entries(points, map, rotation, shift, threads, ws.frame_points);
   result.step_ms.mount_ms = since(mark);
 
-  // The beam spacing, from the elevations about the sensor. Where the scan contradicts the
+  // The beam spacing, from the elevations about the sensor. In the sensor frame the polar pass
+  // fills their histogram; otherwise the sample is taken here. Where the scan contradicts the
   // configuration, the elevations are also taken as the other reading of it would have them: a
   // height overridden may be a frame whose origin is not the sensor (a base_link cloud: the sensor
   // sits the prior's height above the ground found), a tilt may be a cloud turned away from the
   // sensor's axes (then the levelled axes are the sensor's). The clearest beam structure wins.
-  float beam_spacing_deg = 0.f;
-  if (!(params.beam_spacing_deg > 0.f)) {
+  const bool estimate_beam = !(params.beam_spacing_deg > 0.f);
+  const bool histogram_in_polar_pass = estimate_beam && sensor.identity && !transformed;
+  const bool compare_readings = d.height_overridden || d.levelled;
+  if (estimate_beam && (!histogram_in_polar_pass || compare_readings))
+    sample_elevations(points, map, sensor, !histogram_in_polar_pass, ws);
+  result.step_ms.sample_ms = since(mark);
+  auto beam_spacing = [&]() -> float {
+    if (!estimate_beam) return params.beam_spacing_deg;
+    if (!compare_readings) return estimate_beam_spacing(ws.elevation_histogram.data()).spacing_deg;
     // An origin on the ground is no sensor's (a base_link frame), and seen from it the ground's
     // returns all pile up near 0 degrees, which no beam structure is.
     constexpr float kLowestSensor = 0.3f;  // m
@@ -1322,18 +1390,18 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
     if (d.height_overridden) add(sensor_axes, prior_sensor, false);
     if (d.levelled && origin_may_be_sensor) add(levelled_axes, origin, true);
     if (d.levelled && d.height_overridden) add(levelled_axes, prior_sensor, true);
-    beam_spacing_deg = clearest_beam_spacing(rotations, origins, refine_axes, candidates,
-                                             origin_may_be_sensor, ws);
-  }
-  result.step_ms.beam_ms = since(mark);
+    return clearest_beam_spacing(rotations, origins, refine_axes, candidates, origin_may_be_sensor,
+                                 ws);
+  };
 
   if (transformed) {
     const PointView working = PointView::packed(ws.frame_points.data(), map.entry_count);
     segment_in_working_frame(working, EntryMap{IndexSpan{}, map.entry_count}, params,
-                             d.used_height_m, beam_spacing_deg, threads, ws, result);
-  } else {
-    segment_in_working_frame(points, map, params, d.used_height_m, beam_spacing_deg, threads, ws,
+                             d.used_height_m, histogram_in_polar_pass, beam_spacing, threads, ws,
                              result);
+  } else {
+    segment_in_working_frame(points, map, params, d.used_height_m, histogram_in_polar_pass,
+                             beam_spacing, threads, ws, result);
   }
   diagnose(params, result, d);
 }

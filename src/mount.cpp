@@ -13,6 +13,7 @@
 #include <plane_ground/plane_fit_params.h>
 
 #include "mount.h"
+#include "parallel.h"
 
 namespace plane_ground {
 
@@ -180,7 +181,7 @@ Sides count_sides(const PointColumns& p, const Eigen::Vector3f& n, float d, floa
 }  // namespace
 
 MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& configured_up,
-                             float prior_height_m) {
+                             float prior_height_m, int threads) {
   MountEstimate estimate;
   const std::size_t n = points.size;
   // Fewer points than this fix no plane worth trusting.
@@ -206,11 +207,20 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   // in the band of the bonnets, 68 under them, against 43 on the road and none under it); facing
   // down it would put the sensor under the ground.
   constexpr std::int64_t kUnderWeight = 2;
+  // The hypotheses are listed first, scored on up to `threads` threads, then compared in list
+  // order: the same choice on any number of threads.
+  constexpr int kHeightBins = 200;  // 0.1 m bins over +-10 m
+  Eigen::Vector3f normals[kHeightBins + kHypotheses];
+  float offsets[kHeightBins + kHypotheses];
+  Sides scores[kHeightBins + kHypotheses];
+  int listed = 0;
+  auto consider = [&](const Eigen::Vector3f& normal, float d) {
+    normals[listed] = normal, offsets[listed++] = d;
+  };
   std::int64_t best = 0;
   Eigen::Vector3f best_up = configured_up;
   float best_d = 0.f;
-  auto consider = [&](const Eigen::Vector3f& normal, float d) {
-    const Sides sides = count_sides(points, normal, d, kBand);
+  auto compare = [&](const Eigen::Vector3f& normal, float d, const Sides& sides) {
     const std::int64_t facing_normal = static_cast<std::int64_t>(sides.in_band) -
                                        kUnderWeight * static_cast<std::int64_t>(sides.below);
     const std::int64_t facing_away = static_cast<std::int64_t>(sides.in_band) -
@@ -223,7 +233,6 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   // Level hypotheses first: a plane square to the configured up axis at each peak of the points'
   // heights along it. They find the ground of a level mount however little of the scan it is
   // (a crowded street: a tenth of the sample), whatever the height or the frame's origin.
-  constexpr int kHeightBins = 200;  // 0.1 m bins over +-10 m
   constexpr float kHeightBin = 0.1f, kLowestHeight = -10.f;
   std::uint32_t heights[kHeightBins] = {};
   for (std::size_t k = 0; k < n; ++k) {
@@ -256,6 +265,10 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
     if (std::fabs(normal.dot(configured_up)) < min_cos) continue;  // a wall or a steep face
     consider(normal, -normal.dot(a));
   }
+  parallel_for(listed, threads, [&](std::int64_t h) {
+    scores[h] = count_sides(points, normals[h], offsets[h], kBand);
+  });
+  for (int h = 0; h < listed; ++h) compare(normals[h], offsets[h], scores[h]);
   if (best < kMinInliers) return estimate;
   // Least squares on the inliers, in a narrowing band: the last fit sees little of the grass and
   // kerbs that lie within the first.

@@ -29,8 +29,9 @@ struct MountEstimate {
 /// Deterministic and allocation-free.
 /// @param configured_up the cloud frame's z axis in the sensor frame
 /// @param prior_height_m sensor_height_m, for which side of the ground the origin may be on
+/// @param threads the hypotheses' scoring runs on this many threads (same result on any number)
 MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& configured_up,
-                             float prior_height_m);
+                             float prior_height_m, int threads);
 
 /// Largest tilt of a ground plane from the sensor's z axis (or from -z) the estimate considers.
 constexpr float kMaxTiltDeg = 40.f;

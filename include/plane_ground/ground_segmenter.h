@@ -101,10 +101,11 @@ struct SegmentationResult {
   /// Wall time of each step of the call (milliseconds): where the time goes, for profiling
   /// (plane_ground_bench reports it). The only part of a result that varies from call to call.
   struct StepTimes {
-    double sample_ms = 0;  ///< the sample of the scan the mount estimate and the beam spacing
-                           ///< read, with its elevation histogram (what the polar pass did before)
-    double mount_ms = 0;   ///< the mount estimate (ground height and tilt) from the sample, and
-                           ///< the transform into the working frame when there is one
+    double mount_ms = 0;   ///< the mount estimate (ground height and tilt) from a few hundred
+                           ///< points, and the transform into the working frame when there is one
+    double sample_ms = 0;  ///< the beam spacing's sample of the scan, taken apart from the polar
+                           ///< pass only for a cloud not in the sensor frame or a mount the scan
+                           ///< contradicts (0 otherwise)
     double areas_ms = 0;   ///< step 1: polar conversion, area and column cell per point
     double sort_ms = 0;    ///< counting sort of the points into area order
     double beam_ms = 0;    ///< beam spacing from the elevation histogram (which the mount
