@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -98,6 +99,10 @@ void usage(std::ostream& out) {
          "  --threads N          OpenMP threads of the filters, 0 = all cores (default: the "
          "config's)\n"
          "  --shard I/N          only frames I, I+N, I+2N, ... of each sequence (sorted by name)\n"
+         "  --errors             after the table, where each method's errors lie: false ground "
+         "and\n"
+         "                       missed ground by class, range band and height above the local\n"
+         "                       plane (planefit: its area's plane; the baselines: none)\n"
          "  --json OUT.json      results as JSON (with sums, so shards merge exactly)\n"
          "  --csv OUT.csv        results as CSV\n"
          "  --merge A.json ...   combine shard JSONs into the figures of a single run\n"
@@ -124,6 +129,7 @@ struct Options {
   std::size_t shard_index = 0, shard_count = 1;
   std::string json, csv;
   std::vector<std::string> merge;
+  bool errors = false;  // --errors: the breakdown of false and missed ground
 };
 
 // --perturb LIST: names of the standard suite, comma-separated, or "all"; the suite's order,
@@ -198,6 +204,8 @@ Options parse(int argc, char** argv) {
           static_cast<std::size_t>(parse_int("--shard N", s.substr(slash + 1), 1, 1000000));
       o.shard_index = static_cast<std::size_t>(
           parse_int("--shard I", s.substr(0, slash), 0, static_cast<long>(o.shard_count) - 1));
+    } else if (a == "--errors") {
+      o.errors = true;
     } else if (a == "--json") {
       o.json = option_value(argc, argv, i);
     } else if (a == "--csv") {
@@ -216,6 +224,8 @@ Options parse(int argc, char** argv) {
   }
   if (merging && o.merge.empty()) throw UsageError("--merge needs at least one JSON file");
   if (merging && !o.root.empty()) throw UsageError("give either ROOT or --merge, not both");
+  if (merging && o.errors)
+    throw UsageError("--errors breaks a run's own frames down: the shard JSONs do not keep it");
   if (!merging && o.root.empty()) throw UsageError("no ROOT given");
   if (!o.config.empty() && o.methods.size() > 1)
     throw UsageError("--config holds one method's parameters: use it with a single --method");
@@ -336,6 +346,7 @@ struct Result {
   // Frames whose planefit ScanDiagnosis raised each warning (all_scan_warnings() order); empty for
   // the baselines, which have no diagnosis.
   std::vector<std::size_t> warning_frames;
+  ErrorBreakdown errors;  // with --errors (not written to JSON: a run's, not a shard's)
 
   bool has_counts() const {
     return no_ground_frames > 0 || std::any_of(warning_frames.begin(), warning_frames.end(),
@@ -345,6 +356,75 @@ struct Result {
   double ms_per_frame() const { return metrics.frames ? ms_sum / metrics.frames : 0.0; }
   double points_per_frame() const { return metrics.frames ? points_sum / metrics.frames : 0.0; }
 };
+
+// Each point's signed height above the plane of its area (m), in the frame the planes are in
+// (the filter's working frame); NaN for a point outside the area grid.
+void heights_above_planes(const PlaneFitGroundFilter<pcl::PointXYZ>& filter,
+                          const pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<float>& out) {
+  const SegmentationResult& r = filter.getResult();
+  const AreaGrid& grid = filter.getAreaGrid();
+  out.assign(cloud.size(), std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f p =
+        r.working_rotation * cloud[i].getVector3fMap() + r.working_translation;
+    const std::uint32_t area = grid.area_of(p.x(), p.y());
+    if (area < r.planes.size() && r.planes[area].usable())
+      out[i] = r.planes[area].signed_distance(p.x(), p.y(), p.z());
+  }
+}
+
+// The --errors breakdown of one result: the false ground and the missed ground, each by class (the
+// largest first, up to 8), by range band and by height above the local plane.
+void print_errors(const Result& r) {
+  const ErrorBreakdown& e = r.errors;
+  const std::string preset_name = r.sequence.substr(0, r.sequence.find('/'));
+  const LabelPreset preset = parse_label_preset(preset_name);
+  std::printf("\nerrors: %s %s%s%s\n", r.sequence.c_str(), r.method.c_str(),
+              r.perturbation.empty() ? "" : " ", r.perturbation.c_str());
+  auto band = [](const std::vector<float>& edges, std::size_t b) {
+    char text[48];
+    if (b + 1 >= edges.size())
+      std::snprintf(text, sizeof text, "no plane");
+    else if (std::isinf(edges[b]))
+      std::snprintf(text, sizeof text, "< %g", static_cast<double>(edges[b + 1]));
+    else if (std::isinf(edges[b + 1]))
+      std::snprintf(text, sizeof text, ">= %g", static_cast<double>(edges[b]));
+    else
+      std::snprintf(text, sizeof text, "%g..%g", static_cast<double>(edges[b]),
+                    static_cast<double>(edges[b + 1]));
+    return std::string(text);
+  };
+  auto side = [&](const char* what, std::uint64_t total,
+                  const std::map<std::uint32_t, std::uint64_t>& by_class,
+                  const std::vector<std::uint64_t>& by_range,
+                  const std::vector<std::uint64_t>& by_height) {
+    std::printf("  %s: %llu points\n", what, static_cast<unsigned long long>(total));
+    if (total == 0) return;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> classes;
+    for (const auto& [label, count] : by_class) classes.emplace_back(count, label);
+    std::sort(classes.begin(), classes.end(), [](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first > b.first : a.second < b.second;
+    });
+    std::printf("    by class:");
+    for (std::size_t k = 0; k < classes.size() && k < 8; ++k)
+      std::printf(" %s %llu%s", class_name(classes[k].second, preset).c_str(),
+                  static_cast<unsigned long long>(classes[k].first),
+                  k + 1 < std::min<std::size_t>(classes.size(), 8) ? "," : "");
+    std::printf("\n    by range (m):");
+    for (std::size_t b = 0; b < by_range.size(); ++b)
+      std::printf(" %s %llu%s", band(ErrorBreakdown::range_edges(), b).c_str(),
+                  static_cast<unsigned long long>(by_range[b]), b + 1 < by_range.size() ? "," : "");
+    std::printf("\n    by height above the local plane (m):");
+    for (std::size_t b = 0; b < by_height.size(); ++b)
+      if (by_height[b] > 0)
+        std::printf(" %s %llu;", band(ErrorBreakdown::height_edges(), b).c_str(),
+                    static_cast<unsigned long long>(by_height[b]));
+    std::printf("\n");
+  };
+  side("false ground", e.false_ground, e.false_ground_by_class, e.false_ground_by_range,
+       e.false_ground_by_height);
+  side("missed ground", e.missed, e.missed_by_class, e.missed_by_range, e.missed_by_height);
+}
 
 std::string json_string(const std::string& s) {
   std::string out = "\"";
@@ -556,6 +636,7 @@ std::vector<Result> evaluate(const Options& o) {
     std::vector<float> points, perturbed;  // x, y, z of the frame's returns, padding dropped
     std::vector<std::uint32_t> point_labels, labels;
     std::vector<std::uint8_t> predicted;
+    std::vector<float> heights;  // --errors: each point's height above its area's plane (m)
     pcl::Indices ground;
     for (const fs::path& scan_path : frames[q]) {
       const fs::path label_path = seq.dir / "labels" / (scan_path.stem().string() + ".label");
@@ -608,11 +689,17 @@ std::vector<Result> evaluate(const Options& o) {
           result.ms_sum += ms;
           result.points_sum += static_cast<double>(cloud->size());
           if (ground.empty()) ++result.no_ground_frames;
-          if (const auto* planefit =
-                  dynamic_cast<const PlaneFitGroundFilter<pcl::PointXYZ>*>(method.filter.get())) {
+          const auto* planefit =
+              dynamic_cast<const PlaneFitGroundFilter<pcl::PointXYZ>*>(method.filter.get());
+          if (planefit) {
             const ScanDiagnosis& diagnosis = planefit->getDiagnostics();
             for (std::size_t k = 0; k < all_scan_warnings().size(); ++k)
               if (diagnosis.has(all_scan_warnings()[k])) ++result.warning_frames[k];
+          }
+          if (o.errors) {
+            if (planefit) heights_above_planes(*planefit, *cloud, heights);
+            result.errors.add(view, predicted, labels, seq.preset, o.rule, nominal,
+                              planefit ? &heights : nullptr);
           }
         }
       }
@@ -744,6 +831,8 @@ int run(const Options& o) {
   EvaluationRule rule = o.rule;
   const std::vector<Result> results = o.merge.empty() ? evaluate(o) : merge(o.merge, rule);
   print_table(rule, results);
+  if (o.errors)
+    for (const Result& r : results) print_errors(r);
   if (!o.json.empty()) write_json(o.json, rule, results);
   if (!o.csv.empty()) write_csv(o.csv, rule, results);
   return 0;

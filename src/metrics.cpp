@@ -1,5 +1,7 @@
 #include <plane_ground/metrics.h>
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace plane_ground {
@@ -195,6 +197,162 @@ MeanMetrics& MeanMetrics::operator+=(const MeanMetrics& other) {
   f1_sum += other.f1_sum;
   accuracy_sum += other.accuracy_sum;
   frames += other.frames;
+  return *this;
+}
+
+std::string class_name(std::uint32_t label, LabelPreset preset) {
+  // SemanticKITTI's and nuScenes-lidarseg's class names (their own label definitions).
+  static const std::map<std::uint32_t, const char*> kitti{{0, "unlabeled"},
+                                                          {1, "outlier"},
+                                                          {10, "car"},
+                                                          {11, "bicycle"},
+                                                          {13, "bus"},
+                                                          {15, "motorcycle"},
+                                                          {16, "on-rails"},
+                                                          {18, "truck"},
+                                                          {20, "other-vehicle"},
+                                                          {30, "person"},
+                                                          {31, "bicyclist"},
+                                                          {32, "motorcyclist"},
+                                                          {40, "road"},
+                                                          {44, "parking"},
+                                                          {48, "sidewalk"},
+                                                          {49, "other-ground"},
+                                                          {50, "building"},
+                                                          {51, "fence"},
+                                                          {52, "other-structure"},
+                                                          {60, "lane-marking"},
+                                                          {70, "vegetation"},
+                                                          {71, "trunk"},
+                                                          {72, "terrain"},
+                                                          {80, "pole"},
+                                                          {81, "traffic-sign"},
+                                                          {99, "other-object"},
+                                                          {252, "moving-car"},
+                                                          {253, "moving-bicyclist"},
+                                                          {254, "moving-person"},
+                                                          {255, "moving-motorcyclist"},
+                                                          {256, "moving-on-rails"},
+                                                          {257, "moving-bus"},
+                                                          {258, "moving-truck"},
+                                                          {259, "moving-other-vehicle"}};
+  static const char* const nuscenes[] = {"noise",
+                                         "animal",
+                                         "adult",
+                                         "child",
+                                         "construction_worker",
+                                         "personal_mobility",
+                                         "police_officer",
+                                         "stroller",
+                                         "wheelchair",
+                                         "barrier",
+                                         "debris",
+                                         "pushable_pullable",
+                                         "trafficcone",
+                                         "bicycle_rack",
+                                         "bicycle",
+                                         "bus.bendy",
+                                         "bus.rigid",
+                                         "car",
+                                         "construction",
+                                         "emergency.ambulance",
+                                         "emergency.police",
+                                         "motorcycle",
+                                         "trailer",
+                                         "truck",
+                                         "driveable_surface",
+                                         "other_flat",
+                                         "sidewalk",
+                                         "terrain",
+                                         "manmade",
+                                         "static_other",
+                                         "vegetation",
+                                         "ego_vehicle"};
+  if (preset == LabelPreset::kSemanticKitti) {
+    const auto it = kitti.find(label);
+    if (it != kitti.end()) return it->second;
+  } else if (preset == LabelPreset::kNuScenes) {
+    if (label < sizeof nuscenes / sizeof nuscenes[0]) return nuscenes[label];
+  }
+  return "class " + std::to_string(label);
+}
+
+const std::vector<float>& ErrorBreakdown::range_edges() {
+  static const std::vector<float> edges{
+      0.f, 5.f, 10.f, 20.f, 30.f, 50.f, std::numeric_limits<float>::infinity()};
+  return edges;
+}
+
+const std::vector<float>& ErrorBreakdown::height_edges() {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  static const std::vector<float> edges{-kInf, -0.5f, -0.2f, 0.f, 0.1f,
+                                        0.2f,  0.3f,  0.5f,  1.f, kInf};
+  return edges;
+}
+
+ErrorBreakdown::ErrorBreakdown()
+    : false_ground_by_range(range_edges().size() - 1),
+      missed_by_range(range_edges().size() - 1),
+      false_ground_by_height(height_edges().size()),
+      missed_by_height(height_edges().size()) {}
+
+namespace {
+// The band [edges[i], edges[i + 1]) holding v; edges.size() - 1 (one past the bands) for NaN.
+std::size_t band_of(const std::vector<float>& edges, float v) {
+  if (!(v == v)) return edges.size() - 1;
+  std::size_t band = 0;
+  while (band + 2 < edges.size() && v >= edges[band + 1]) ++band;
+  return band;
+}
+}  // namespace
+
+void ErrorBreakdown::add(const PointView& points, const std::vector<std::uint8_t>& predicted_ground,
+                         const std::vector<std::uint32_t>& labels, LabelPreset preset,
+                         EvaluationRule rule, float sensor_height_m,
+                         const std::vector<float>* height_above_plane) {
+  if (predicted_ground.size() != points.size() || labels.size() != points.size() ||
+      (height_above_plane && height_above_plane->size() != points.size()))
+    throw std::invalid_argument("ErrorBreakdown::add: " + std::to_string(points.size()) +
+                                " points, " + std::to_string(predicted_ground.size()) +
+                                " predictions and " + std::to_string(labels.size()) +
+                                " labels must match (and the heights, if given)");
+  const float no_height = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const float* p = points.xyz(i);
+    if (p[0] == 0.f && p[1] == 0.f && p[2] == 0.f) continue;  // padding, as score_frame()
+    const Truth truth = ground_truth(labels[i], preset, rule, p[2], sensor_height_m);
+    if (truth == Truth::kIgnored) continue;
+    const bool predicted = predicted_ground[i] != 0;
+    const bool is_ground = truth == Truth::kGround;
+    if (predicted == is_ground) continue;
+    const std::size_t range = band_of(range_edges(), std::hypot(p[0], p[1]));
+    const std::size_t height =
+        band_of(height_edges(), height_above_plane ? (*height_above_plane)[i] : no_height);
+    if (predicted) {
+      ++false_ground, ++false_ground_by_class[labels[i]];
+      if (range < false_ground_by_range.size()) ++false_ground_by_range[range];
+      ++false_ground_by_height[height];
+    } else {
+      ++missed, ++missed_by_class[labels[i]];
+      if (range < missed_by_range.size()) ++missed_by_range[range];
+      ++missed_by_height[height];
+    }
+  }
+}
+
+ErrorBreakdown& ErrorBreakdown::operator+=(const ErrorBreakdown& other) {
+  for (const auto& [label, count] : other.false_ground_by_class)
+    false_ground_by_class[label] += count;
+  for (const auto& [label, count] : other.missed_by_class) missed_by_class[label] += count;
+  for (std::size_t b = 0; b < false_ground_by_range.size(); ++b) {
+    false_ground_by_range[b] += other.false_ground_by_range[b];
+    missed_by_range[b] += other.missed_by_range[b];
+  }
+  for (std::size_t b = 0; b < false_ground_by_height.size(); ++b) {
+    false_ground_by_height[b] += other.false_ground_by_height[b];
+    missed_by_height[b] += other.missed_by_height[b];
+  }
+  false_ground += other.false_ground, missed += other.missed;
   return *this;
 }
 

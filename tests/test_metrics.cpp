@@ -1,5 +1,7 @@
 // Metrics against confusion counts worked out by hand, for every preset and both rules.
 #include <cstdint>
+#include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -199,3 +201,55 @@ TEST(Metrics, MismatchedSizesAreAnError) {
 }
 
 }  // namespace
+
+// --errors' breakdown: false and missed ground by class, range band and height band, ignored
+// classes and padding left out as score_frame() leaves them.
+TEST(ErrorBreakdown, CountsEachErrorInItsClassRangeAndHeightBand) {
+  using plane_ground::ErrorBreakdown;
+  // x, y, z: ranges 3, 7, 15, 60 m, a padding point, an ignored (vegetation) point.
+  const std::vector<float> xyz{3.f,  0.f, -1.f, 0.f, 7.f, -1.f, 15.f, 0.f, -1.f,
+                               60.f, 0.f, -1.f, 0.f, 0.f, 0.f,  8.f,  0.f, -1.f};
+  const plane_ground::PointView view = plane_ground::PointView::packed(xyz.data(), 6);
+  // fence called ground (false ground), road missed, car right, terrain missed, padding,
+  // vegetation.
+  const std::vector<std::uint32_t> labels{51, 40, 10, 72, 51, 70};
+  const std::vector<std::uint8_t> predicted{1, 0, 0, 0, 1, 1};
+  const std::vector<float> heights{0.05f, 0.25f, 2.f, std::numeric_limits<float>::quiet_NaN(),
+                                   0.f,   0.f};
+  ErrorBreakdown e;
+  e.add(view, predicted, labels, plane_ground::LabelPreset::kSemanticKitti,
+        plane_ground::EvaluationRule::kPatchworkPlusPlus, 1.73f, &heights);
+  EXPECT_EQ(e.false_ground, 1u);
+  EXPECT_EQ(e.missed, 2u);
+  EXPECT_EQ(e.false_ground_by_class.at(51), 1u);
+  EXPECT_EQ(e.missed_by_class.at(40), 1u);
+  EXPECT_EQ(e.missed_by_class.at(72), 1u);
+  EXPECT_EQ(e.false_ground_by_range[0], 1u);   // 3 m: [0, 5)
+  EXPECT_EQ(e.missed_by_range[1], 1u);         // 7 m: [5, 10)
+  EXPECT_EQ(e.missed_by_range[5], 1u);         // 60 m: [50, inf)
+  EXPECT_EQ(e.false_ground_by_height[3], 1u);  // 0.05 m: [0, 0.1)
+  EXPECT_EQ(e.missed_by_height[5], 1u);        // 0.25 m: [0.2, 0.3)
+  EXPECT_EQ(e.missed_by_height.back(), 1u);    // NaN: no plane
+  // Without heights every error lands in the last ("no plane") band; += adds up.
+  ErrorBreakdown without;
+  without.add(view, predicted, labels, plane_ground::LabelPreset::kSemanticKitti,
+              plane_ground::EvaluationRule::kPatchworkPlusPlus, 1.73f, nullptr);
+  EXPECT_EQ(without.false_ground_by_height.back(), 1u);
+  e += without;
+  EXPECT_EQ(e.false_ground, 2u);
+  EXPECT_EQ(e.missed_by_class.at(72), 2u);
+  const std::vector<float> short_heights(2, 0.f);
+  EXPECT_THROW(e.add(view, predicted, labels, plane_ground::LabelPreset::kSemanticKitti,
+                     plane_ground::EvaluationRule::kPatchworkPlusPlus, 1.73f, &short_heights),
+               std::invalid_argument);
+}
+
+TEST(ErrorBreakdown, ClassNames) {
+  using plane_ground::class_name;
+  EXPECT_EQ(class_name(51, plane_ground::LabelPreset::kSemanticKitti), "fence");
+  EXPECT_EQ(class_name(72, plane_ground::LabelPreset::kSemanticKitti), "terrain");
+  EXPECT_EQ(class_name(27, plane_ground::LabelPreset::kNuScenes), "terrain");
+  EXPECT_EQ(class_name(30, plane_ground::LabelPreset::kNuScenes), "vegetation");
+  EXPECT_EQ(class_name(31, plane_ground::LabelPreset::kNuScenes), "ego_vehicle");
+  EXPECT_EQ(class_name(37, plane_ground::LabelPreset::kNuScenes), "class 37");
+}

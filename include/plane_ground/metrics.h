@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,36 @@ struct MeanMetrics {
   double recall() const { return frames ? recall_sum / static_cast<double>(frames) : 0.0; }
   double f1() const { return frames ? f1_sum / static_cast<double>(frames) : 0.0; }
   double accuracy() const { return frames ? accuracy_sum / static_cast<double>(frames) : 0.0; }
+};
+
+/// The name of a semantic class of a preset ("fence", "terrain", ...; "class N" when unknown).
+std::string class_name(std::uint32_t label, LabelPreset preset);
+
+/// Where a method's errors lie: false ground (non-ground points it called ground) and missed
+/// ground (ground points it did not), by class, by horizontal range band and by height above the
+/// local ground plane, as plane_ground_eval --errors prints them. Counts points, summed over
+/// frames, under the same rule as score_frame() (ignored classes are left out).
+struct ErrorBreakdown {
+  /// Range bands (m): [0, 5), [5, 10), [10, 20), [20, 30), [30, 50), [50, inf).
+  static const std::vector<float>& range_edges();
+  /// Height bands above the local plane (m): below -0.5, [-0.5, -0.2), [-0.2, 0), [0, 0.1),
+  /// [0.1, 0.2), [0.2, 0.3), [0.3, 0.5), [0.5, 1), 1 and above; then one band for points without
+  /// a plane (no heights given, or NaN).
+  static const std::vector<float>& height_edges();
+
+  std::map<std::uint32_t, std::uint64_t> false_ground_by_class, missed_by_class;
+  std::vector<std::uint64_t> false_ground_by_range, missed_by_range;    ///< one per range band
+  std::vector<std::uint64_t> false_ground_by_height, missed_by_height;  ///< one per height band
+  std::uint64_t false_ground = 0, missed = 0;
+
+  ErrorBreakdown();
+  /// Adds one frame. `height_above_plane` (metres, one per point; may be null) is each point's
+  /// signed height above the plane of its area; the range is hypot(x, y) of `points`.
+  /// @throws std::invalid_argument if the sizes differ.
+  void add(const PointView& points, const std::vector<std::uint8_t>& predicted_ground,
+           const std::vector<std::uint32_t>& labels, LabelPreset preset, EvaluationRule rule,
+           float sensor_height_m, const std::vector<float>* height_above_plane);
+  ErrorBreakdown& operator+=(const ErrorBreakdown& other);
 };
 
 }  // namespace plane_ground
