@@ -240,6 +240,32 @@ void lookup_areas(const AreaGrid& grid, const RingTable& table, const float* ran
   lookup_areas_scalar(grid, range, turns, finite, 0, n, area_ids);
 }
 
+// The elevations (degrees, as seen from the origin) of points [0, n) of columns into the beam
+// spacing's histogram (ElevationBins), as a vector loop for the bins, then the increments. Only
+// beyond 5 m (nearer returns are skewed by the lasers' offsets from the sensor origin) and finite
+// (NaN takes no bin); the ratio is taken on 1 elsewhere, so no lane divides by zero or overflows
+// the cast.
+PLANE_GROUND_VECTOR_CLONES
+void add_elevations(const float* x, const float* y, const float* z, std::size_t n,
+                    std::uint32_t* histogram) {
+  using B = ElevationBins;
+  constexpr std::size_t kChunk = 256;
+  int bins[kChunk];
+  for (std::size_t first = 0; first < n; first += kChunk) {
+    const std::size_t m = std::min(kChunk, n - first);
+    for (std::size_t k = 0; k < m; ++k) {
+      const float px = x[first + k], py = y[first + k], pz = z[first + k];
+      const float r = std::sqrt(px * px + py * py);
+      const bool use = (r > 5.f) & (r <= std::numeric_limits<float>::max());
+      const float elevation_deg = detail::atan_fast(use ? pz / r : 0.f) * (1.f / kDegToRad);
+      const float bin = (elevation_deg - B::kLowestDeg) / B::kBinDeg;
+      bins[k] = use ? static_cast<int>(bin) : -1;
+    }
+    for (std::size_t k = 0; k < m; ++k)
+      if (bins[k] >= 0 && bins[k] < B::kBins) ++histogram[bins[k]];
+  }
+}
+
 // One block of step 1 (at most kBlock entries from `first`): coordinates gathered into columns,
 // then a vector loop for the polar conversion and columns, then the areas' table lookups. With a
 // `histogram`, the block's entries at multiples of `stride` are added to it (ElevationBins), from
@@ -271,25 +297,14 @@ void polar_block(const PointView& points, const EntryMap& map, std::size_t first
   }
   lookup_areas(grid, rings, range, turns, finite, n, area_ids);
   if (histogram == nullptr) return;
-  // The sampled entries' elevations as a vector loop; the increments follow.
-  using B = ElevationBins;
-  float sampled_range[kBlock], sampled_z[kBlock];
-  int bins[kBlock];
+  // The sampled entries (non-finite ones as NaN, which no bin takes), then their elevations.
+  float sampled_x[kBlock], sampled_y[kBlock], sampled_z[kBlock];
   std::size_t m = 0;
-  for (std::size_t i = (stride - first % stride) % stride; i < n; i += stride, ++m)
-    sampled_range[m] = range[i], sampled_z[m] = z[i];
-  for (std::size_t k = 0; k < m; ++k) {
-    const float r = sampled_range[k], height = sampled_z[k];
-    // Only beyond 5 m (nearer returns are skewed by the lasers' offsets from the sensor origin)
-    // and finite (non-finite entries have range 0). The ratio is taken on 1 elsewhere, so no lane
-    // divides by zero or overflows the cast.
-    const bool use = (r > 5.f) & (r <= std::numeric_limits<float>::max());
-    const float elevation_deg = detail::atan_fast(use ? height / r : 0.f) * (1.f / kDegToRad);
-    const float bin = (elevation_deg - B::kLowestDeg) / B::kBinDeg;
-    bins[k] = use ? static_cast<int>(bin) : -1;
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = (stride - first % stride) % stride; i < n; i += stride, ++m) {
+    sampled_x[m] = finite[i] ? x[i] : kNaN, sampled_y[m] = y[i], sampled_z[m] = z[i];
   }
-  for (std::size_t k = 0; k < m; ++k)
-    if (bins[k] >= 0 && bins[k] < B::kBins) ++histogram[bins[k]];
+  add_elevations(sampled_x, sampled_y, sampled_z, m, histogram);
 }
 
 // Step 1 over every entry; with `with_histogram`, the beam spacing's elevation histogram into
@@ -328,49 +343,7 @@ struct SensorFrame {
   Eigen::Vector3f origin;
 };
 
-// What estimate_beam_spacing() (below) reads off an elevation histogram.
-struct BeamStructure {
-  float spacing_deg = 0.f;
-  int separated_peaks = 0;  // neighbouring peaks with a valley between them: how clear it is
-};
-BeamStructure estimate_beam_spacing(const std::uint32_t* histogram);
-
-// One sampled point's elevation (degrees, as seen from the origin) into the beam spacing's
-// histogram (ElevationBins). Only beyond 5 m: nearer returns are skewed by the lasers' offsets from
-// the sensor origin.
-void add_elevation(float x, float y, float z, std::uint32_t* histogram) {
-  using B = ElevationBins;
-  const float r = std::sqrt(x * x + y * y);
-  if (r > 5.f && r <= std::numeric_limits<float>::max()) {
-    const float elevation_deg = detail::atan_fast(z / r) * (1.f / kDegToRad);
-    const float bin = (elevation_deg - B::kLowestDeg) / B::kBinDeg;
-    const int b = static_cast<int>(bin);  // |bin| < 1400: in range
-    if (b >= 0 && b < B::kBins) ++histogram[b];
-  }
-}
-
-// The same for points [0, n) of columns, as a vector loop for the bins (the ratio is taken on 1
-// where a point is not used, so no lane divides by zero), then the increments.
-PLANE_GROUND_VECTOR_CLONES
-void add_elevations(const float* x, const float* y, const float* z, std::size_t n,
-                    std::uint32_t* histogram) {
-  using B = ElevationBins;
-  constexpr std::size_t kChunk = 256;
-  int bins[kChunk];
-  for (std::size_t first = 0; first < n; first += kChunk) {
-    const std::size_t m = std::min(kChunk, n - first);
-    for (std::size_t k = 0; k < m; ++k) {
-      const float px = x[first + k], py = y[first + k], pz = z[first + k];
-      const float r = std::sqrt(px * px + py * py);
-      const bool use = (r > 5.f) & (r <= std::numeric_limits<float>::max());
-      const float elevation_deg = detail::atan_fast(use ? pz / r : 0.f) * (1.f / kDegToRad);
-      const float bin = (elevation_deg - B::kLowestDeg) / B::kBinDeg;
-      bins[k] = use ? static_cast<int>(bin) : -1;
-    }
-    for (std::size_t k = 0; k < m; ++k)
-      if (bins[k] >= 0 && bins[k] < B::kBins) ++histogram[bins[k]];
-  }
-}
+float estimate_beam_spacing(const std::uint32_t* histogram);  // below
 
 // The points the mount estimate fits (ws.mount_points), in the sensor frame (about the sensor,
 // whatever frame the cloud is in): about kMountPoints entries evenly spread through the entry list,
@@ -469,24 +442,29 @@ double histogram_blur(const std::uint32_t* histogram) {
 float clearest_beam_spacing(const Eigen::Matrix3f* rotations, const Eigen::Vector3f* origins,
                             const bool* refine_axes, std::size_t candidates, bool sensor_frame,
                             Workspace& ws) {
-  BeamStructure best;
+  float best = 0.f;
   double best_blur = std::numeric_limits<double>::infinity();
   if (sensor_frame) {
     best = estimate_beam_spacing(ws.elevation_histogram.data());
-    if (candidates <= 1) return best.spacing_deg;
+    if (candidates <= 1) return best;
     best_blur = histogram_blur(ws.elevation_histogram.data());
   }
   const float *x = ws.elevation_sample.x.data(), *y = ws.elevation_sample.y.data(),
               *z = ws.elevation_sample.z.data();
   std::uint32_t histogram[ElevationBins::kBins];
-  // The histogram of every `step`-th sample point seen with `rotation` about `origin`.
+  // The histogram of every `step`-th sample point seen with `rotation` about `origin`, a block of
+  // points at a time.
   auto fill = [&](const Eigen::Matrix3f& rotation, const Eigen::Vector3f& origin,
                   std::size_t step) {
     std::fill(histogram, histogram + ElevationBins::kBins, 0u);
+    float qx[kBlock], qy[kBlock], qz[kBlock];
+    std::size_t m = 0;
     for (std::size_t k = 0; k < ws.elevation_sample_size; k += step) {
       const Eigen::Vector3f q = rotation * (Eigen::Vector3f(x[k], y[k], z[k]) - origin);
-      add_elevation(q.x(), q.y(), q.z(), histogram);
+      qx[m] = q.x(), qy[m] = q.y(), qz[m++] = q.z();
+      if (m == kBlock) add_elevations(qx, qy, qz, m, histogram), m = 0;
     }
+    add_elevations(qx, qy, qz, m, histogram);
   };
   for (std::size_t c = 1; c < candidates; ++c) {
     Eigen::Matrix3f rotation = rotations[c];
@@ -519,7 +497,7 @@ float clearest_beam_spacing(const Eigen::Matrix3f* rotations, const Eigen::Vecto
     const double blur = histogram_blur(histogram);
     if (blur < best_blur) best = estimate_beam_spacing(histogram), best_blur = blur;
   }
-  return best.spacing_deg;
+  return best;
 }
 
 // Every entry's point in the working frame (p_working = rotation p + shift), packed 3 floats per
@@ -953,7 +931,7 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
 // spacing. A few thousand returns beyond 5 m suffice (nearer ones are skewed by the lasers' offsets
 // from the sensor origin). 0 when the scan shows no beam structure (fewer than half of the
 // neighbouring peaks separated by a valley under half their height).
-BeamStructure estimate_beam_spacing(const std::uint32_t* histogram) {
+float estimate_beam_spacing(const std::uint32_t* histogram) {
   using B = ElevationBins;
   constexpr float kBinDeg = B::kBinDeg;
   constexpr int kBins = B::kBins;
@@ -967,7 +945,7 @@ BeamStructure estimate_beam_spacing(const std::uint32_t* histogram) {
     smooth[i] = previous + 2.f * static_cast<float>(histogram[i]) + next;
     if (smooth[i] > 0.f) occupied_sum += smooth[i], ++occupied;
   }
-  if (occupied == 0) return {};
+  if (occupied == 0) return 0.f;
   const float floor = 0.5f * occupied_sum / static_cast<float>(occupied);
   constexpr int kHalfWindow = 2;
   float spacing[kBins];
@@ -987,9 +965,9 @@ BeamStructure estimate_beam_spacing(const std::uint32_t* histogram) {
     }
     last_peak = i;
   }
-  if (peaks < 3 || 2 * separated < peaks) return {0.f, separated};
+  if (peaks < 3 || 2 * separated < peaks) return 0.f;
   std::nth_element(spacing, spacing + peaks / 2, spacing + peaks);
-  return {spacing[peaks / 2], separated};
+  return spacing[peaks / 2];
 }
 
 // An area's labels written to its entries: labels[entries[k]] = point_label[k]. Scans come beam
@@ -1364,7 +1342,7 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   result.step_ms.sample_ms = since(mark);
   auto beam_spacing = [&]() -> float {
     if (!estimate_beam) return params.beam_spacing_deg;
-    if (!compare_readings) return estimate_beam_spacing(ws.elevation_histogram.data()).spacing_deg;
+    if (!compare_readings) return estimate_beam_spacing(ws.elevation_histogram.data());
     // An origin on the ground is no sensor's (a base_link frame), and seen from it the ground's
     // returns all pile up near 0 degrees, which no beam structure is.
     constexpr float kLowestSensor = 0.3f;  // m
