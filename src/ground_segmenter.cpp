@@ -1015,6 +1015,34 @@ std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, const Poi
   return above;
 }
 
+// The column grid's cells an area's points span (its box of range bins x azimuth bins; areas never
+// wrap around azimuth 0) and each point's cell in it, into scratch.point_cell: the column check and
+// slope following both work on this box, a few thousand cells in the thread's cache.
+struct CellBox {
+  std::uint32_t radial_min = 0, azimuth_min = 0, width = 0, rows = 0;
+  std::size_t size() const { return static_cast<std::size_t>(rows) * width; }
+};
+
+PLANE_GROUND_VECTOR_CLONES
+CellBox area_cells(const std::uint32_t* cells, std::uint32_t n, AreaScratch& scratch) {
+  // Branch-free minima and maxima.
+  std::uint32_t radial_min = 0xFFFF, radial_max = 0, azimuth_min = 0xFFFF, azimuth_max = 0;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t radial = cells[k] >> 16, azimuth = cells[k] & 0xFFFF;
+    radial_min = std::min(radial_min, radial), radial_max = std::max(radial_max, radial);
+    azimuth_min = std::min(azimuth_min, azimuth), azimuth_max = std::max(azimuth_max, azimuth);
+  }
+  const CellBox box{radial_min, azimuth_min, azimuth_max - azimuth_min + 1,
+                    radial_max - radial_min + 1};
+  // Each point's cell in the box, once, as a vector loop: the loops that use it are a load or a
+  // store at a time.
+  if (scratch.point_cell.size() < n) scratch.point_cell.resize(n);
+  std::uint32_t* local = scratch.point_cell.data();
+  for (std::uint32_t k = 0; k < n; ++k)
+    local[k] = ((cells[k] >> 16) - radial_min) * box.width + ((cells[k] & 0xFFFF) - azimuth_min);
+  return box;
+}
+
 // Step 5 for one area, right after its fit and heights: a point is ground when it lies within the
 // distance threshold above the area's plane, not deeper below it than max_depth_below_m, and
 // (column check) not at the foot of a vertical structure: a wall's or a tyre's lowest returns lie
@@ -1023,44 +1051,27 @@ std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, const Poi
 // columns are gathered per area, on a grid covering the bins the area's points span (a few thousand
 // cells, in the thread's cache), never across areas. Writes the labels of the area's entries.
 PLANE_GROUND_VECTOR_CLONES
-void label_area(const AreaContext& ctx, const PointColumns& area, std::uint32_t begin,
-                std::uint32_t end, std::uint32_t heights_above, float gap_per_metre,
-                const Workspace& ws, AreaScratch& scratch, std::uint8_t* labels) {
+void label_area(const AreaContext& ctx, const PointColumns& area, const CellBox& box,
+                bool check_columns, float gap_per_metre, AreaScratch& scratch) {
   const PlaneFitParams& prm = ctx.params;
   // Indexed from the area's first position.
-  const std::uint32_t n = end - begin;
+  const auto n = static_cast<std::uint32_t>(area.size);
   const float* heights = scratch.plane_height.data();
-  const std::uint32_t* entries = ws.groups.entries.data() + begin;
   const float threshold = prm.distance_threshold_m, depth = -prm.max_depth_below_m;
   if (scratch.point_label.size() < n) scratch.point_label.resize(n);
   std::uint8_t* point_label = scratch.point_label.data();
   // Without a height in any column, every column's floor is infinite: the check passes.
-  if (!prm.enable_column_check || heights_above == 0) {
+  if (!check_columns) {
     for (std::uint32_t k = 0; k < n; ++k)
       point_label[k] = (heights[k] < threshold) & (heights[k] > depth);
-    scatter_labels(entries, point_label, n, labels);
     return;
   }
-  const std::uint32_t* cells = ws.area_column.data() + begin;
-  // The bins the area spans (branch-free minima and maxima).
-  std::uint32_t radial_min = 0xFFFF, radial_max = 0, azimuth_min = 0xFFFF, azimuth_max = 0;
-  for (std::uint32_t k = 0; k < n; ++k) {
-    const std::uint32_t radial = cells[k] >> 16, azimuth = cells[k] & 0xFFFF;
-    radial_min = std::min(radial_min, radial), radial_max = std::max(radial_max, radial);
-    azimuth_min = std::min(azimuth_min, azimuth), azimuth_max = std::max(azimuth_max, azimuth);
-  }
-  const std::uint32_t width = azimuth_max - azimuth_min + 1;
-  const std::size_t size = static_cast<std::size_t>(radial_max - radial_min + 1) * width;
+  const std::size_t size = box.size();
   if (scratch.column_floor.size() < size) scratch.column_floor.resize(size);
   float* floor = scratch.column_floor.data();
   constexpr float kNone = std::numeric_limits<float>::infinity();
   std::fill(floor, floor + size, kNone);
-  // Each point's cell in the area's grid, once, as a vector loop: the two loops that use it below
-  // are a load or a store at a time.
-  if (scratch.point_cell.size() < n) scratch.point_cell.resize(n);
-  std::uint32_t* local = scratch.point_cell.data();
-  for (std::uint32_t k = 0; k < n; ++k)
-    local[k] = ((cells[k] >> 16) - radial_min) * width + ((cells[k] & 0xFFFF) - azimuth_min);
+  const std::uint32_t* local = scratch.point_cell.data();
   // The lowest height above the threshold (and under the cap) in each column. Neighbouring
   // entries often share a column, so one pass in order would wait on each update's store before
   // the next load; the area's four quarters are taken in turn instead (a minimum in any order is
@@ -1093,7 +1104,170 @@ void label_area(const AreaContext& ctx, const PointColumns& area, std::uint32_t 
     const float gap = std::max(min_gap, gap_per_metre * std::sqrt(x[k] * x[k] + y[k] * y[k]));
     point_label[k] = (height < threshold) & (height > depth) & (column_floor[k] - height >= gap);
   }
-  scatter_labels(entries, point_label, n, labels);
+}
+
+// The azimuth bins of the column grid whose centres lie in sector `sector` of a ring of `sectors`:
+// [first, end). Every bin has exactly one owner per ring, whatever the layout.
+std::pair<std::uint32_t, std::uint32_t> owned_azimuth_bins(std::uint32_t sector,
+                                                           std::uint32_t sectors,
+                                                           std::uint32_t azimuth_bins) {
+  // Bin c's centre (c + 1/2) / A turns lies in [s / S, (s + 1) / S) when
+  // 2 s A <= (2 c + 1) S < 2 (s + 1) A.
+  const std::uint64_t a = azimuth_bins, count = sectors;
+  auto first_at_or_after = [&](std::uint64_t s) {
+    const std::uint64_t bound = 2 * s * a;  // smallest c with (2 c + 1) S >= bound
+    return bound <= count
+               ? 0u
+               : static_cast<std::uint32_t>((bound - count + 2 * count - 1) / (2 * count));
+  };
+  return {std::min<std::uint32_t>(first_at_or_after(sector), azimuth_bins),
+          std::min<std::uint32_t>(first_at_or_after(sector + 1), azimuth_bins)};
+}
+
+// Slope following (step 5, after the column check): ground that rises or falls steadily away from
+// the plane of its area (an embankment, a ditch, a hillside beside the road) is followed along each
+// azimuth bin of the column grid, outwards from the ground already labelled. A cell of the bin
+// (its lowest return) continues the ground when it lies within max_slope_deg of the last ground
+// cell seen along the bin (plus the distance threshold), and its returns do not stack up
+// vertically (a wall's, a car side's or a tyre's do: the next return above its lowest follows
+// within the column check's gap); its returns within the distance threshold of its lowest are
+// ground. Any other cell ends the ground along the bin until the next labelled ground cell. The
+// last ground cell of each bin is handed to the next ring through `front_out` (one per bin),
+// read from `front_in` by the ring after.
+PLANE_GROUND_VECTOR_CLONES
+void follow_slopes(const AreaContext& ctx, const PointColumns& area, const std::uint32_t* cells,
+                   const CellBox& box, const ColumnGrid& columns,
+                   std::pair<std::uint32_t, std::uint32_t> owned, float gap_per_metre,
+                   const SlopeFront* front_in, SlopeFront* front_out, AreaScratch& scratch) {
+  const PlaneFitParams& prm = ctx.params;
+  const auto n = static_cast<std::uint32_t>(area.size);
+  const float* heights = scratch.plane_height.data();
+  std::uint8_t* point_label = scratch.point_label.data();
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  const std::uint32_t width = box.width, rows = box.rows;
+  const std::uint32_t radial_min = box.radial_min, azimuth_min = box.azimuth_min;
+  const std::uint32_t azimuth_max = azimuth_min + width - 1;
+  // Only the occupied cells are visited: a bit per cell, a column's rows in consecutive 64-bit
+  // words, marks them (most of an outer area's cells are empty), and a cell's values are set when
+  // its first point arrives, so no cell is filled in advance.
+  const std::uint32_t words = (rows + 63) / 64;
+  const std::size_t size = box.size();
+  if (scratch.cell_low.size() < size) {
+    scratch.cell_low.resize(size), scratch.cell_second.resize(size);
+    scratch.cell_state.resize(size);
+  }
+  if (scratch.cell_occupied.size() < static_cast<std::size_t>(width) * words)
+    scratch.cell_occupied.resize(static_cast<std::size_t>(width) * words);
+  float* low = scratch.cell_low.data();
+  float* second = scratch.cell_second.data();
+  std::uint8_t* state = scratch.cell_state.data();  // bit 0: labelled ground; bit 1: followed
+  std::uint64_t* occupied = scratch.cell_occupied.data();
+  std::fill(occupied, occupied + static_cast<std::size_t>(width) * words, std::uint64_t{0});
+  const std::uint32_t* local = scratch.point_cell.data();
+  const float* z = area.z;
+  // Neighbouring points mostly share a cell: each pass takes the area's four quarters in turn,
+  // so that an update need not wait on the one before (as in label_area()).
+  const std::uint32_t quarter = n / 4;
+  auto each_point = [&](auto&& visit) {
+    for (std::uint32_t k = 0; k < quarter; ++k)
+      visit(k), visit(quarter + k), visit(2 * quarter + k), visit(3 * quarter + k);
+    for (std::uint32_t k = 4 * quarter; k < n; ++k) visit(k);
+  };
+  // The occupied cells, then their values set up (a cell at a time: an outer area's box is mostly
+  // empty), then each cell's lowest z and whether its area's plane labelled any of it ground,
+  // then its lowest z above the threshold over that: branch-free passes over the points.
+  each_point([&](std::uint32_t k) {
+    const std::uint32_t row = (cells[k] >> 16) - radial_min;
+    const std::uint32_t column = (cells[k] & 0xFFFF) - azimuth_min;
+    occupied[column * words + row / 64] |= std::uint64_t{1} << (row % 64);
+  });
+  for (std::uint32_t column = 0; column < width; ++column) {
+    for (std::uint32_t w = 0; w < words; ++w) {
+      for (std::uint64_t bits = occupied[column * words + w]; bits != 0; bits &= bits - 1) {
+        const std::uint32_t row = w * 64 + static_cast<std::uint32_t>(__builtin_ctzll(bits));
+        const std::size_t cell = static_cast<std::size_t>(row) * width + column;
+        low[cell] = kNone, second[cell] = kNone, state[cell] = 0;
+      }
+    }
+  }
+  each_point([&](std::uint32_t k) {
+    const bool classified = heights[k] == heights[k];
+    low[local[k]] = std::min(low[local[k]], classified ? z[k] : kNone);
+    state[local[k]] |= point_label[k];  // 0 where not classified
+  });
+  const float threshold = prm.distance_threshold_m;
+  each_point([&](std::uint32_t k) {
+    const bool above = heights[k] == heights[k] && z[k] > low[local[k]] + threshold;
+    second[local[k]] = std::min(second[local[k]], above ? z[k] : kNone);
+  });
+  const float rise_per_metre = std::tan(prm.max_slope_deg * kDegToRad);
+  constexpr std::uint32_t kLookAhead = 5;  // cells
+  // The occupied rows of a column after `row`, in order: the next one, or `rows`.
+  auto next_row = [&](const std::uint64_t* column_words, std::uint32_t row) {
+    for (std::uint32_t r = row + 1; r < rows;) {
+      const std::uint64_t rest = column_words[r / 64] >> (r % 64);
+      if (rest != 0) return r + static_cast<std::uint32_t>(__builtin_ctzll(rest));
+      r = (r / 64 + 1) * 64;
+    }
+    return rows;
+  };
+  bool followed_any = false;
+  for (std::uint32_t column = 0; column < width; ++column) {
+    const std::uint32_t bin = azimuth_min + column;
+    const std::uint64_t* column_words = occupied + static_cast<std::size_t>(column) * words;
+    SlopeFront front = front_in != nullptr ? front_in[bin] : SlopeFront{};
+    const std::uint32_t first = (column_words[0] & 1u) ? 0u : next_row(column_words, 0);
+    for (std::uint32_t row = first; row < rows;) {
+      const std::uint32_t following = next_row(column_words, row);
+      const std::size_t cell = static_cast<std::size_t>(row) * width + column;
+      const float range = (static_cast<float>(radial_min + row) + 0.5f) * columns.radial_m;
+      if (low[cell] == kNone) {
+        // Only unclassified points (out of range): nothing to follow or anchor on.
+      } else if (state[cell] & 1u) {
+        front = {range, low[cell], range, low[cell]};
+      } else if (front.valid()) {
+        // From the last cell followed: one step climbs at most what the next beam up could see
+        // at the range. From the last labelled ground cell: no faster than the steepest slope, so
+        // that steps within the threshold cannot add up to a car's flank.
+        const float run = std::max(range - front.range_m, 0.f);
+        const float step = std::min(rise_per_metre * run, gap_per_metre * range) + threshold;
+        const float anchor_run = std::max(range - front.anchor_range_m, 0.f);
+        const float climb = rise_per_metre * anchor_run + threshold;
+        const bool continues = std::fabs(low[cell] - front.z_m) <= step &&
+                               std::fabs(low[cell] - front.anchor_z_m) <= climb;
+        const float gap = std::max(prm.column_gap_m, gap_per_metre * range);
+        const bool stacked = second[cell] - low[cell] < threshold + gap;
+        // The foot of a surface rising steeply from the cell (a car's sill, a wall's plinth) is
+        // not ground either: the next cell out along the bin would climb too fast.
+        bool climbs = false;
+        if (following < rows && following <= row + kLookAhead) {
+          const float next = low[static_cast<std::size_t>(following) * width + column];
+          const float ahead_run = static_cast<float>(following - row) * columns.radial_m;
+          climbs = next - low[cell] > rise_per_metre * ahead_run + threshold;
+        }
+        if (continues && !stacked && !climbs) {
+          state[cell] |= 2u;
+          followed_any = true;
+          front.range_m = range, front.z_m = low[cell];
+        } else {
+          front = SlopeFront{};
+        }
+      }
+      row = following;
+    }
+    if (bin >= owned.first && bin < owned.second) front_out[bin] = front;
+  }
+  // Owned bins the area's points do not reach pass the nearer ring's front on.
+  for (std::uint32_t bin = owned.first; bin < owned.second; ++bin)
+    if (bin < azimuth_min || bin > azimuth_max)
+      front_out[bin] = front_in != nullptr ? front_in[bin] : SlopeFront{};
+  if (!followed_any) return;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t cell = local[k];
+    const bool classified = heights[k] == heights[k];
+    point_label[k] |= static_cast<std::uint8_t>(classified && (state[cell] & 2u) &&
+                                                z[k] <= low[cell] + threshold);
+  }
 }
 
 void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
@@ -1175,6 +1349,18 @@ void segment_in_working_frame(const PointView& points, const EntryMap& map,
   result.planes.assign(grid.area_count(), Plane{});
   result.ground.assign(map.entry_count, 0);  // non-finite entries are in no area: never ground
   std::uint8_t* labels = result.ground.data();
+  // Slope following's fronts: per ring, per azimuth bin of the column grid, (range, z).
+  const bool follow = params.enable_slope_following;
+  if (follow) ws.slope_fronts.resize(grid.rings().size() * columns.azimuth_bins);
+  auto front = [&](std::uint32_t ring) {
+    return ws.slope_fronts.data() + static_cast<std::size_t>(ring) * columns.azimuth_bins;
+  };
+  auto pass_fronts_on = [&](std::uint32_t ring, std::uint32_t area) {
+    const Ring& r = grid.rings()[ring];
+    const auto owned = owned_azimuth_bins(area - r.first_area, r.sectors, columns.azimuth_bins);
+    for (std::uint32_t bin = owned.first; bin < owned.second; ++bin)
+      front(ring)[bin] = ring == 0 ? SlopeFront{} : front(ring - 1)[bin];
+  };
   auto fit_one = [&](std::uint32_t ring, std::uint32_t area, AreaScratch& scratch) {
     const std::uint32_t begin = ws.groups.begin(area), end = ws.groups.end(area);
     // An empty area still passes its neighbour's plane on outwards (as kEmpty), so the chain of
@@ -1182,6 +1368,7 @@ void segment_in_working_frame(const PointView& points, const EntryMap& map,
     const Plane& neighbour = ring == 0 ? prior : result.planes[ws.nearer_neighbour[area]];
     if (begin == end) {
       result.planes[area] = borrowed(neighbour, AreaStatus::kEmpty, 0);
+      if (follow) pass_fronts_on(ring, area);
       return;
     }
     PointColumns points_of_area;
@@ -1195,10 +1382,28 @@ void segment_in_working_frame(const PointView& points, const EntryMap& map,
     result.planes[area] = fit_area(ctx, points_of_area, neighbour, scratch);
     const std::uint32_t heights_above =
         area_heights(ctx, result.planes[area], points_of_area, scratch);
-    label_area(ctx, points_of_area, begin, end, heights_above, gap_per_metre, ws, scratch, labels);
+    const bool check_columns = params.enable_column_check && heights_above > 0;
+    CellBox box;
+    // Not in the first ring: its planes start from the scan's ground prior, and where vehicles
+    // crowd the sensor they may lie on them (follow_slopes()).
+    const bool follow_here = follow && ring > 0;
+    if (check_columns || follow_here)
+      box = area_cells(ws.area_column.data() + begin, end - begin, scratch);
+    label_area(ctx, points_of_area, box, check_columns, gap_per_metre, scratch);
+    if (follow && !follow_here) pass_fronts_on(ring, area);
+    if (follow_here) {
+      const Ring& r = grid.rings()[ring];
+      follow_slopes(ctx, points_of_area, ws.area_column.data() + begin, box, columns,
+                    owned_azimuth_bins(area - r.first_area, r.sectors, columns.azimuth_bins),
+                    gap_per_metre, front(ring - 1), front(ring), scratch);
+    }
+    scatter_labels(ws.groups.entries.data() + begin, scratch.point_label.data(), end - begin,
+                   labels);
   };
   const auto ring_count = static_cast<std::uint32_t>(grid.rings().size());
-  if (threads > 1 && wedges_are_independent(grid, ws.nearer_neighbour, threads)) {
+  // Wedges hand slope fronts on along azimuth bins: a bin may not straddle two wedges.
+  if (threads > 1 && wedges_are_independent(grid, ws.nearer_neighbour, threads) &&
+      (!follow || columns.azimuth_bins % static_cast<std::uint32_t>(threads) == 0)) {
     // One wedge of azimuth per thread, each from the sensor outwards without waiting for the
     // others: an area's neighbour lies in its own wedge.
     detail::parallel_for(threads, threads, [&](std::int64_t wedge) {

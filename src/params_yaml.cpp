@@ -319,6 +319,9 @@ void visit(V& v, PlaneFitParams& p) {
           "deg: vertical spacing of the sensor's beams (0 = estimate it from each scan)");
   v.field("column_cap_m", p.column_cap_m,
           "m: returns higher than this above the plane do not count (canopies, signs)");
+  v.field("enable_slope_following", p.enable_slope_following,
+          "bool: follow ground rising or falling steadily from its area's plane (banks, ditches)");
+  v.field("max_slope_deg", p.max_slope_deg, "deg: steepest slope followed (0-80)");
   v.field(
       "classify_out_of_range", p.classify_out_of_range,
       "bool: classify points outside [min_range, max_range] with the first / last ring's plane");

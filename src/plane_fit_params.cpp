@@ -52,6 +52,8 @@ void PlaneFitParams::validate() const {
   require(std::isfinite(column_radial_m) && column_radial_m >= 0.01f, "column_radial_m",
           "must be finite and >= 0.01 m");
   require(finite_positive(column_gap_m), "column_gap_m", "must be finite and > 0");
+  require(std::isfinite(max_slope_deg) && max_slope_deg >= 0.f && max_slope_deg <= 80.f,
+          "max_slope_deg", "must be in [0, 80] degrees");
   require(finite_non_negative(column_gap_beams), "column_gap_beams", "must be finite and >= 0");
   require(std::isfinite(beam_spacing_deg) && beam_spacing_deg >= 0.f && beam_spacing_deg < 45.f,
           "beam_spacing_deg", "must be in [0, 45) degrees (0 = estimate)");

@@ -506,9 +506,11 @@ TEST(GroundSegmenter, FittingPointScreeningKeepsRoofsAndBoxesOutOfThePlanes) {
   const sim::Scan scan = simulate_hdl64(scene);
   PlaneFitParams on, off;
   off.enable_fitting_point_screening = false;
-  // The column check also removes object bases, whatever the planes: off in both runs, so the
-  // comparison isolates the fitting-point screening.
+  // The column check also removes object bases, whatever the planes, and slope following adds
+  // ground beside them: both off in both runs, so the comparison isolates the fitting-point
+  // screening.
   on.enable_column_check = off.enable_column_check = false;
+  on.enable_slope_following = off.enable_slope_following = false;
   const auto with = segment_ground(view_of(scan), on).ground;
   const auto without = segment_ground(view_of(scan), off).ground;
   auto objects = [&](std::size_t i) {
@@ -527,8 +529,66 @@ TEST(GroundSegmenter, FittingPointScreeningKeepsRoofsAndBoxesOutOfThePlanes) {
   EXPECT_GT(c_on.f1(), c_off.f1() + 0.05);
 }
 
+// Slope following (issue #15, item 2) on the scenarios built for it: a bank rising 2 m beside the
+// road from 10 to 30 m, a ditch falling 1.5 m from 8 to 16 m (HDL-32E), and a road cut whose 2.5 m
+// retaining wall must stay non-ground. Measured with the defaults (F1 off -> on): embankment
+// 99.16 -> 99.73, ditch 95.49 -> 97.09, road_cut 99.08 -> 99.15 with the wall's points called
+// ground unchanged; hills 98.82 -> 99.40, wall_close 99.15 -> 99.27.
+TEST(GroundSegmenter, SlopeFollowingFollowsBanksAndDitchesButNotWalls) {
+  struct Case {
+    const char* name;
+    double floor_on, gain;  // F1 with following on, and its least gain over off
+  };
+  for (const Case& c :
+       {Case{"embankment", 0.995, 0.004}, Case{"ditch", 0.965, 0.010}, Case{"road_cut", 0.985, 0.0},
+        Case{"hills", 0.99, 0.003}, Case{"wall_close", 0.99, 0.0}}) {
+    const sim::Scenario s = sim::scenario(c.name);
+    const sim::Scan scan = sim::simulate(s, kSeed);
+    PlaneFitParams on, off;
+    on.sensor_height_m = off.sensor_height_m = s.mount.height_m;
+    off.enable_slope_following = false;
+    const auto with = segment_ground(view_of(scan), on).ground;
+    const auto without = segment_ground(view_of(scan), off).ground;
+    const Confusion c_on = score(scan, with, s.mount.height_m);
+    const Confusion c_off = score(scan, without, s.mount.height_m);
+    const double wall_on = fraction_of_label(scan, with, label::kBuilding);
+    const double wall_off = fraction_of_label(scan, without, label::kBuilding);
+    std::printf("%s\n", c.name);
+    print_scores("  following on", c_on);
+    print_scores("  following off", c_off);
+    std::printf("  building points called ground: on %.4f off %.4f\n", wall_on, wall_off);
+    EXPECT_GE(c_on.f1(), c.floor_on) << c.name;
+    EXPECT_GE(c_on.f1(), c_off.f1() + c.gain) << c.name;
+    // What following adds is ground: precision falls by at most 0.3 points (0.21 on embankment,
+    // where the feet of the building across the road gain 0.2 % of its points).
+    EXPECT_GE(c_on.precision(), c_off.precision() - 0.003) << c.name;
+    // A wall is not a bank: following calls none of a retaining wall's or a close wall's points
+    // ground that the planes did not (0.04 % more measured on road_cut).
+    if (std::string(c.name) == "road_cut" || std::string(c.name) == "wall_close")
+      EXPECT_LE(wall_on, wall_off + 0.001) << c.name;
+  }
+}
+
+// Slope following hands its fronts from ring to ring along azimuth bins: the labels must not
+// depend on how the rings' areas are spread over threads.
+TEST(GroundSegmenter, SlopeFollowingIsTheSameOnAnyThreadCount) {
+  for (const char* name : {"embankment", "ditch", "hills"}) {
+    const sim::Scenario s = sim::scenario(name);
+    const sim::Scan scan = sim::simulate(s, kSeed);
+    PlaneFitParams params;
+    params.sensor_height_m = s.mount.height_m;
+    params.num_threads = 1;
+    const auto one = segment_ground(view_of(scan), params).ground;
+    for (int threads : {2, 3, 4}) {
+      params.num_threads = threads;
+      EXPECT_EQ(segment_ground(view_of(scan), params).ground, one) << name << " " << threads;
+    }
+  }
+}
+
 TEST(GroundSegmenter, BuiltInScenariosReachFloors) {
-  for (const char* name : {"urban_flat", "hills", "tilted_5deg", "crowded", "sparse_vlp16"}) {
+  for (const char* name : {"urban_flat", "hills", "tilted_5deg", "crowded", "sparse_vlp16",
+                           "embankment", "ditch", "road_cut"}) {
     const sim::Scenario s = sim::scenario(name);
     const sim::Scan scan = sim::simulate(s, kSeed);
     PlaneFitParams params;

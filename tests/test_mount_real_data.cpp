@@ -32,8 +32,10 @@ double allowed_loss(const Perturbation& p) {
   const float tilt = std::max({std::fabs(p.roll_deg), std::fabs(p.pitch_deg)});
   if (tilt > 20.f) return 2.0;
   if (tilt > 0.f || p.upside_down) return 1.0;
-  // Not among the floors: a loose one (90% dropped costs 2.7 on semantickitti/07).
-  if (p.drop_fraction > 0.f || p.yaw_deg != 0.f) return 3.0;
+  // Not among the floors: a loose one. 90% dropped costs 2.7 on semantickitti/07, and 4.2
+  // on nuscenes/scene-0001, whose banks slope following finds only where the cells along a bin
+  // keep their returns (93.45 then, against 93.16 unperturbed before slope following).
+  if (p.drop_fraction > 0.f || p.yaw_deg != 0.f) return 5.0;
   return 0.5;  // height errors, vehicle frame, raised origin
 }
 

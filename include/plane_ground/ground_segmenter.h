@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -143,10 +144,24 @@ struct AreaScratch {
   std::vector<std::uint32_t> point_cell;  ///< per point of the area: its cell in the area's grid
   std::vector<float> point_floor;         ///< per point of the area: its column's floor (m)
   std::vector<std::uint8_t> point_label;  ///< per point of the area: its label
+  std::vector<float> cell_low;            ///< slope following: lowest z per cell of the area (m)
+  std::vector<float> cell_second;  ///< slope following: lowest z above the threshold over it (m)
+  std::vector<std::uint8_t> cell_state;  ///< slope following: labelled ground / followed per cell
+  std::vector<std::uint64_t> cell_occupied;  ///< slope following: a bit per occupied cell
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
     if (x.size() < n) x.resize(n), y.resize(n), z.resize(n), height.resize(n), lowest.resize(n);
   }
+};
+
+/// Slope following's state along one azimuth bin of the column grid: the last cell followed and
+/// the last cell labelled ground by its area's plane (range and lowest z, m). NaN ranges: none.
+struct SlopeFront {
+  float range_m = std::numeric_limits<float>::quiet_NaN();
+  float z_m = 0.f;
+  float anchor_range_m = std::numeric_limits<float>::quiet_NaN();
+  float anchor_z_m = 0.f;
+  bool valid() const { return range_m == range_m; }
 };
 
 /// Reusable buffers. A Workspace kept across calls makes the steady state allocation-free: after
@@ -176,6 +191,7 @@ struct Workspace {
   CoordinateColumns mount_points;      ///< the mount estimate's sample, sensor frame (m)
   CoordinateColumns elevation_sample;  ///< the beam spacing's sample, sensor frame (m)
   std::size_t elevation_sample_size = 0;
+  std::vector<SlopeFront> slope_fronts;  ///< slope following: per ring and azimuth bin
   std::vector<float> frame_points;  ///< per entry, its point in the working frame (3 floats, m),
                                     ///< when the cloud is not in a level sensor frame
 };

@@ -124,6 +124,10 @@ struct PlaneFitParams {
                                  ///< 0 = estimate it from each scan's elevation histogram
   float column_cap_m = 1.5f;     ///< returns higher than this above the plane do not count (m):
                                  ///< canopies and signs overhang ground that is still ground
+  bool enable_slope_following = true;  ///< follow ground that rises or falls steadily away from
+                                       ///< its area's plane (banks, ditches) along the column
+                                       ///< grid's azimuth bins
+  float max_slope_deg = 30.f;          ///< steepest slope followed (degrees)
   bool classify_out_of_range =
       true;  ///< classify points nearer than min_range / beyond max_range with
              ///< their sector's first / last ring plane (false: non-ground)

@@ -146,6 +146,37 @@ Scene far_sparse() {
   return s;
 }
 
+// A road along x with a shoulder, then terrain beside it rising or falling steadily: `rise_m`
+// over `run_m` beyond y = `start_m` on the left (negative: a ditch), flat again after. A slope is
+// two opposite slopes added, so the bank has a crest (or the ditch a floor).
+Scene bank_beside_road(float start_m, float run_m, float rise_m) {
+  Scene s;
+  const float angle_deg = std::atan(rise_m / run_m) * 57.29578f;
+  s.flat_ground(label::kRoad)
+      .slope(angle_deg, start_m, 90.f)
+      .slope(-angle_deg, start_m + run_m, 90.f)
+      .ground_patch(-200.f, 5.f, 200.f, 200.f, label::kTerrain)
+      .reflections(kReflectionFraction);
+  for (float x : {-30.f, -12.f, 9.f, 26.f}) s.car(x, -3.f, 0.f);
+  for (float x : {-40.f, -20.f, 0.f, 20.f, 40.f}) s.pole(x, 4.5f, 0.1f, 5.f);
+  s.box(0.f, -22.f, 80.f, 10.f, 9.f, 0.f, label::kBuilding);
+  return s;
+}
+
+// A road cut: a 2.5 m retaining wall 7 m to the left with terrain on top of it, the road and a
+// sidewalk on the right.
+Scene road_cut() {
+  Scene s;
+  s.flat_ground(label::kRoad)
+      .curb(-4.5f, 0.12f)
+      .curb(7.f, 2.5f, label::kTerrain)
+      .reflections(kReflectionFraction);
+  s.wall(-200.f, 6.85f, 200.f, 6.85f, 2.5f, 0.3f, label::kBuilding);
+  for (float x : {-25.f, -8.f, 14.f}) s.car(x, -2.5f, 0.f);
+  for (float x : {-30.f, 0.f, 30.f}) s.pole(x, -5.f, 0.1f, 5.f);
+  return s;
+}
+
 Scenario make(const char* name, const char* description, Scene scene, const char* sensor,
               Mount mount = {}) {
   return Scenario{name, description, std::move(scene), sensor_model(sensor), mount};
@@ -154,8 +185,9 @@ Scenario make(const char* name, const char* description, Scene scene, const char
 }  // namespace
 
 std::vector<std::string> scenario_names() {
-  return {"urban_flat",          "hills",   "wall_close", "curbs", "tilted_5deg", "sparse_vlp16",
-          "ouster128_organized", "crowded", "far_sparse"};
+  return {
+      "urban_flat",          "hills",   "wall_close", "curbs",      "tilted_5deg", "sparse_vlp16",
+      "ouster128_organized", "crowded", "far_sparse", "embankment", "ditch",       "road_cut"};
 }
 
 Scenario scenario(const std::string& name) {
@@ -197,6 +229,18 @@ Scenario scenario(const std::string& name) {
         "A parking lot: the ego vehicle and the cars 6 m around hide most of the near ground; "
         "the few ground points lie mostly 20-120 m away.",
         far_sparse(), "hdl64");
+  if (name == "embankment")
+    return make("embankment",
+                "A road with a 2 m terrain bank rising beside it from 10 to 30 m to the left.",
+                bank_beside_road(10.f, 20.f, 2.f), "hdl32");
+  if (name == "ditch")
+    return make("ditch", "A road with a 1.5 m deep ditch falling beside it from 8 to 16 m.",
+                bank_beside_road(8.f, 8.f, -1.5f), "hdl32");
+  if (name == "road_cut")
+    return make("road_cut",
+                "A road cut: a 2.5 m retaining wall 7 m to the left with terrain on top, a "
+                "sidewalk on the right.",
+                road_cut(), "hdl64");
   std::string known;
   for (const auto& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("plane_ground::sim::scenario: unknown scenario '" + name +
