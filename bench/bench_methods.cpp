@@ -22,13 +22,16 @@ void set_ground_fraction(benchmark::State& state, std::size_t ground, std::size_
 }
 
 /// segment_ground() with a Workspace and a SegmentationResult reused across scans: the core's own
-/// cost and its steady-state allocations, without PCL's filter plumbing.
-void planefit_core(benchmark::State& state, const Input& input, int threads) {
+/// cost and its steady-state allocations, without PCL's filter plumbing. Without slope following
+/// (planefit_core_no_slopes), the same in the same process: what following costs.
+void planefit_core(benchmark::State& state, const Input& input, int threads,
+                   bool slope_following = true) {
   const auto points = cloud_or_skip(state, input);
   if (!points) return;
   PlaneFitParams params;
   params.sensor_height_m = input.sensor_height_m;
   params.num_threads = threads;
+  params.enable_slope_following = slope_following;
   const PointView view = view_of(*points);
   Workspace workspace;
   SegmentationResult result;
@@ -118,6 +121,8 @@ void register_planefit_benchmarks(const Input& input) {
     const std::string suffix = "/" + input.name + "/threads:" + std::to_string(threads);
     add("planefit_core" + suffix,
         [input, threads](benchmark::State& state) { planefit_core(state, input, threads); });
+    add("planefit_core_no_slopes" + suffix,
+        [input, threads](benchmark::State& state) { planefit_core(state, input, threads, false); });
     add("planefit_filter" + suffix,
         [input, threads](benchmark::State& state) { planefit_filter(state, input, threads); });
   }

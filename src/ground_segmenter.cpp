@@ -1017,7 +1017,9 @@ std::uint32_t area_heights(const AreaContext& ctx, const Plane& plane, const Poi
 
 // The column grid's cells an area's points span (its box of range bins x azimuth bins; areas never
 // wrap around azimuth 0) and each point's cell in it, into scratch.point_cell: the column check and
-// slope following both work on this box, a few thousand cells in the thread's cache.
+// slope following both work on this box, a few thousand cells in the thread's cache. Cells are
+// numbered azimuth bin by azimuth bin (column * rows + row), so that slope following walks each
+// bin's cells in order through memory.
 struct CellBox {
   std::uint32_t radial_min = 0, azimuth_min = 0, width = 0, rows = 0;
   std::size_t size() const { return static_cast<std::size_t>(rows) * width; }
@@ -1039,7 +1041,7 @@ CellBox area_cells(const std::uint32_t* cells, std::uint32_t n, AreaScratch& scr
   if (scratch.point_cell.size() < n) scratch.point_cell.resize(n);
   std::uint32_t* local = scratch.point_cell.data();
   for (std::uint32_t k = 0; k < n; ++k)
-    local[k] = ((cells[k] >> 16) - radial_min) * box.width + ((cells[k] & 0xFFFF) - azimuth_min);
+    local[k] = ((cells[k] & 0xFFFF) - azimuth_min) * box.rows + ((cells[k] >> 16) - radial_min);
   return box;
 }
 
@@ -1124,21 +1126,21 @@ std::pair<std::uint32_t, std::uint32_t> owned_azimuth_bins(std::uint32_t sector,
           std::min<std::uint32_t>(first_at_or_after(sector + 1), azimuth_bins)};
 }
 
-// Slope following (step 5, after the column check): ground that rises or falls steadily away from
-// the plane of its area (an embankment, a ditch, a hillside beside the road) is followed along each
-// azimuth bin of the column grid, outwards from the ground already labelled. A cell of the bin
-// (its lowest return) continues the ground when it lies within max_slope_deg of the last ground
-// cell seen along the bin (plus the distance threshold), and its returns do not stack up
-// vertically (a wall's, a car side's or a tyre's do: the next return above its lowest follows
-// within the column check's gap); its returns within the distance threshold of its lowest are
-// ground. Any other cell ends the ground along the bin until the next labelled ground cell. The
-// last ground cell of each bin is handed to the next ring through `front_out` (one per bin),
-// read from `front_in` by the ring after.
+// Slope following (step 5, after the column check; docs/ARCHITECTURE.md): ground that rises or
+// falls steadily away from the plane of its area (an embankment, a ditch, a hillside beside the
+// road) is followed along each azimuth bin of the column grid, outwards from the cells the plane
+// labelled ground. A cell continues the ground when its lowest return lies within max_slope_deg of
+// the last ground cell seen along the bin (see the walk below for the exact rule), its returns
+// span no more than the distance threshold in height (a wall's, a car side's or a car body's over
+// it do), and the next cell out does not climb steeply; its returns within the distance threshold
+// of its lowest are ground. Any other cell ends the ground along the bin until the next labelled
+// ground cell. The last ground cell of each bin is handed to the next ring through `front_out`
+// (one per bin), read from `front_in` by the ring after.
 PLANE_GROUND_VECTOR_CLONES
-void follow_slopes(const AreaContext& ctx, const PointColumns& area, const std::uint32_t* cells,
-                   const CellBox& box, const ColumnGrid& columns,
-                   std::pair<std::uint32_t, std::uint32_t> owned, float gap_per_metre,
-                   const SlopeFront* front_in, SlopeFront* front_out, AreaScratch& scratch) {
+void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellBox& box,
+                   const ColumnGrid& columns, std::pair<std::uint32_t, std::uint32_t> owned,
+                   float gap_per_metre, const SlopeFront* front_in, SlopeFront* front_out,
+                   AreaScratch& scratch) {
   const PlaneFitParams& prm = ctx.params;
   const auto n = static_cast<std::uint32_t>(area.size);
   const float* heights = scratch.plane_height.data();
@@ -1147,120 +1149,110 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const std::
   const std::uint32_t width = box.width, rows = box.rows;
   const std::uint32_t radial_min = box.radial_min, azimuth_min = box.azimuth_min;
   const std::uint32_t azimuth_max = azimuth_min + width - 1;
-  // Only the occupied cells are visited: a bit per cell, a column's rows in consecutive 64-bit
-  // words, marks them (most of an outer area's cells are empty), and a cell's values are set when
-  // its first point arrives, so no cell is filled in advance.
-  const std::uint32_t words = (rows + 63) / 64;
   const std::size_t size = box.size();
   if (scratch.cell_low.size() < size) {
-    scratch.cell_low.resize(size), scratch.cell_second.resize(size);
+    scratch.cell_low.resize(size), scratch.cell_top.resize(size);
     scratch.cell_state.resize(size);
   }
-  if (scratch.cell_occupied.size() < static_cast<std::size_t>(width) * words)
-    scratch.cell_occupied.resize(static_cast<std::size_t>(width) * words);
   float* low = scratch.cell_low.data();
-  float* second = scratch.cell_second.data();
+  float* top = scratch.cell_top.data();
   std::uint8_t* state = scratch.cell_state.data();  // bit 0: labelled ground; bit 1: followed
-  std::uint64_t* occupied = scratch.cell_occupied.data();
-  std::fill(occupied, occupied + static_cast<std::size_t>(width) * words, std::uint64_t{0});
+  std::fill(low, low + size, kNone);
+  std::fill(top, top + size, -kNone);
+  std::fill(state, state + size, std::uint8_t{0});
+  // Each cell's lowest and highest z and whether its area's plane labelled any of it ground, in
+  // one plain pass through restrict pointers: interleaving the area's quarters as label_area()
+  // does cost three times as much here (KITTI 00: 4069 against 1312 cycles an area).
   const std::uint32_t* local = scratch.point_cell.data();
   const float* z = area.z;
-  // Neighbouring points mostly share a cell: each pass takes the area's four quarters in turn,
-  // so that an update need not wait on the one before (as in label_area()).
-  const std::uint32_t quarter = n / 4;
-  auto each_point = [&](auto&& visit) {
-    for (std::uint32_t k = 0; k < quarter; ++k)
-      visit(k), visit(quarter + k), visit(2 * quarter + k), visit(3 * quarter + k);
-    for (std::uint32_t k = 4 * quarter; k < n; ++k) visit(k);
-  };
-  // The occupied cells, then their values set up (a cell at a time: an outer area's box is mostly
-  // empty), then each cell's lowest z and whether its area's plane labelled any of it ground,
-  // then its lowest z above the threshold over that: branch-free passes over the points.
-  each_point([&](std::uint32_t k) {
-    const std::uint32_t row = (cells[k] >> 16) - radial_min;
-    const std::uint32_t column = (cells[k] & 0xFFFF) - azimuth_min;
-    occupied[column * words + row / 64] |= std::uint64_t{1} << (row % 64);
-  });
-  for (std::uint32_t column = 0; column < width; ++column) {
-    for (std::uint32_t w = 0; w < words; ++w) {
-      for (std::uint64_t bits = occupied[column * words + w]; bits != 0; bits &= bits - 1) {
-        const std::uint32_t row = w * 64 + static_cast<std::uint32_t>(__builtin_ctzll(bits));
-        const std::size_t cell = static_cast<std::size_t>(row) * width + column;
-        low[cell] = kNone, second[cell] = kNone, state[cell] = 0;
-      }
-    }
-  }
-  each_point([&](std::uint32_t k) {
+  float* __restrict cell_low = low;
+  float* __restrict cell_top = top;
+  std::uint8_t* __restrict cell_state = state;
+  for (std::uint32_t k = 0; k < n; ++k) {
     const bool classified = heights[k] == heights[k];
-    low[local[k]] = std::min(low[local[k]], classified ? z[k] : kNone);
-    state[local[k]] |= point_label[k];  // 0 where not classified
-  });
+    const std::uint32_t cell = local[k];
+    const float point_z = z[k];
+    cell_low[cell] = std::min(cell_low[cell], classified ? point_z : kNone);
+    cell_top[cell] = std::max(cell_top[cell], classified ? point_z : -kNone);
+    cell_state[cell] |= point_label[k];  // 0 where not classified
+  }
   const float threshold = prm.distance_threshold_m;
-  each_point([&](std::uint32_t k) {
-    const bool above = heights[k] == heights[k] && z[k] > low[local[k]] + threshold;
-    second[local[k]] = std::min(second[local[k]], above ? z[k] : kNone);
-  });
   const float rise_per_metre = std::tan(prm.max_slope_deg * kDegToRad);
   constexpr std::uint32_t kLookAhead = 5;  // cells
-  // The occupied rows of a column after `row`, in order: the next one, or `rows`.
-  auto next_row = [&](const std::uint64_t* column_words, std::uint32_t row) {
-    for (std::uint32_t r = row + 1; r < rows;) {
-      const std::uint64_t rest = column_words[r / 64] >> (r % 64);
-      if (rest != 0) return r + static_cast<std::uint32_t>(__builtin_ctzll(rest));
-      r = (r / 64 + 1) * 64;
-    }
-    return rows;
-  };
   bool followed_any = false;
+  auto range_of = [&](std::uint32_t row) {
+    return (static_cast<float>(radial_min + row) + 0.5f) * columns.radial_m;
+  };
   for (std::uint32_t column = 0; column < width; ++column) {
     const std::uint32_t bin = azimuth_min + column;
-    const std::uint64_t* column_words = occupied + static_cast<std::size_t>(column) * words;
-    SlopeFront front = front_in != nullptr ? front_in[bin] : SlopeFront{};
-    const std::uint32_t first = (column_words[0] & 1u) ? 0u : next_row(column_words, 0);
-    for (std::uint32_t row = first; row < rows;) {
-      const std::uint32_t following = next_row(column_words, row);
-      const std::size_t cell = static_cast<std::size_t>(row) * width + column;
-      const float range = (static_cast<float>(radial_min + row) + 0.5f) * columns.radial_m;
-      if (low[cell] == kNone) {
-        // Only unclassified points (out of range): nothing to follow or anchor on.
-      } else if (state[cell] & 1u) {
-        front = {range, low[cell], range, low[cell]};
-      } else if (front.valid()) {
-        // From the last cell followed: one step climbs at most what the next beam up could see
-        // at the range. From the last labelled ground cell: no faster than the steepest slope, so
-        // that steps within the threshold cannot add up to a car's flank.
-        const float run = std::max(range - front.range_m, 0.f);
-        const float step = std::min(rise_per_metre * run, gap_per_metre * range) + threshold;
-        const float anchor_run = std::max(range - front.anchor_range_m, 0.f);
-        const float climb = rise_per_metre * anchor_run + threshold;
-        const bool continues = std::fabs(low[cell] - front.z_m) <= step &&
-                               std::fabs(low[cell] - front.anchor_z_m) <= climb;
-        const float gap = std::max(prm.column_gap_m, gap_per_metre * range);
-        const bool stacked = second[cell] - low[cell] < threshold + gap;
-        // The foot of a surface rising steeply from the cell (a car's sill, a wall's plinth) is
-        // not ground either: the next cell out along the bin would climb too fast.
-        bool climbs = false;
-        if (following < rows && following <= row + kLookAhead) {
-          const float next = low[static_cast<std::size_t>(following) * width + column];
-          const float ahead_run = static_cast<float>(following - row) * columns.radial_m;
-          climbs = next - low[cell] > rise_per_metre * ahead_run + threshold;
-        }
-        if (continues && !stacked && !climbs) {
-          state[cell] |= 2u;
-          followed_any = true;
-          front.range_m = range, front.z_m = low[cell];
-        } else {
-          front = SlopeFront{};
-        }
+    const std::size_t first_cell = static_cast<std::size_t>(column) * rows;
+    const float* column_low = low + first_cell;
+    const float* column_top = top + first_cell;
+    std::uint8_t* column_state = state + first_cell;
+    // Most bins hold no cell that could be followed (unstacked, not labelled ground): then the
+    // walk would end on the bin's last cell, a ground cell's front or none, and is skipped.
+    std::uint32_t followable = 0;
+    std::int32_t last = -1;
+    for (std::uint32_t row = 0; row < rows; ++row) {
+      const bool occupied = column_low[row] != kNone;
+      followable +=
+          occupied & !(column_state[row] & 1u) & (column_top[row] - column_low[row] <= threshold);
+      last = occupied ? static_cast<std::int32_t>(row) : last;
+    }
+    SlopeFront front = front_in[bin];
+    if (followable == 0) {
+      if (last >= 0) {
+        const auto row = static_cast<std::uint32_t>(last);
+        front = (column_state[row] & 1u)
+                    ? SlopeFront{range_of(row), column_low[row], range_of(row), column_low[row]}
+                    : SlopeFront{};
       }
-      row = following;
+      if (bin >= owned.first && bin < owned.second) front_out[bin] = front;
+      continue;
+    }
+    for (std::uint32_t row = 0; row < rows; ++row) {
+      const float cell_z = column_low[row];
+      if (cell_z == kNone) continue;  // empty, or only unclassified points
+      const float range = range_of(row);
+      if (column_state[row] & 1u) {
+        front = {range, cell_z, range, cell_z};
+        continue;
+      }
+      if (!front.valid()) continue;
+      // From the last cell followed: one step climbs at most what the next beam up could see at
+      // the range. From the last labelled ground cell: no faster than the steepest slope, so that
+      // steps within the threshold cannot add up to a car's flank.
+      const float run = std::max(range - front.range_m, 0.f);
+      const float step = std::min(rise_per_metre * run, gap_per_metre * range) + threshold;
+      const float anchor_run = std::max(range - front.anchor_range_m, 0.f);
+      const float climb = rise_per_metre * anchor_run + threshold;
+      const bool continues =
+          std::fabs(cell_z - front.z_m) <= step && std::fabs(cell_z - front.anchor_z_m) <= climb;
+      // Returns spread over more than the threshold in height: a surface rising from the cell (a
+      // wall, a car side) or one over it (a car body); either way not a slope to follow.
+      const bool stacked = column_top[row] - cell_z > threshold;
+      // The foot of a surface rising steeply from the cell (a car's sill, a wall's plinth) is not
+      // ground either: the next cell out along the bin would climb too fast.
+      bool climbs = false;
+      for (std::uint32_t ahead = row + 1; ahead < rows && ahead <= row + kLookAhead; ++ahead) {
+        if (column_low[ahead] == kNone) continue;
+        climbs = column_low[ahead] - cell_z >
+                 rise_per_metre * static_cast<float>(ahead - row) * columns.radial_m + threshold;
+        break;
+      }
+      if (continues && !stacked && !climbs) {
+        column_state[row] |= 2u;
+        followed_any = true;
+        front.range_m = range, front.z_m = cell_z;
+      } else {
+        front = SlopeFront{};
+      }
     }
     if (bin >= owned.first && bin < owned.second) front_out[bin] = front;
   }
   // Owned bins the area's points do not reach pass the nearer ring's front on.
   for (std::uint32_t bin = owned.first; bin < owned.second; ++bin)
-    if (bin < azimuth_min || bin > azimuth_max)
-      front_out[bin] = front_in != nullptr ? front_in[bin] : SlopeFront{};
+    if (bin < azimuth_min || bin > azimuth_max) front_out[bin] = front_in[bin];
   if (!followed_any) return;
   for (std::uint32_t k = 0; k < n; ++k) {
     const std::uint32_t cell = local[k];
@@ -1393,7 +1385,7 @@ void segment_in_working_frame(const PointView& points, const EntryMap& map,
     if (follow && !follow_here) pass_fronts_on(ring, area);
     if (follow_here) {
       const Ring& r = grid.rings()[ring];
-      follow_slopes(ctx, points_of_area, ws.area_column.data() + begin, box, columns,
+      follow_slopes(ctx, points_of_area, box, columns,
                     owned_azimuth_bins(area - r.first_area, r.sectors, columns.azimuth_bins),
                     gap_per_metre, front(ring - 1), front(ring), scratch);
     }

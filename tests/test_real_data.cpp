@@ -61,9 +61,9 @@ TEST_P(RealData, MeetsFloorsUnderPatchworkPlusPlusRule) {
 
 INSTANTIATE_TEST_SUITE_P(
     Sequences, RealData,
-    // Floors in percent, a little under what the defaults reach (P 99.01 R 99.67 F1 99.34 on
-    // semantickitti/00, P 99.08 R 98.11 F1 98.59 on spvnas, P 97.33 R 97.41 F1 97.36 on
-    // nuscenes/1072, P 89.65 R 99.32 F1 94.24 on semantickitti/07, P 98.53 R 96.74 F1 97.62 on
+    // Floors in percent, a little under what the defaults reach (P 99.04 R 99.66 F1 99.35 on
+    // semantickitti/00, P 99.10 R 98.04 F1 98.57 on spvnas, P 97.36 R 97.40 F1 97.37 on
+    // nuscenes/1072, P 89.83 R 99.31 F1 94.33 on semantickitti/07, P 98.55 R 96.70 F1 97.61 on
     // nuscenes/scene-0001). Patchwork++ / PatchWork / linefit reach F1 99.01, 98.42, 95.92, 95.66
     // and 96.12 at best on the same scans: 07 is the one still behind (issue #15).
     ::testing::Values(

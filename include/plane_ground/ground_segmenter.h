@@ -145,9 +145,8 @@ struct AreaScratch {
   std::vector<float> point_floor;         ///< per point of the area: its column's floor (m)
   std::vector<std::uint8_t> point_label;  ///< per point of the area: its label
   std::vector<float> cell_low;            ///< slope following: lowest z per cell of the area (m)
-  std::vector<float> cell_second;  ///< slope following: lowest z above the threshold over it (m)
-  std::vector<std::uint8_t> cell_state;  ///< slope following: labelled ground / followed per cell
-  std::vector<std::uint64_t> cell_occupied;  ///< slope following: a bit per occupied cell
+  std::vector<float> cell_top;            ///< slope following: highest z per cell of the area (m)
+  std::vector<std::uint8_t> cell_state;   ///< slope following: labelled ground / followed per cell
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
     if (x.size() < n) x.resize(n), y.resize(n), z.resize(n), height.resize(n), lowest.resize(n);
