@@ -61,16 +61,16 @@ TEST_P(RealData, MeetsFloorsUnderPatchworkPlusPlusRule) {
 
 INSTANTIATE_TEST_SUITE_P(
     Sequences, RealData,
-    // Floors in percent, a little under what the defaults reach (P 99.04 R 99.66 F1 99.35 on
-    // semantickitti/00, P 99.10 R 98.04 F1 98.57 on spvnas, P 97.36 R 97.40 F1 97.37 on
-    // nuscenes/1072, P 89.83 R 99.31 F1 94.33 on semantickitti/07, P 98.55 R 96.70 F1 97.61 on
+    // Floors in percent, a little under what the defaults reach (P 99.09 R 99.56 F1 99.32 on
+    // semantickitti/00, P 99.11 R 97.89 F1 98.50 on spvnas, P 97.41 R 97.37 F1 97.38 on
+    // nuscenes/1072, P 92.93 R 98.90 F1 95.82 on semantickitti/07, P 98.55 R 96.69 F1 97.61 on
     // nuscenes/scene-0001). Patchwork++ / PatchWork / linefit reach F1 99.01, 98.42, 95.92, 95.66
-    // and 96.12 at best on the same scans: 07 is the one still behind (issue #15).
+    // and 96.12 at best on the same scans: the F1 floors are above those (issue #15).
     ::testing::Values(
         SequenceCase{"semantickitti/00", LabelPreset::kSemanticKitti, 98.9, 99.5, 99.25},
-        SequenceCase{"semantickitti/spvnas", LabelPreset::kSemanticKitti, 98.9, 97.9, 98.45},
+        SequenceCase{"semantickitti/spvnas", LabelPreset::kSemanticKitti, 98.9, 97.7, 98.45},
         SequenceCase{"nuscenes/1072", LabelPreset::kNuScenes, 97.1, 97.2, 97.2},
-        SequenceCase{"semantickitti/07", LabelPreset::kSemanticKitti, 89.4, 99.1, 94.0},
+        SequenceCase{"semantickitti/07", LabelPreset::kSemanticKitti, 92.5, 98.7, 95.7},
         SequenceCase{"nuscenes/scene-0001", LabelPreset::kNuScenes, 98.3, 96.4, 97.3}),
     [](const auto& info) {
       std::string name = info.param.sequence;

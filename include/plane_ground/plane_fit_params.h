@@ -116,7 +116,7 @@ struct PlaneFitParams {
                                     ///< tyre, a pole lies near the ground plane too
   float column_azimuth_deg = 0.5f;  ///< column width in azimuth (degrees)
   float column_radial_m = 0.2f;     ///< column depth in range (m)
-  float column_gap_m = 0.12f;       ///< a surface rising from the candidate leaves a smaller gap to
+  float column_gap_m = 0.2f;        ///< a surface rising from the candidate leaves a smaller gap to
                                     ///< the next return above the threshold than an overhang (m)
   float column_gap_beams = 2.f;  ///< beyond column_gap_m / (this x beam spacing) metres of range,
                                  ///< the gap allowed is this many beam spacings (at the range)
