@@ -532,8 +532,8 @@ TEST(GroundSegmenter, FittingPointScreeningKeepsRoofsAndBoxesOutOfThePlanes) {
 // Slope following (issue #15, item 2) on the scenarios built for it: a bank rising 2 m beside the
 // road from 10 to 30 m, a ditch falling 1.5 m from 8 to 16 m (HDL-32E), and a road cut whose 2.5 m
 // retaining wall must stay non-ground. Measured with the defaults (F1 off -> on): embankment
-// 99.16 -> 99.75, ditch 95.49 -> 97.11, road_cut 99.08 -> 99.15 with the wall's points called
-// ground unchanged; hills 98.82 -> 99.40, wall_close 99.15 -> 99.27.
+// 99.16 -> 99.75, ditch 95.49 -> 97.11, road_cut 99.51 -> 99.59 with the wall's points called
+// ground unchanged; hills 98.80 -> 99.38, wall_close 99.35 -> 99.48.
 TEST(GroundSegmenter, SlopeFollowingFollowsBanksAndDitchesButNotWalls) {
   struct Case {
     const char* name;

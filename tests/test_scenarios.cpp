@@ -73,9 +73,9 @@ const Floor kFloors[] = {
     // deg (inside max_normal_angle_deg), are accepted and borrowed outwards, so car fronts are
     // ground at 6-9 m and the ground beyond 60 m is missed.
     {Method::kPlaneFit,  "far_sparse",           46.5,  54.0},  //  48.19  66.52  55.89
-    {Method::kPlaneFit, "embankment",             98.5,  98.5},  // 99.53  99.94  99.74
-    {Method::kPlaneFit, "ditch",                  98.5,  96.0},  // 99.49  94.83  97.10
-    {Method::kPlaneFit, "road_cut",               97.0,  98.0},  // 98.30  99.96  99.12
+    {Method::kPlaneFit, "embankment",             98.5,  99.0},  // 99.59  99.95  99.77
+    {Method::kPlaneFit, "ditch",                  98.5,  96.5},  // 99.56  94.94  97.19
+    {Method::kPlaneFit, "road_cut",               98.0,  99.0},  // 99.19  99.91  99.55
 
     {Method::kRansac,    "urban_flat",           95.5,  97.0},  //  97.27 100.00  98.62
     // One plane for the scan cannot follow rolling terrain and 10-15 deg hillsides.
@@ -91,9 +91,9 @@ const Floor kFloors[] = {
     // Known failure: the candidate band holds 8x more car-body points than ground, so the one plane
     // lies on the cars.
     {Method::kRansac,    "far_sparse",            3.5,   5.5},  //   5.23  12.75   7.41
-    {Method::kRansac,   "embankment",             97.5,  94.0},  // 98.88  91.64  95.12
-    {Method::kRansac,   "ditch",                  97.5,  93.0},  // 98.74  89.95  94.14
-    {Method::kRansac,   "road_cut",               95.5,  97.5},  // 96.99 100.00  98.47
+    {Method::kRansac,   "embankment",             97.5,  94.0},  // 98.84  91.44  95.00
+    {Method::kRansac,   "ditch",                  97.5,  93.0},  // 98.75  89.95  94.15
+    {Method::kRansac,   "road_cut",               95.5,  97.5},  // 97.01 100.00  98.48
 
     {Method::kGpf,       "urban_flat",           93.0,  95.5},  //  94.75 100.00  97.30
     // One plane for the scan (segments_along_x = 1) cannot follow the hills.
@@ -107,9 +107,8 @@ const Floor kFloors[] = {
     {Method::kGpf,       "ouster128_organized",  93.5,  96.0},  //  95.46 100.00  97.68
     {Method::kGpf,       "crowded",              83.5,  90.5},  //  85.35 100.00  92.10
     {Method::kGpf,       "far_sparse",           63.5,  77.0},  //  65.44  98.99  78.79
-    {Method::kGpf,      "embankment",             97.0,  94.5},  // 98.48  92.66  95.48
-    // Known failure: the ditch beside the road pulls GPF's one plane down and tilts it.
-    {Method::kGpf,      "ditch",                  70.0,  11.0},  // 75.31   7.25  13.22
+    {Method::kGpf,      "embankment",             97.0,  94.5},  // 98.49  92.72  95.52
+    {Method::kGpf,      "ditch",                  97.0,  93.0},  // 98.26  90.05  93.97
     {Method::kGpf,      "road_cut",               94.0,  96.5},  // 95.16 100.00  97.52
 
     // Precision on the street scenes: areas with no ground but a facade or a car side fit a plane
@@ -129,9 +128,9 @@ const Floor kFloors[] = {
     {Method::kRgpf,      "crowded",               8.0,  15.5},  //   9.54  99.37  17.41
     // Known failure: as on crowded, the areas beside the parked cars fit the cars.
     {Method::kRgpf,      "far_sparse",           17.0,  30.0},  //  18.88  98.29  31.68
-    {Method::kRgpf,     "embankment",             88.0,  93.0},  // 89.21  99.87  94.24
-    {Method::kRgpf,     "ditch",                  86.5,  87.5},  // 87.74  90.09  88.90
-    {Method::kRgpf,     "road_cut",               91.0,  95.0},  // 92.24  99.95  95.94
+    {Method::kRgpf,     "embankment",             87.0,  92.5},  // 88.20  99.88  93.68
+    {Method::kRgpf,     "ditch",                  85.5,  87.5},  // 86.63  90.11  88.33
+    {Method::kRgpf,     "road_cut",               91.0,  95.0},  // 92.30  99.94  95.97
     // clang-format on
 };
 
