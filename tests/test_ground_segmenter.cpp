@@ -559,8 +559,8 @@ TEST(GroundSegmenter, SlopeFollowingFollowsBanksAndDitchesButNotWalls) {
     std::printf("  building points called ground: on %.4f off %.4f\n", wall_on, wall_off);
     EXPECT_GE(c_on.f1(), c.floor_on) << c.name;
     EXPECT_GE(c_on.f1(), c_off.f1() + c.gain) << c.name;
-    // What following adds is ground: precision falls by at most 0.3 points (0.21 on embankment,
-    // where the feet of the building across the road gain 0.2 % of its points).
+    // What following adds is ground: precision falls by at most 0.3 points (0.17 on embankment,
+    // where the feet of the building across the road gain 0.04 % of its points).
     EXPECT_GE(c_on.precision(), c_off.precision() - 0.003) << c.name;
     // A wall is not a bank: following calls none of a retaining wall's or a close wall's points
     // ground that the planes did not (0.04 % more measured on road_cut).
