@@ -1183,22 +1183,25 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   auto range_of = [&](std::uint32_t row) {
     return (static_cast<float>(radial_min + row) + 0.5f) * columns.radial_m;
   };
+  // Which cells could be followed (holding returns, none labelled ground, spanning no more than
+  // the threshold), over the whole box in one vector loop; most bins hold none, and then the walk
+  // would end on the bin's last cell, a ground cell's front or none, so it is skipped.
+  if (scratch.cell_followable.size() < size) scratch.cell_followable.resize(size);
+  std::uint8_t* followable_cell = scratch.cell_followable.data();
+  for (std::size_t cell = 0; cell < size; ++cell)
+    followable_cell[cell] = (low[cell] != kNone) & ((state[cell] & 1u) == 0) &
+                            (top[cell] - low[cell] <= threshold);
   for (std::uint32_t column = 0; column < width; ++column) {
     const std::uint32_t bin = azimuth_min + column;
     const std::size_t first_cell = static_cast<std::size_t>(column) * rows;
     const float* column_low = low + first_cell;
     const float* column_top = top + first_cell;
     std::uint8_t* column_state = state + first_cell;
-    // Most bins hold no cell that could be followed (unstacked, not labelled ground): then the
-    // walk would end on the bin's last cell, a ground cell's front or none, and is skipped.
     std::uint32_t followable = 0;
-    std::int32_t last = -1;
-    for (std::uint32_t row = 0; row < rows; ++row) {
-      const bool occupied = column_low[row] != kNone;
-      followable +=
-          occupied & !(column_state[row] & 1u) & (column_top[row] - column_low[row] <= threshold);
-      last = occupied ? static_cast<std::int32_t>(row) : last;
-    }
+    for (std::uint32_t row = 0; row < rows; ++row) followable += followable_cell[first_cell + row];
+    std::int32_t last = static_cast<std::int32_t>(rows) - 1;
+    if (followable == 0)
+      while (last >= 0 && column_low[last] == kNone) --last;
     SlopeFront front = front_in[bin];
     if (followable == 0) {
       if (last >= 0) {

@@ -61,9 +61,9 @@ TEST_P(RealData, MeetsFloorsUnderPatchworkPlusPlusRule) {
 
 INSTANTIATE_TEST_SUITE_P(
     Sequences, RealData,
-    // Floors in percent, a little under what the defaults reach (P 99.09 R 99.56 F1 99.32 on
-    // semantickitti/00, P 99.11 R 97.89 F1 98.50 on spvnas, P 97.41 R 97.37 F1 97.38 on
-    // nuscenes/1072, P 92.93 R 98.90 F1 95.82 on semantickitti/07, P 98.55 R 96.69 F1 97.61 on
+    // Floors in percent, a little under what the defaults reach (P 99.18 R 99.55 F1 99.36 on
+    // semantickitti/00, P 99.11 R 97.89 F1 98.50 on spvnas, P 97.47 R 97.27 F1 97.36 on
+    // nuscenes/1072, P 92.94 R 98.90 F1 95.82 on semantickitti/07, P 98.57 R 96.53 F1 97.53 on
     // nuscenes/scene-0001). Patchwork++ / PatchWork / linefit reach F1 99.01, 98.42, 95.92, 95.66
     // and 96.12 at best on the same scans: the F1 floors are above those (issue #15).
     ::testing::Values(

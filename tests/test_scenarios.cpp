@@ -59,7 +59,7 @@ struct Floor {
 const Floor kFloors[] = {
     // clang-format off
     {Method::kPlaneFit,  "urban_flat",           97.0,  97.5},  //  98.80  99.74  99.26
-    {Method::kPlaneFit,  "hills",                98.0,  97.0},  //  99.97  98.00  98.98
+    {Method::kPlaneFit,  "hills",                98.0,  97.0},  //  99.98  97.60  98.77
     {Method::kPlaneFit,  "wall_close",           97.0,  97.5},  //  98.99  99.51  99.25
     {Method::kPlaneFit,  "curbs",                97.0,  97.5},  //  98.94  99.36  99.15
     {Method::kPlaneFit,  "tilted_5deg",          97.0,  97.5},  //  98.71  99.77  99.24
@@ -68,11 +68,10 @@ const Floor kFloors[] = {
     // Precision: the feet of the facades 12-13 m away (0.1-0.3 m up the wall) lie within the
     // distance threshold of the road plane.
     {Method::kPlaneFit,  "crowded",              89.5,  93.0},  //  91.04  98.97  94.84
-    // Known failure (DISABLED_FarSparseScenario in test_ground_segmenter.cpp): the near rings see
-    // the bumpers of the cars parked 6 m around and almost no ground; their planes, tilted up to 33
-    // deg (inside max_normal_angle_deg), are accepted and borrowed outwards, so car fronts are
-    // ground at 6-9 m and the ground beyond 60 m is missed.
-    {Method::kPlaneFit,  "far_sparse",           46.5,  54.0},  //  48.19  66.52  55.89
+    // The near rings see the bumpers of the cars parked 6 m around and little ground: with the
+    // 0.35 m height step their planes borrow the ground already found (FarSparseScenario in
+    // test_ground_segmenter.cpp); some ground beyond 40 m is still missed.
+    {Method::kPlaneFit,  "far_sparse",           86.0,  82.0},  //  88.07  80.45  84.09
     {Method::kPlaneFit, "embankment",             98.5,  99.0},  // 99.59  99.95  99.77
     {Method::kPlaneFit, "ditch",                  98.5,  96.5},  // 99.56  94.94  97.19
     {Method::kPlaneFit, "road_cut",               98.0,  99.0},  // 99.19  99.91  99.55
@@ -313,8 +312,6 @@ TEST(ScenarioSummary, PlaneFitIsBestOrNearBestOnEveryScenario) {
   // whose radial tilt the points barely constrain.
   constexpr double kNearBestPoints = 1.5;
   for (const std::string& name : sim::scenario_names()) {
-    // Known failure, see the far_sparse row of kFloors: GPF's one plane does better there.
-    if (name == "far_sparse") continue;
     double best = 0;
     for (const Method m : kMethods) best = std::max(best, 100.0 * score(m, name).f1());
     EXPECT_GE(100.0 * score(Method::kPlaneFit, name).f1(), best - kNearBestPoints) << name;

@@ -147,6 +147,7 @@ struct AreaScratch {
   std::vector<float> cell_low;            ///< slope following: lowest z per cell of the area (m)
   std::vector<float> cell_top;            ///< slope following: highest z per cell of the area (m)
   std::vector<std::uint8_t> cell_state;   ///< slope following: labelled ground / followed per cell
+  std::vector<std::uint8_t> cell_followable;  ///< slope following: per cell, could be followed
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
     if (x.size() < n) x.resize(n), y.resize(n), z.resize(n), height.resize(n), lowest.resize(n);

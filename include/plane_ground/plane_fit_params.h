@@ -101,7 +101,7 @@ struct PlaneFitParams {
       20.f;  ///< largest angle between a ground normal and the reference normal
   bool estimate_reference_normal = true;  ///< reference normal from the nearest ring's ground
                                           ///< (tilted mounts) rather than the sensor's z axis
-  float max_height_step_m = 0.5f;  ///< largest jump of a plane from its neighbour's prediction, at
+  float max_height_step_m = 0.35f;  ///< largest jump of a plane from its neighbour's prediction, at
                                    ///< the area's centroid (a curb is ~0.15 m)
 
   // --- step 5: classification
