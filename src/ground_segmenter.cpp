@@ -1152,29 +1152,28 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   const std::size_t size = box.size();
   if (scratch.cell_low.size() < size) {
     scratch.cell_low.resize(size), scratch.cell_top.resize(size);
-    scratch.cell_state.resize(size);
+    scratch.cell_ground_low.resize(size), scratch.cell_limit.resize(size);
   }
-  float* low = scratch.cell_low.data();
-  float* top = scratch.cell_top.data();
-  std::uint8_t* state = scratch.cell_state.data();  // bit 0: labelled ground; bit 1: followed
+  // Per cell, all floats (a byte store may alias anything and keeps the loops below scalar): its
+  // lowest and highest z, the lowest z its area's plane labelled ground (none: +infinity), and the
+  // highest z of a point made ground by following (none: -infinity).
+  float* __restrict low = scratch.cell_low.data();
+  float* __restrict top = scratch.cell_top.data();
+  float* __restrict ground_low = scratch.cell_ground_low.data();
+  float* __restrict limit = scratch.cell_limit.data();
   std::fill(low, low + size, kNone);
   std::fill(top, top + size, -kNone);
-  std::fill(state, state + size, std::uint8_t{0});
-  // Each cell's lowest and highest z and whether its area's plane labelled any of it ground, in
-  // one plain pass through restrict pointers: interleaving the area's quarters as label_area()
-  // does cost three times as much here (KITTI 00: 4069 against 1312 cycles an area).
+  std::fill(ground_low, ground_low + size, kNone);
+  std::fill(limit, limit + size, -kNone);
   const std::uint32_t* local = scratch.point_cell.data();
   const float* z = area.z;
-  float* __restrict cell_low = low;
-  float* __restrict cell_top = top;
-  std::uint8_t* __restrict cell_state = state;
   for (std::uint32_t k = 0; k < n; ++k) {
     const bool classified = heights[k] == heights[k];
     const std::uint32_t cell = local[k];
     const float point_z = z[k];
-    cell_low[cell] = std::min(cell_low[cell], classified ? point_z : kNone);
-    cell_top[cell] = std::max(cell_top[cell], classified ? point_z : -kNone);
-    cell_state[cell] |= point_label[k];  // 0 where not classified
+    low[cell] = std::min(low[cell], classified ? point_z : kNone);
+    top[cell] = std::max(top[cell], classified ? point_z : -kNone);
+    ground_low[cell] = std::min(ground_low[cell], point_label[k] ? point_z : kNone);
   }
   const float threshold = prm.distance_threshold_m;
   const float rise_per_metre = std::tan(prm.max_slope_deg * kDegToRad);
@@ -1183,30 +1182,27 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   auto range_of = [&](std::uint32_t row) {
     return (static_cast<float>(radial_min + row) + 0.5f) * columns.radial_m;
   };
-  // Which cells could be followed (holding returns, none labelled ground, spanning no more than
-  // the threshold), over the whole box in one vector loop; most bins hold none, and then the walk
-  // would end on the bin's last cell, a ground cell's front or none, so it is skipped.
-  if (scratch.cell_followable.size() < size) scratch.cell_followable.resize(size);
-  std::uint8_t* followable_cell = scratch.cell_followable.data();
-  for (std::size_t cell = 0; cell < size; ++cell)
-    followable_cell[cell] = (low[cell] != kNone) & ((state[cell] & 1u) == 0) &
-                            (top[cell] - low[cell] <= threshold);
   for (std::uint32_t column = 0; column < width; ++column) {
     const std::uint32_t bin = azimuth_min + column;
     const std::size_t first_cell = static_cast<std::size_t>(column) * rows;
     const float* column_low = low + first_cell;
     const float* column_top = top + first_cell;
-    std::uint8_t* column_state = state + first_cell;
+    const float* column_ground = ground_low + first_cell;
+    float* column_limit = limit + first_cell;
+    // Cells that could be followed: holding returns, none labelled ground, spanning no more than
+    // the threshold. Most bins hold none (two thirds on KITTI 00); then the walk would end on the
+    // bin's last cell, a ground cell's front or none, and is skipped.
     std::uint32_t followable = 0;
-    for (std::uint32_t row = 0; row < rows; ++row) followable += followable_cell[first_cell + row];
-    std::int32_t last = static_cast<std::int32_t>(rows) - 1;
-    if (followable == 0)
-      while (last >= 0 && column_low[last] == kNone) --last;
+    for (std::uint32_t row = 0; row < rows; ++row)
+      followable += (column_low[row] != kNone) & (column_ground[row] == kNone) &
+                    (column_top[row] - column_low[row] <= threshold);
     SlopeFront front = front_in[bin];
     if (followable == 0) {
+      std::int32_t last = static_cast<std::int32_t>(rows) - 1;
+      while (last >= 0 && column_low[last] == kNone) --last;
       if (last >= 0) {
         const auto row = static_cast<std::uint32_t>(last);
-        front = (column_state[row] & 1u)
+        front = column_ground[row] != kNone
                     ? SlopeFront{range_of(row), column_low[row], range_of(row), column_low[row]}
                     : SlopeFront{};
       }
@@ -1217,7 +1213,7 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
       const float cell_z = column_low[row];
       if (cell_z == kNone) continue;  // empty, or only unclassified points
       const float range = range_of(row);
-      if (column_state[row] & 1u) {
+      if (column_ground[row] != kNone) {
         front = {range, cell_z, range, cell_z};
         continue;
       }
@@ -1244,7 +1240,7 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
         break;
       }
       if (continues && !stacked && !climbs) {
-        column_state[row] |= 2u;
+        column_limit[row] = cell_z + threshold;
         followed_any = true;
         front.range_m = range, front.z_m = cell_z;
       } else {
@@ -1258,10 +1254,8 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
     if (bin < azimuth_min || bin > azimuth_max) front_out[bin] = front_in[bin];
   if (!followed_any) return;
   for (std::uint32_t k = 0; k < n; ++k) {
-    const std::uint32_t cell = local[k];
     const bool classified = heights[k] == heights[k];
-    point_label[k] |= static_cast<std::uint8_t>(classified && (state[cell] & 2u) &&
-                                                z[k] <= low[cell] + threshold);
+    point_label[k] |= static_cast<std::uint8_t>(classified & (z[k] <= limit[local[k]]));
   }
 }
 

@@ -146,8 +146,8 @@ struct AreaScratch {
   std::vector<std::uint8_t> point_label;  ///< per point of the area: its label
   std::vector<float> cell_low;            ///< slope following: lowest z per cell of the area (m)
   std::vector<float> cell_top;            ///< slope following: highest z per cell of the area (m)
-  std::vector<std::uint8_t> cell_state;   ///< slope following: labelled ground / followed per cell
-  std::vector<std::uint8_t> cell_followable;  ///< slope following: per cell, could be followed
+  std::vector<float> cell_ground_low;  ///< slope following: lowest z labelled ground per cell (m)
+  std::vector<float> cell_limit;       ///< slope following: highest z followed per cell (m)
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
     if (x.size() < n) x.resize(n), y.resize(n), z.resize(n), height.resize(n), lowest.resize(n);
