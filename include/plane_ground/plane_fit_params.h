@@ -102,7 +102,7 @@ struct PlaneFitParams {
   bool estimate_reference_normal = true;  ///< reference normal from the nearest ring's ground
                                           ///< (tilted mounts) rather than the sensor's z axis
   float max_height_step_m = 0.35f;  ///< largest jump of a plane from its neighbour's prediction, at
-                                   ///< the area's centroid (a curb is ~0.15 m)
+                                    ///< the area's centroid (a curb is ~0.15 m)
 
   // --- step 5: classification
   // ----------------------------------------------------------------------
