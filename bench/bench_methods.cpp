@@ -2,8 +2,10 @@
 // the baselines RANSAC, GPF and R-GPF through their PCL filters, each beside the streaming floor of
 // the same scan.
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 #include <string>
+#include <vector>
 
 #include <plane_ground/gpf_ground_filter.h>
 #include <plane_ground/ground_segmenter.h>
@@ -61,6 +63,55 @@ void planefit_core(benchmark::State& state, const Input& input, int threads,
   set_scan_counters(state, input, points->size());
   set_ground_fraction(state, std::count(result.ground.begin(), result.ground.end(), 1),
                       points->size());
+}
+
+/// Slope following's cost as a ratio that the shared machine's noise does not swamp: each
+/// iteration segments the scan with following and without it, back to back in alternating order
+/// (each with its own warm Workspace), and the counters give the median over iterations of the
+/// pair's time ratio (slope_cost_ratio) and the median time of each (ms).
+void planefit_slope_cost(benchmark::State& state, const Input& input, int threads) {
+  const auto points = cloud_or_skip(state, input);
+  if (!points) return;
+  PlaneFitParams with, without;
+  with.sensor_height_m = without.sensor_height_m = input.sensor_height_m;
+  with.num_threads = without.num_threads = threads;
+  without.enable_slope_following = false;
+  const PointView view = view_of(*points);
+  Workspace with_workspace, without_workspace;
+  SegmentationResult with_result, without_result;
+  segment_ground(view, {}, with, with_workspace, with_result);
+  segment_ground(view, {}, without, without_workspace, without_result);
+  using Clock = std::chrono::steady_clock;
+  auto timed = [&](const PlaneFitParams& params, Workspace& workspace, SegmentationResult& result) {
+    const Clock::time_point start = Clock::now();
+    segment_ground(view, {}, params, workspace, result);
+    benchmark::DoNotOptimize(result.ground.data());
+    benchmark::ClobberMemory();
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  };
+  std::vector<double> ratios, with_ms, without_ms;
+  bool with_first = true;
+  for (auto _ : state) {
+    double a, b;
+    if (with_first) {
+      a = timed(with, with_workspace, with_result);
+      b = timed(without, without_workspace, without_result);
+    } else {
+      b = timed(without, without_workspace, without_result);
+      a = timed(with, with_workspace, with_result);
+    }
+    with_first = !with_first;
+    ratios.push_back(a / b), with_ms.push_back(a), without_ms.push_back(b);
+  }
+  auto median = [](std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["slope_cost_ratio"] = median(ratios);
+  state.counters["with_ms"] = median(with_ms);
+  state.counters["without_ms"] = median(without_ms);
+  set_scan_counters(state, input, points->size());
 }
 
 /// A filter as a user calls it: setInputCloud once, then filter(pcl::Indices&) per scan (no
@@ -123,6 +174,8 @@ void register_planefit_benchmarks(const Input& input) {
         [input, threads](benchmark::State& state) { planefit_core(state, input, threads); });
     add("planefit_core_no_slopes" + suffix,
         [input, threads](benchmark::State& state) { planefit_core(state, input, threads, false); });
+    add("planefit_slope_cost" + suffix,
+        [input, threads](benchmark::State& state) { planefit_slope_cost(state, input, threads); });
     add("planefit_filter" + suffix,
         [input, threads](benchmark::State& state) { planefit_filter(state, input, threads); });
   }

@@ -70,6 +70,7 @@ struct AreaContext {
   float min_range_m;
   float max_range_m;
   float ground_height_m;  // the sensor's height above the ground in use: the prior or the estimate
+  float rise_per_metre;   // slope following's steepest rise: tan(max_slope_deg), once per scan
 };
 
 // Column of a point for the vertical-structure check (step 5): a thin polar cell (azimuth x range),
@@ -1126,6 +1127,70 @@ std::pair<std::uint32_t, std::uint32_t> owned_azimuth_bins(std::uint32_t sector,
           std::min<std::uint32_t>(first_at_or_after(sector + 1), azimuth_bins)};
 }
 
+// Slope following's cells as bits (bit c of byte c / 8, from the lowest): which hold returns
+// (lowest z finite) and which of those could be followed (highest z within `threshold` of the
+// lowest; a cell labelled ground has +infinity). From cell `first` (a multiple of 8) on; the bytes
+// are written whole. As bits, a bin's rows are found with a few word operations rather than a
+// branch per row, most of them mispredicted; and the AVX2 kernel takes 8 cells per comparison.
+void cell_bits_scalar(const float* low, const float* top, std::size_t first, std::size_t size,
+                      float threshold, std::uint8_t* filled, std::uint8_t* followable,
+                      std::uint8_t* ground) {
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  for (std::size_t byte = first / 8; byte * 8 < size; ++byte) {
+    unsigned has_returns = 0, could_follow = 0, labelled = 0;
+    for (std::size_t c = byte * 8; c < std::min(size, byte * 8 + 8); ++c) {
+      const bool returns = low[c] != kNone;
+      has_returns |= static_cast<unsigned>(returns) << (c % 8);
+      could_follow |= static_cast<unsigned>(returns & (top[c] - low[c] <= threshold)) << (c % 8);
+      labelled |= static_cast<unsigned>(top[c] == kNone) << (c % 8);
+    }
+    filled[byte] = static_cast<std::uint8_t>(has_returns);
+    followable[byte] = static_cast<std::uint8_t>(could_follow);
+    ground[byte] = static_cast<std::uint8_t>(labelled);
+  }
+}
+
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+__attribute__((target("avx2"))) void cell_bits_avx2(const float* low, const float* top,
+                                                    std::size_t size, float threshold,
+                                                    std::uint8_t* filled, std::uint8_t* followable,
+                                                    std::uint8_t* ground) {
+  const __m256 none = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+  const __m256 limit = _mm256_set1_ps(threshold);
+  std::size_t c = 0;
+  for (; c + 8 <= size; c += 8) {
+    const __m256 lowest = _mm256_loadu_ps(low + c), highest = _mm256_loadu_ps(top + c);
+    const __m256 returns = _mm256_cmp_ps(lowest, none, _CMP_NEQ_OQ);
+    const __m256 flat = _mm256_cmp_ps(_mm256_sub_ps(highest, lowest), limit, _CMP_LE_OQ);
+    filled[c / 8] = static_cast<std::uint8_t>(_mm256_movemask_ps(returns));
+    followable[c / 8] = static_cast<std::uint8_t>(_mm256_movemask_ps(_mm256_and_ps(returns, flat)));
+    ground[c / 8] =
+        static_cast<std::uint8_t>(_mm256_movemask_ps(_mm256_cmp_ps(highest, none, _CMP_EQ_OQ)));
+  }
+  cell_bits_scalar(low, top, c, size, threshold, filled, followable, ground);
+}
+#endif
+
+void cell_bits(const float* low, const float* top, std::size_t size, float threshold,
+               std::uint8_t* filled, std::uint8_t* followable, std::uint8_t* ground) {
+#if PLANE_GROUND_HAVE_AVX2_PATHS
+  if (detail::avx2_kernels_enabled())
+    return cell_bits_avx2(low, top, size, threshold, filled, followable, ground);
+#endif
+  cell_bits_scalar(low, top, 0, size, threshold, filled, followable, ground);
+}
+
+// `count` (1-64) bits of `bits` from bit `offset` on, the first the lowest. Reads up to 9 bytes
+// from byte offset / 8: the arrays carry that much padding.
+std::uint64_t bits_at(const std::uint8_t* bits, std::size_t offset, std::uint32_t count) {
+  std::uint64_t word;
+  std::memcpy(&word, bits + offset / 8, sizeof word);
+  const auto shift = static_cast<std::uint32_t>(offset % 8);
+  word >>= shift;
+  if (count + shift > 64) word |= static_cast<std::uint64_t>(bits[offset / 8 + 8]) << (64 - shift);
+  return count == 64 ? word : word & ((std::uint64_t{1} << count) - 1);
+}
+
 // Slope following (step 5, after the column check; docs/ARCHITECTURE.md): ground that rises or
 // falls steadily away from the plane of its area (an embankment, a ditch, a hillside beside the
 // road) is followed along each azimuth bin of the column grid, outwards from the cells the plane
@@ -1150,70 +1215,161 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   const std::uint32_t radial_min = box.radial_min, azimuth_min = box.azimuth_min;
   const std::uint32_t azimuth_max = azimuth_min + width - 1;
   const std::size_t size = box.size();
-  if (scratch.cell_low.size() < size) {
-    scratch.cell_low.resize(size), scratch.cell_top.resize(size);
-    scratch.cell_ground_low.resize(size), scratch.cell_limit.resize(size);
-  }
+  if (scratch.cell_low.size() < size)
+    scratch.cell_low.resize(size), scratch.cell_top.resize(size), scratch.cell_limit.resize(size);
   // Per cell, all floats (a byte store may alias anything and keeps the loops below scalar): its
-  // lowest and highest z, the lowest z its area's plane labelled ground (none: +infinity), and the
-  // highest z of a point made ground by following (none: -infinity).
+  // lowest z (empty: +infinity); its highest z, +infinity when its area's plane labelled any of
+  // its points ground (empty: -infinity); the highest z of a point made ground by following
+  // (none: -infinity; filled only once a cell is followed).
   float* __restrict low = scratch.cell_low.data();
   float* __restrict top = scratch.cell_top.data();
-  float* __restrict ground_low = scratch.cell_ground_low.data();
   float* __restrict limit = scratch.cell_limit.data();
   std::fill(low, low + size, kNone);
   std::fill(top, top + size, -kNone);
-  std::fill(ground_low, ground_low + size, kNone);
-  std::fill(limit, limit + size, -kNone);
   const std::uint32_t* local = scratch.point_cell.data();
   const float* z = area.z;
-  for (std::uint32_t k = 0; k < n; ++k) {
-    const bool classified = heights[k] == heights[k];
-    const std::uint32_t cell = local[k];
-    const float point_z = z[k];
-    low[cell] = std::min(low[cell], classified ? point_z : kNone);
-    top[cell] = std::max(top[cell], classified ? point_z : -kNone);
-    ground_low[cell] = std::min(ground_low[cell], point_label[k] ? point_z : kNone);
+  // Each point's contribution first, as vector loops (selects the compiler would otherwise turn
+  // into branches in the scatter): its z for its cell's lowest and highest (+-infinity when not
+  // classified; +infinity for the highest when labelled ground). Every point is classified when
+  // classify_out_of_range is on (the default): then the lowest takes z itself.
+  if (scratch.slope_point_z.size() < 2 * static_cast<std::size_t>(n))
+    scratch.slope_point_z.resize(2 * static_cast<std::size_t>(n));
+  float* __restrict low_z = scratch.slope_point_z.data();
+  float* __restrict top_z = low_z + n;
+  const float* lowest_z = z;
+  if (!prm.classify_out_of_range) {
+    for (std::uint32_t k = 0; k < n; ++k) low_z[k] = heights[k] == heights[k] ? z[k] : kNone;
+    lowest_z = low_z;
   }
+  // As bit operations: a select on the label became a branch, mispredicted half the time.
+  std::uint32_t none_bits, below_bits;
+  std::memcpy(&none_bits, &kNone, sizeof none_bits);
+  const float below = -kNone;
+  std::memcpy(&below_bits, &below, sizeof below_bits);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t ground = 0u - static_cast<std::uint32_t>(point_label[k] & 1);  // all ones
+    const std::uint32_t classified = 0u - static_cast<std::uint32_t>(heights[k] == heights[k]);
+    std::uint32_t bits;
+    std::memcpy(&bits, z + k, sizeof bits);
+    bits = (((bits & ~ground) | (none_bits & ground)) & classified) | (below_bits & ~classified);
+    std::memcpy(top_z + k, &bits, sizeof bits);
+  }
+  auto add_point = [&](std::uint32_t k) {
+    const std::uint32_t cell = local[k];
+    low[cell] = std::min(low[cell], lowest_z[k]);
+    top[cell] = std::max(top[cell], top_z[k]);
+  };
+  // Neighbouring points often share a cell: the area's quarters in turn, so that an update does
+  // not wait on the store of the one before (as in label_area()).
+  const std::uint32_t quarter = n / 4;
+  for (std::uint32_t k = 0; k < quarter; ++k)
+    add_point(k), add_point(quarter + k), add_point(2 * quarter + k), add_point(3 * quarter + k);
+  for (std::uint32_t k = 4 * quarter; k < n; ++k) add_point(k);
   const float threshold = prm.distance_threshold_m;
-  const float rise_per_metre = std::tan(prm.max_slope_deg * kDegToRad);
+  const std::size_t bytes = size / 8 + 1;
+  if (scratch.cell_bits.size() < 3 * (bytes + 8)) scratch.cell_bits.assign(3 * (bytes + 8), 0);
+  std::uint8_t* filled_bits = scratch.cell_bits.data();
+  std::uint8_t* followable_bits = filled_bits + bytes + 8;
+  std::uint8_t* ground_bits = followable_bits + bytes + 8;
+  cell_bits(low, top, size, threshold, filled_bits, followable_bits, ground_bits);
+  const float rise_per_metre = ctx.rise_per_metre;
   constexpr std::uint32_t kLookAhead = 5;  // cells
   bool followed_any = false;
   auto range_of = [&](std::uint32_t row) {
     return (static_cast<float>(radial_min + row) + 0.5f) * columns.radial_m;
   };
-  for (std::uint32_t column = 0; column < width; ++column) {
-    const std::uint32_t bin = azimuth_min + column;
-    const std::size_t first_cell = static_cast<std::size_t>(column) * rows;
-    const float* column_low = low + first_cell;
-    const float* column_top = top + first_cell;
-    const float* column_ground = ground_low + first_cell;
-    float* column_limit = limit + first_cell;
-    // Cells that could be followed: holding returns, none labelled ground, spanning no more than
-    // the threshold. Most bins hold none (two thirds on KITTI 00); then the walk would end on the
-    // bin's last cell, a ground cell's front or none, and is skipped.
-    std::uint32_t followable = 0;
-    for (std::uint32_t row = 0; row < rows; ++row)
-      followable += (column_low[row] != kNone) & (column_ground[row] == kNone) &
-                    (column_top[row] - column_low[row] <= threshold);
+  // Cells that could be followed: holding returns, none labelled ground, spanning no more than
+  // the threshold. Any other cell with returns sets the front: a ground cell starts one, a cell
+  // spanning more ends it. So a bin without a followable cell leaves the front its last cell with
+  // returns sets, and one with followable cells is walked only from the first to the last, entered
+  // with the front the last cell with returns before them leaves. Most bins hold none (two thirds
+  // on KITTI 00). The rows come from the bits, 64 at a time: a branch per row, or per bin, was
+  // mostly mispredicted, and cost more than the rest of the following.
+  auto highest_bit = [](std::uint64_t bits) {
+    return static_cast<std::int32_t>(63 - __builtin_clzll(bits));
+  };
+  // The highest row below `end_row` of a column (from cell `first_cell`) set in `bits`, or -1.
+  auto highest_row = [&](const std::uint8_t* bits, std::size_t first_cell, std::uint32_t end_row) {
+    for (std::uint32_t end = end_row; end > 0;) {
+      const std::uint32_t count = std::min<std::uint32_t>(64, end);
+      const std::uint64_t word = bits_at(bits, first_cell + end - count, count);
+      if (word != 0) return static_cast<std::int32_t>(end - count) + highest_bit(word);
+      end -= count;
+    }
+    return std::int32_t{-1};
+  };
+  // The lowest row in [from_row, end_row) of a column set in `bits`, or -1.
+  auto lowest_row = [&](const std::uint8_t* bits, std::size_t first_cell, std::uint32_t from_row,
+                        std::uint32_t end_row) {
+    for (std::uint32_t row = from_row; row < end_row;) {
+      const std::uint32_t count = std::min<std::uint32_t>(64, end_row - row);
+      const std::uint64_t word = bits_at(bits, first_cell + row, count);
+      if (word != 0) return static_cast<std::int32_t>(row) + __builtin_ctzll(word);
+      row += count;
+    }
+    return std::int32_t{-1};
+  };
+  // The front a cell with returns leaves (none: `front` passes on).
+  auto front_left_by = [&](std::size_t first_cell, std::int32_t row, SlopeFront& front) {
+    if (row < 0) return;
+    const std::size_t cell = first_cell + static_cast<std::uint32_t>(row);
+    const float range = range_of(static_cast<std::uint32_t>(row));
+    front = top[cell] == kNone ? SlopeFront{range, low[cell], range, low[cell]} : SlopeFront{};
+  };
+  // The owned bins' fronts as if nothing were followed; the walks below redo theirs.
+  const std::uint32_t owned_first = std::max(owned.first, azimuth_min);
+  const std::uint32_t owned_end = std::min(owned.second, azimuth_max + 1);
+  for (std::uint32_t bin = owned_first; bin < owned_end; ++bin) {
+    const std::size_t first_cell = static_cast<std::size_t>(bin - azimuth_min) * rows;
     SlopeFront front = front_in[bin];
-    if (followable == 0) {
-      std::int32_t last = static_cast<std::int32_t>(rows) - 1;
-      while (last >= 0 && column_low[last] == kNone) --last;
-      if (last >= 0) {
-        const auto row = static_cast<std::uint32_t>(last);
-        front = column_ground[row] != kNone
-                    ? SlopeFront{range_of(row), column_low[row], range_of(row), column_low[row]}
-                    : SlopeFront{};
-      }
-      if (bin >= owned.first && bin < owned.second) front_out[bin] = front;
+    front_left_by(first_cell, highest_row(filled_bits, first_cell, rows), front);
+    front_out[bin] = front;
+  }
+  // The bins holding followable cells, from the followable bits a word at a time.
+  for (std::size_t cell = 0; cell < size;) {
+    const auto count = static_cast<std::uint32_t>(std::min<std::size_t>(64, size - cell));
+    const std::uint64_t word = bits_at(followable_bits, cell, count);
+    if (word == 0) {
+      cell += count;
       continue;
     }
-    for (std::uint32_t row = 0; row < rows; ++row) {
+    const std::size_t first = cell + static_cast<std::size_t>(__builtin_ctzll(word));
+    const auto column = static_cast<std::uint32_t>(first / rows);
+    const std::uint32_t bin = azimuth_min + column;
+    const std::size_t first_cell = static_cast<std::size_t>(column) * rows;
+    cell = first_cell + rows;  // the next bin
+    const float* column_low = low + first_cell;
+    const float* column_top = top + first_cell;
+    float* column_limit = limit + first_cell;
+    const auto first_followable = static_cast<std::uint32_t>(first - first_cell);
+    const auto last_followable =
+        static_cast<std::uint32_t>(highest_row(followable_bits, first_cell, rows));
+    SlopeFront front = front_in[bin];
+    front_left_by(first_cell, highest_row(filled_bits, first_cell, first_followable), front);
+    // Without a front, nothing is followed before the next labelled ground cell: the walk starts
+    // there, and without one (behind an obstacle, say) the bin keeps the front its last cell with
+    // returns leaves, as set above.
+    std::uint32_t start = first_followable;
+    if (!front.valid()) {
+      const std::int32_t ground_row =
+          lowest_row(ground_bits, first_cell, first_followable, last_followable + 1);
+      if (ground_row < 0) continue;
+      start = static_cast<std::uint32_t>(ground_row);
+    }
+    // The rows with returns, through the bits: no branch per empty cell.
+    auto next_filled = [&](std::uint32_t row) {  // the first at or after `row`, or `rows`
+      while (row < rows) {
+        const std::uint32_t count = std::min<std::uint32_t>(64, rows - row);
+        const std::uint64_t bits = bits_at(filled_bits, first_cell + row, count);
+        if (bits != 0) return row + static_cast<std::uint32_t>(__builtin_ctzll(bits));
+        row += count;
+      }
+      return rows;
+    };
+    for (std::uint32_t row = start; row <= last_followable; row = next_filled(row + 1)) {
       const float cell_z = column_low[row];
-      if (cell_z == kNone) continue;  // empty, or only unclassified points
       const float range = range_of(row);
-      if (column_ground[row] != kNone) {
+      if (column_top[row] == kNone) {  // labelled ground
         front = {range, cell_z, range, cell_z};
         continue;
       }
@@ -1232,26 +1388,29 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
       const bool stacked = column_top[row] - cell_z > threshold;
       // The foot of a surface rising steeply from the cell (a car's sill, a wall's plinth) is not
       // ground either: the next cell out along the bin would climb too fast.
-      bool climbs = false;
-      for (std::uint32_t ahead = row + 1; ahead < rows && ahead <= row + kLookAhead; ++ahead) {
-        if (column_low[ahead] == kNone) continue;
-        climbs = column_low[ahead] - cell_z >
-                 rise_per_metre * static_cast<float>(ahead - row) * columns.radial_m + threshold;
-        break;
-      }
+      const std::uint32_t ahead = next_filled(row + 1);
+      const bool climbs =
+          ahead <= row + kLookAhead && ahead < rows &&
+          column_low[ahead] - cell_z >
+              rise_per_metre * static_cast<float>(ahead - row) * columns.radial_m + threshold;
       if (continues && !stacked && !climbs) {
+        if (!followed_any) std::fill(limit, limit + size, -kNone), followed_any = true;
         column_limit[row] = cell_z + threshold;
-        followed_any = true;
         front.range_m = range, front.z_m = cell_z;
       } else {
         front = SlopeFront{};
       }
     }
+    const std::int32_t last_filled = highest_row(filled_bits, first_cell, rows);
+    if (last_filled > static_cast<std::int32_t>(last_followable))
+      front_left_by(first_cell, last_filled, front);
     if (bin >= owned.first && bin < owned.second) front_out[bin] = front;
   }
   // Owned bins the area's points do not reach pass the nearer ring's front on.
-  for (std::uint32_t bin = owned.first; bin < owned.second; ++bin)
-    if (bin < azimuth_min || bin > azimuth_max) front_out[bin] = front_in[bin];
+  for (std::uint32_t bin = owned.first; bin < std::min(owned.second, azimuth_min); ++bin)
+    front_out[bin] = front_in[bin];
+  for (std::uint32_t bin = std::max(owned.first, azimuth_max + 1); bin < owned.second; ++bin)
+    front_out[bin] = front_in[bin];
   if (!followed_any) return;
   for (std::uint32_t k = 0; k < n; ++k) {
     const bool classified = heights[k] == heights[k];
@@ -1324,7 +1483,12 @@ void segment_in_working_frame(const PointView& points, const EntryMap& map,
   result.beam_spacing_deg = beam_spacing();
   step_ms.beam_ms = since(mark);
   Eigen::Vector3f reference = Eigen::Vector3f::UnitZ();
-  AreaContext ctx{params, reference, grid.min_range_m(), grid.max_range_m(), ground_height_m};
+  AreaContext ctx{params,
+                  reference,
+                  grid.min_range_m(),
+                  grid.max_range_m(),
+                  ground_height_m,
+                  std::tan(params.max_slope_deg * kDegToRad)};
   const Plane prior = estimate_ground_prior(ctx, grid, points, map, ws, threads);
   step_ms.prior_ms = since(mark);
   const float gap_per_metre = params.column_gap_beams * result.beam_spacing_deg * kDegToRad;

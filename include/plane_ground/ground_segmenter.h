@@ -145,9 +145,10 @@ struct AreaScratch {
   std::vector<float> point_floor;         ///< per point of the area: its column's floor (m)
   std::vector<std::uint8_t> point_label;  ///< per point of the area: its label
   std::vector<float> cell_low;            ///< slope following: lowest z per cell of the area (m)
-  std::vector<float> cell_top;            ///< slope following: highest z per cell of the area (m)
-  std::vector<float> cell_ground_low;  ///< slope following: lowest z labelled ground per cell (m)
-  std::vector<float> cell_limit;       ///< slope following: highest z followed per cell (m)
+  std::vector<float> cell_top;    ///< slope following: highest z per cell (m), +inf: plane ground
+  std::vector<float> cell_limit;  ///< slope following: highest z followed per cell (m)
+  std::vector<float> slope_point_z;  ///< slope following: per point, its z for each statistic (m)
+  std::vector<std::uint8_t> cell_bits;  ///< slope following: cells with returns, followable
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
     if (x.size() < n) x.resize(n), y.resize(n), z.resize(n), height.resize(n), lowest.resize(n);
