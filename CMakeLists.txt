@@ -27,10 +27,12 @@ include(GNUInstallDirs)
 include(cmake/plane_ground_helpers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(PCL 1.10 REQUIRED COMPONENTS common filters sample_consensus segmentation io)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(yaml-cpp REQUIRED)  # parameter files (src/params_yaml.cpp only)
-find_package(PNG REQUIRED)  # bird's-eye images (src/bev.cpp only)
+# Each layer's PCL modules (docs/ARCHITECTURE.md, "Layers"): the filters need common and filters,
+# RANSAC also sample_consensus and segmentation; only the readers and writers need io (and VTK).
+find_package(PCL 1.10 REQUIRED COMPONENTS common filters sample_consensus segmentation io)
+find_package(yaml-cpp REQUIRED)  # parameter files (plane_ground::io only)
+find_package(PNG REQUIRED)  # bird's-eye images (plane_ground::eval only)
 
 if(PLANE_GROUND_SANITIZE)
   add_compile_options(-fsanitize=${PLANE_GROUND_SANITIZE} -fno-sanitize-recover=all
@@ -43,51 +45,89 @@ if(PLANE_GROUND_SANITIZE)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# The library: PCL-free core + PCL filters, explicit instantiations for common point types.
-add_library(plane_ground
-  src/area_grid.cpp
-  src/plane.cpp
-  src/plane_fit_params.cpp
-  src/ground_segmenter.cpp
-  src/io.cpp
-  src/metrics.cpp
-  src/plane_fit_ground_filter.cpp
-  src/cloud_io.cpp
-  src/pcd_reader.cpp
-  src/params_yaml.cpp
-  src/bev.cpp
-  src/baseline_params.cpp
-  src/gpf_segmenter.cpp
-  src/ransac_ground_filter.cpp
-  src/gpf_ground_filter.cpp
-  src/select_entries.cpp
-  src/mount.cpp
-  src/perturb.cpp
+# The libraries, one per dependency layer (docs/ARCHITECTURE.md, "Layers"):
+#   plane_ground::core     steps 1-5 and the PCL-free baselines core; Eigen and OpenMP only
+#   plane_ground::pcl      the PCL filters (PCL common, filters; RANSAC: sample_consensus, segmentation)
+#   plane_ground::io       readers and writers (.pcd, .ply, KITTI .bin, labels), YAML parameters
+#   plane_ground::eval     metrics, perturbations, bird's-eye pictures
+#   plane_ground::sim      the LiDAR simulator (std only)
+#   plane_ground::plane_ground  all of them
+# plane_ground_layer(<layer> <target> sources...): the library `target`, exported and aliased as
+# plane_ground::<layer>, built as lib<target>.a.
+function(plane_ground_layer layer target)
+  add_library(${target} ${ARGN})
+  add_library(plane_ground::${layer} ALIAS ${target})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # The layers' internal headers, as "core/fast_math.h" and the like; never installed.
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${layer})
+  plane_ground_set_warnings(${target})
+endfunction()
+
+plane_ground_layer(core plane_ground_core
+  src/core/area_grid.cpp
+  src/core/plane.cpp
+  src/core/plane_fit_params.cpp
+  src/core/ground_segmenter.cpp
+  src/core/mount.cpp
+  src/core/baseline_params.cpp
+  src/core/gpf_segmenter.cpp
+  src/core/count_labels.cpp
 )
-add_library(plane_ground::plane_ground ALIAS plane_ground)
+target_link_libraries(plane_ground_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # The core's per-point loops vectorise only when the compiler may drop errno for sqrt and evaluate
 # a select's float operations on lanes whose result is unused. Neither changes a computed value
 # (no FMA contraction, no reassociation): results stay bit-identical to the scalar code.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/ground_segmenter.cpp src/plane.cpp src/mount.cpp
+  set_source_files_properties(src/core/ground_segmenter.cpp src/core/plane.cpp src/core/mount.cpp
     PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 endif()
-target_include_directories(plane_ground PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(plane_ground PUBLIC cxx_std_17)
-target_link_libraries(plane_ground PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${PCL_LIBRARIES})
-# PCL 1.13 exports no imported targets for its include dirs and definitions: pass them on here.
-target_include_directories(plane_ground SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
-target_compile_definitions(plane_ground PUBLIC ${PCL_DEFINITIONS})
-set_target_properties(plane_ground PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME plane_ground)
-plane_ground_set_warnings(plane_ground)
-# Implementation details of the tools' I/O: no public header includes them.
-target_link_libraries(plane_ground PRIVATE yaml-cpp PNG::PNG)
+
+plane_ground_layer(pcl plane_ground_pcl
+  src/filters/plane_fit_ground_filter.cpp
+  src/filters/ransac_ground_filter.cpp
+  src/filters/gpf_ground_filter.cpp
+  src/filters/select_entries.cpp
+)
+target_link_libraries(plane_ground_pcl PUBLIC plane_ground_core ${PCL_COMMON_LIBRARIES}
+  ${PCL_FILTERS_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})
+
+plane_ground_layer(io plane_ground_io
+  src/io/io.cpp
+  src/io/cloud_io.cpp
+  src/io/pcd_reader.cpp
+  src/io/params_yaml.cpp
+)
+target_link_libraries(plane_ground_io PUBLIC plane_ground_core ${PCL_COMMON_LIBRARIES}
+  ${PCL_IO_LIBRARIES})
+target_link_libraries(plane_ground_io PRIVATE yaml-cpp)  # no public header includes it
+
+# Not plane_ground_eval: that is the evaluation tool.
+plane_ground_layer(eval plane_ground_evaluation
+  src/eval/metrics.cpp
+  src/eval/perturb.cpp
+  src/eval/bev.cpp
+)
+target_link_libraries(plane_ground_evaluation PUBLIC plane_ground_core plane_ground_io)
+target_link_libraries(plane_ground_evaluation PRIVATE PNG::PNG)  # no public header includes it
+
+# Everything, as before the layers: what the tools, tests and benchmarks link.
+add_library(plane_ground INTERFACE)
+add_library(plane_ground::plane_ground ALIAS plane_ground)
+target_link_libraries(plane_ground INTERFACE plane_ground_core plane_ground_pcl plane_ground_io
+  plane_ground_evaluation)
+set_target_properties(plane_ground PROPERTIES EXPORT_NAME plane_ground)
 
 # The LiDAR simulator (scenes with exact per-point labels): used by the tests, the demo, the benchmarks.
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/sim/CMakeLists.txt)
   add_subdirectory(src/sim)
+endif()
+
+if(TARGET plane_ground_sim)
+  target_link_libraries(plane_ground INTERFACE plane_ground_sim)
 endif()
 
 # ---------------------------------------------------------------------------------------------
@@ -103,15 +143,27 @@ if(PLANE_GROUND_BUILD_BENCHMARKS)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# Install and export: find_package(plane_ground) + plane_ground::plane_ground.
+# Install and export: find_package(plane_ground [COMPONENTS core pcl io eval sim]); one export
+# set per layer, so that a consumer of plane_ground::core loads no target that names PCL.
 include(CMakePackageConfigHelpers)
-install(TARGETS plane_ground EXPORT plane_groundTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/plane_ground DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(_plane_ground_layers core pcl io eval)
+if(TARGET plane_ground_sim)
+  list(APPEND _plane_ground_layers sim)
+endif()
+foreach(layer ${_plane_ground_layers})
+  get_target_property(target plane_ground::${layer} ALIASED_TARGET)
+  install(TARGETS ${target} EXPORT plane_ground_${layer}Targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT plane_ground_${layer}Targets NAMESPACE plane_ground::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/plane_ground)
+endforeach()
+install(TARGETS plane_ground EXPORT plane_groundTargets)
 install(EXPORT plane_groundTargets NAMESPACE plane_ground::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/plane_ground)
+install(DIRECTORY include/plane_ground DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(PLANE_GROUND_INSTALLED_LAYERS ${_plane_ground_layers})
 configure_package_config_file(cmake/plane_groundConfig.cmake.in
   ${PROJECT_BINARY_DIR}/plane_groundConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/plane_ground)

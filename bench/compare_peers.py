@@ -13,7 +13,7 @@ What it does, in one run so that speed ratios mean something on a shared, noisy 
   2. for every labelled sequence of the data folder (<preset>/<sequence>/{velodyne,labels}) and
      every round, runs build/bin/plane_ground_eval on the sequence, then the peers on the same scans
      (interleaved, sequence by sequence), timing only the segmentation call with time.perf_counter;
-  3. scores the peers with the project's rule (src/metrics.cpp, Patchwork++'s rule: vegetation,
+  3. scores the peers with the project's rule (src/eval/metrics.cpp, Patchwork++'s rule: vegetation,
      unlabeled and outliers left out of the counts, (0,0,0) padding dropped, per-frame precision,
      recall, F1 and accuracy, mean over a sequence's frames), prints per sequence F1 and ms/scan of
      every method, the ratio Patchwork++ ms / planefit ms, and checks the peers' F1 against the
@@ -34,7 +34,7 @@ each call, with its built-in thread count: it reads n_threads only from a TOML f
 file changes its other defaults too (its sensor height falls back to 0.4 m), so it runs as shipped.
 
 Perturbation mode (--perturb LIST|all): accuracy, not speed, under the mount perturbations of
-include/plane_ground/perturb.h (the reference; src/perturb.cpp), the cases of plane_ground_eval
+include/plane_ground/perturb.h (the reference; src/eval/perturb.cpp), the cases of plane_ground_eval
 --perturb in the same order: none; the told sensor height off by -1.0, -0.5, +0.5, +0.8, +1.5 m;
 vehicle_frame (z += the nominal height: ground at z = 0); origin_raised_0.8 (z -= 0.8 m); pitch -10,
 3, 6, 10, 15, 20, 30 degrees; roll 5, 10, 20; yaw90; upside_down; drop50, drop90. LIST is a
@@ -73,14 +73,14 @@ REPO = Path(__file__).resolve().parent.parent
 REQUIREMENTS = Path(__file__).resolve().parent / "requirements-peers.txt"
 
 # Preset -> (sensor height in metres, label dtype). Heights: ../shared/data/README.md, and the
-# defaults of plane_ground_eval (src/metrics.cpp default_sensor_height), so both sides use the same.
+# defaults of plane_ground_eval (src/eval/metrics.cpp default_sensor_height), so both sides use the same.
 PRESETS = {
     "semantickitti": (1.73, "uint32"),
     "nuscenes": (1.84, "uint8"),
     "rellis3d": (1.3, "uint32"),
 }
 
-# Class maps of src/metrics.cpp (classify_label), Patchwork++ rule: ground, left out of the counts.
+# Class maps of src/eval/metrics.cpp (classify_label), Patchwork++ rule: ground, left out of the counts.
 GROUND_CLASSES = {
     "semantickitti": (40, 44, 48, 49, 60, 72),
     "nuscenes": (24, 25, 26, 27),
@@ -149,7 +149,7 @@ class Failure(Exception):
 
 
 # ----------------------------------------------------------------------------------------------
-# Scoring: a line-for-line port of src/metrics.cpp (score_frame, Confusion, MeanMetrics).
+# Scoring: a line-for-line port of src/eval/metrics.cpp (score_frame, Confusion, MeanMetrics).
 def score_frame(np, xyz, predicted, labels, preset):
     """Confusion counts (tp, fp, tn, fn) of one frame; `predicted`: bool array, True = ground."""
     if not (len(xyz) == len(predicted) == len(labels)):
@@ -170,7 +170,7 @@ def score_frame(np, xyz, predicted, labels, preset):
 
 def frame_metrics(tp, fp, tn, fn):
     """Precision, recall, F1, accuracy with metrics.cpp's conventions for empty denominators."""
-    # Nothing predicted ground: precise only when there was no ground to find (src/metrics.cpp).
+    # Nothing predicted ground: precise only when there was no ground to find (src/eval/metrics.cpp).
     precision = tp / (tp + fp) if tp + fp else (1.0 if tp + fn == 0 else 0.0)
     recall = tp / (tp + fn) if tp + fn else 1.0
     f1 = 2 * precision * recall / (precision + recall) if precision + recall > 0 else 0.0
@@ -188,7 +188,7 @@ def mean_metrics(frames):
 
 
 # ----------------------------------------------------------------------------------------------
-# Perturbations: a port of src/perturb.cpp (include/plane_ground/perturb.h, the reference), the
+# Perturbations: a port of src/eval/perturb.cpp (include/plane_ground/perturb.h, the reference), the
 # suite plane_ground_eval --perturb runs, in its order. Fields as in struct Perturbation; the C++
 # holds them as float, so they are read through float32 where they touch the cloud.
 def _perturbation(name, told=0.0, shift_heights=0.0, shift_m=0.0, roll=0.0, pitch=0.0, yaw=0.0,

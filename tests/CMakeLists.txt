@@ -7,16 +7,16 @@ set(PLANE_GROUND_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder of the real labelled scans (shared/data)")
 
 plane_ground_add_test(test_area_grid test_area_grid.cpp)
-target_include_directories(test_area_grid PRIVATE ${PROJECT_SOURCE_DIR}/src)  # fast_math.h
+target_include_directories(test_area_grid PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/fast_math.h
 target_link_libraries(test_area_grid PRIVATE plane_ground_sim)  # test_helpers.h
 plane_ground_add_test(test_plane_fit test_plane_fit.cpp)
 target_link_libraries(test_plane_fit PRIVATE plane_ground_sim)  # test_helpers.h
 plane_ground_add_test(test_plane_fit_ground_filter test_plane_fit_ground_filter.cpp)
 target_link_libraries(test_plane_fit_ground_filter PRIVATE plane_ground_sim)
-target_include_directories(test_plane_fit_ground_filter PRIVATE ${PROJECT_SOURCE_DIR}/src)  # fast_math.h
+target_include_directories(test_plane_fit_ground_filter PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/fast_math.h
 plane_ground_add_test(test_ground_segmenter test_ground_segmenter.cpp)
 target_link_libraries(test_ground_segmenter PRIVATE plane_ground_sim)
-target_include_directories(test_ground_segmenter PRIVATE ${PROJECT_SOURCE_DIR}/src)  # fast_math.h
+target_include_directories(test_ground_segmenter PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/fast_math.h
 
 # Installs this build into a scratch prefix and builds + runs tests/consumer against it, so a broken
 # install() rule or package config fails here (consumer_test.cmake).
@@ -24,15 +24,24 @@ set(_consumer_linker_flags "")
 if(PLANE_GROUND_SANITIZE)
   set(_consumer_linker_flags "-fsanitize=${PLANE_GROUND_SANITIZE}")
 endif()
-add_test(NAME consumer_installed_package
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
-                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                 -DSCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_installed_package
-                 -DGENERATOR=${CMAKE_GENERATOR} -DCONFIG=$<CONFIG>
-                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DC_COMPILER=${CMAKE_C_COMPILER}
-                 -DLINKER_FLAGS=${_consumer_linker_flags}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
-set_tests_properties(consumer_installed_package PROPERTIES TIMEOUT 900)
+# consumer_installed_package: everything (find_package without COMPONENTS); consumer_<layer>: one
+# layer alone, consumer_core and consumer_sim also proving that nothing of PCL is needed.
+foreach(component "" core pcl io eval sim)
+  if(component)
+    set(test_name consumer_${component})
+  else()
+    set(test_name consumer_installed_package)
+  endif()
+  add_test(NAME ${test_name}
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   -DSCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/${test_name}
+                   -DGENERATOR=${CMAKE_GENERATOR} -DCONFIG=$<CONFIG>
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DC_COMPILER=${CMAKE_C_COMPILER}
+                   -DLINKER_FLAGS=${_consumer_linker_flags} -DCOMPONENT=${component}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 900)
+endforeach()
 plane_ground_add_test(test_real_data test_real_data.cpp)
 plane_ground_add_test(test_mount_real_data test_mount_real_data.cpp)
 plane_ground_add_test(test_mount test_mount.cpp)
@@ -72,9 +81,9 @@ plane_ground_add_test(test_bad_input test_bad_input.cpp)
 target_link_libraries(test_bad_input PRIVATE plane_ground_sim)
 plane_ground_add_test(test_bad_files test_bad_files.cpp)
 plane_ground_add_test(test_pcd_reader test_pcd_reader.cpp)
-target_include_directories(test_pcd_reader PRIVATE ${PROJECT_SOURCE_DIR}/src)  # pcd_reader.h
+target_include_directories(test_pcd_reader PRIVATE ${PROJECT_SOURCE_DIR}/src)  # io/pcd_reader.h
 plane_ground_add_test(test_parallel test_parallel.cpp)
-target_include_directories(test_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src)  # parallel.h
+target_include_directories(test_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/parallel.h
 plane_ground_add_test(test_concurrency test_concurrency.cpp)
 target_link_libraries(test_concurrency PRIVATE plane_ground_sim)
 if(PLANE_GROUND_BUILD_EXAMPLES)

@@ -4,7 +4,9 @@
 #
 #   cmake -DBUILD_DIR=<plane_ground build> -DSOURCE_DIR=<tests/consumer> -DSCRATCH_DIR=<scratch>
 #         [-DGENERATOR=<generator>] [-DCONFIG=<build type>] [-DCXX_COMPILER=<path>]
-#         [-DC_COMPILER=<path>] [-DLINKER_FLAGS=<flags>] -P consumer_test.cmake
+#         [-DC_COMPILER=<path>] [-DLINKER_FLAGS=<flags>] [-DCOMPONENT=<layer>]
+#         -P consumer_test.cmake
+# COMPONENT (core, pcl, io, eval, sim) makes the consumer ask for that layer alone.
 cmake_minimum_required(VERSION 3.16)
 
 foreach(var BUILD_DIR SOURCE_DIR SCRATCH_DIR)
@@ -49,6 +51,7 @@ endif()
 if(LINKER_FLAGS)
   list(APPEND configure_args "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
 endif()
+list(APPEND configure_args "-DPLANE_GROUND_COMPONENT=${COMPONENT}")
 run_step("configure the consumer against the installed package" ${CMAKE_COMMAND} ${configure_args})
 run_step("build the consumer" ${CMAKE_COMMAND} --build "${build}" --config "${CONFIG}")
 
@@ -56,5 +59,5 @@ find_program(app NAMES app PATHS "${build}" "${build}/${CONFIG}" NO_DEFAULT_PATH
 if(NOT app)
   message(FATAL_ERROR "consumer test: the consumer's executable was not found under ${build}")
 endif()
-run_step("run the consumer" "${app}")
+run_step("run the consumer" "${app}" "${build}")
 message(STATUS "${last_output}")

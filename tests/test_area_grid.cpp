@@ -12,7 +12,7 @@
 
 #include <plane_ground/area_grid.h>
 
-#include "fast_math.h"  // detail::use_avx2_kernels
+#include "core/fast_math.h"  // detail::use_avx2_kernels
 #include "test_helpers.h"
 
 namespace plane_ground {

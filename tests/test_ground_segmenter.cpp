@@ -22,7 +22,7 @@
 #include <plane_ground/metrics.h>
 #include <plane_ground/sim/simulator.h>
 
-#include "fast_math.h"  // detail::use_avx2_kernels
+#include "core/fast_math.h"  // detail::use_avx2_kernels
 #include "test_helpers.h"
 
 // ---- a counting allocator: every heap allocation of this test binary goes through here ----------
@@ -177,7 +177,7 @@ TEST(GroundSegmenter, OutputIsIdenticalForAnyThreadCountOnOddGrids) {
   }
 }
 
-// The hand-written AVX2 kernels (src/fast_math.h) against the portable code, on every simulated
+// The hand-written AVX2 kernels (src/core/fast_math.h) against the portable code, on every simulated
 // scenario: the same labels and planes, bit for bit. (The compiler's AVX2 copies of the loops,
 // target_clones, cannot be switched off at run time; they were checked the same way against a
 // build without them.)

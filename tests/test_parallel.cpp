@@ -1,4 +1,4 @@
-// The core's parallel loops (src/parallel.h): every index runs once, and an exception thrown by the
+// The core's parallel loops (src/core/parallel.h): every index runs once, and an exception thrown by the
 // body leaves the OpenMP region as an ordinary exception (std::terminate otherwise).
 #include <atomic>
 #include <stdexcept>
@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "parallel.h"
+#include "core/parallel.h"
 
 namespace plane_ground::detail {
 namespace {

@@ -1,4 +1,4 @@
-// The library's own .pcd reader (src/pcd_reader.h): every file pcl::PCDWriter writes (ascii,
+// The library's own .pcd reader (src/io/pcd_reader.h): every file pcl::PCDWriter writes (ascii,
 // binary, binary_compressed; many field layouts) reads back exactly as pcl::PCDReader returns it,
 // and every malformed header, body or LZF block is a std::runtime_error naming the file and the
 // problem. The older bad-file cases (and fuzz_pcd's findings in PCL's parser) are in
@@ -26,7 +26,7 @@
 
 #include <plane_ground/cloud_io.h>
 
-#include "pcd_reader.h"
+#include "io/pcd_reader.h"
 #include "scratch_dir_test.h"
 
 namespace {

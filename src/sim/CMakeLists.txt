@@ -6,13 +6,14 @@ add_library(plane_ground_sim
   sensors.cpp
   simulate.cpp
 )
-add_library(plane_ground::plane_ground_sim ALIAS plane_ground_sim)
+add_library(plane_ground::sim ALIAS plane_ground_sim)
+add_library(plane_ground::plane_ground_sim ALIAS plane_ground_sim)  # the name before the layers
 target_include_directories(plane_ground_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(plane_ground_sim PUBLIC cxx_std_17)
 set_target_properties(plane_ground_sim PROPERTIES POSITION_INDEPENDENT_CODE ON
-  EXPORT_NAME plane_ground_sim)
+  EXPORT_NAME sim)
 plane_ground_set_warnings(plane_ground_sim)
 
 # Dev-only viewer: `cmake --build build --target plane_ground_sim_render`, then

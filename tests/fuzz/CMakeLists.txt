@@ -8,7 +8,9 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 # Coverage feedback from the library too, not only from the harnesses: in this build only.
-target_compile_options(plane_ground PRIVATE -fsanitize=fuzzer-no-link)
+foreach(layer plane_ground_core plane_ground_pcl plane_ground_io plane_ground_evaluation)
+  target_compile_options(${layer} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()
 
 foreach(name fuzz_kitti_bin fuzz_labels fuzz_pcd fuzz_core)
   add_executable(${name} ${name}.cpp)

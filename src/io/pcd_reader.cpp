@@ -1,4 +1,4 @@
-// The library's own .pcd reader (src/pcd_reader.h says why and how it differs from PCL's).
+// The library's own .pcd reader (src/io/pcd_reader.h says why and how it differs from PCL's).
 //
 // Order of work: the header (at most kMaxHeaderBytes) is parsed and checked completely; then the
 // number of points is bounded by what the rest of the file can hold, in 64-bit arithmetic with

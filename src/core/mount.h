@@ -1,4 +1,4 @@
-// Internal: the mount estimate of segment_ground() (src/mount.cpp). Not installed.
+// Internal: the mount estimate of segment_ground() (src/core/mount.cpp). Not installed.
 #pragma once
 
 #include <cstddef>

@@ -59,7 +59,7 @@ void require_data_size(const pcl::PCLPointCloud2& cloud, const std::string& what
                              std::to_string(cloud.data.size()));
 }
 
-// .pcd files go through our own reader (src/pcd_reader.h): PCL 1.13's PCDReader corrupts memory
+// .pcd files go through our own reader (src/io/pcd_reader.h): PCL 1.13's PCDReader corrupts memory
 // on lying headers (fuzz_pcd). PLY stays with PCL's PLYReader.
 pcl::PCLPointCloud2 read_ply_file(const std::string& path) {
   pcl::PCLPointCloud2 cloud;

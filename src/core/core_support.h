@@ -12,8 +12,8 @@
 
 namespace plane_ground::detail {
 
-/// The number of non-zero labels among `labels[0, n)` (src/select_entries.cpp, which the filters'
-/// impl/filter_support.hpp declares too).
+/// The number of non-zero labels among `labels[0, n)` (src/core/count_labels.cpp, which the
+/// filters' impl/filter_support.hpp declares too).
 std::size_t count_nonzero(const std::uint8_t* labels, std::size_t n);
 
 /// OpenMP threads for a num_threads parameter: 0 means every core.
