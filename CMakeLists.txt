@@ -10,7 +10,9 @@ else()
 endif()
 
 option(PLANE_GROUND_BUILD_TESTS "Build the GoogleTest suite" ${PLANE_GROUND_TOP_LEVEL})
-option(PLANE_GROUND_BUILD_EXAMPLES "Build plane_ground_segment and plane_ground_eval"
+option(PLANE_GROUND_BUILD_TOOLS "Build the tools plane_ground_segment and plane_ground_eval"
+       ${PLANE_GROUND_TOP_LEVEL})
+option(PLANE_GROUND_BUILD_EXAMPLES "Build the small example programs (examples/)"
        ${PLANE_GROUND_TOP_LEVEL})
 option(PLANE_GROUND_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PLANE_GROUND_TOP_LEVEL})
 option(PLANE_GROUND_BUILD_FUZZERS "Build libFuzzer harnesses (needs clang)" OFF)
@@ -134,6 +136,9 @@ endif()
 if(PLANE_GROUND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PLANE_GROUND_BUILD_TOOLS)
+  add_subdirectory(tools)
 endif()
 if(PLANE_GROUND_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -20,7 +20,7 @@ per=$(( total / ${#fuzzers[@]} ))
 cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DPLANE_GROUND_SANITIZE=address,undefined -DPLANE_GROUND_BUILD_FUZZERS=ON \
-  -DPLANE_GROUND_BUILD_EXAMPLES=OFF -DPLANE_GROUND_BUILD_BENCHMARKS=OFF
+  -DPLANE_GROUND_BUILD_TOOLS=OFF -DPLANE_GROUND_BUILD_EXAMPLES=OFF -DPLANE_GROUND_BUILD_BENCHMARKS=OFF
 cmake --build "$dir" -j "$jobs" --target "${fuzzers[@]}"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}

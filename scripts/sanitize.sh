@@ -39,7 +39,7 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
   fi
   cmake -S . -B "$tsan_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPLANE_GROUND_SANITIZE=thread \
-    -DPLANE_GROUND_BUILD_EXAMPLES=OFF -DPLANE_GROUND_BUILD_BENCHMARKS=OFF
+    -DPLANE_GROUND_BUILD_TOOLS=OFF -DPLANE_GROUND_BUILD_EXAMPLES=OFF -DPLANE_GROUND_BUILD_BENCHMARKS=OFF
   # The suites that run the OpenMP paths (num_threads > 1) and the std::thread test.
   tsan_tests=(test_concurrency test_ground_segmenter test_plane_fit_ground_filter
               test_gpf_ground_filter test_ransac_ground_filter)

@@ -62,7 +62,7 @@ plane_ground_add_test(test_scenarios test_scenarios.cpp)
 target_link_libraries(test_scenarios PRIVATE plane_ground_sim)
 
 # CLI smoke tests of the tools (exit codes, outputs, shard + merge = one run): test_tools_cli.cmake.
-if(PLANE_GROUND_BUILD_EXAMPLES)  # the tools are defined later (examples/), known at generate time
+if(PLANE_GROUND_BUILD_TOOLS)  # the tools are defined later (tools/), known at generate time
   add_executable(json_metrics_close json_metrics_close.cpp)
   target_link_libraries(json_metrics_close PRIVATE yaml-cpp)
   foreach(mode errors config_round_trip demo simulate real_pcd eval shard_merge perturb)
@@ -86,12 +86,24 @@ plane_ground_add_test(test_parallel test_parallel.cpp)
 target_include_directories(test_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/parallel.h
 plane_ground_add_test(test_concurrency test_concurrency.cpp)
 target_link_libraries(test_concurrency PRIVATE plane_ground_sim)
-if(PLANE_GROUND_BUILD_EXAMPLES)
+if(PLANE_GROUND_BUILD_TOOLS)
   add_test(NAME tools_bad_files
            COMMAND ${CMAKE_COMMAND} -DSEGMENT=$<TARGET_FILE:plane_ground_segment>
                    -DEVAL=$<TARGET_FILE:plane_ground_eval>
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tools_bad_files
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_files_cli.cmake)
+endif()
+# The examples, run as their comments say (test_examples.cmake); the .pcd one reads the tool's
+# built-in scan, the KITTI one a real scan (skipped without ../shared/data).
+if(PLANE_GROUND_BUILD_EXAMPLES AND PLANE_GROUND_BUILD_TOOLS)
+  foreach(example remove_ground_pcd core_kitti_bin custom_point_type)
+    add_test(NAME example_${example}
+             COMMAND ${CMAKE_COMMAND} -DMODE=${example} -DEXAMPLE=$<TARGET_FILE:example_${example}>
+                     -DSEGMENT=$<TARGET_FILE:plane_ground_segment> -DDATA=${PLANE_GROUND_DATA_DIR}
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_${example}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/test_examples.cmake)
+    set_tests_properties(example_${example} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: real scans")
+  endforeach()
 endif()
 if(PLANE_GROUND_BUILD_FUZZERS)
   add_subdirectory(fuzz)
