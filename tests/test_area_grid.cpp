@@ -12,11 +12,14 @@
 
 #include <plane_ground/area_grid.h>
 
-#include "core/fast_math.h"  // detail::use_avx2_kernels
+#include "core/area_groups.h"  // detail::AreaGroups
+#include "core/fast_math.h"    // detail::use_avx2_kernels
 #include "test_helpers.h"
 
 namespace plane_ground {
 namespace {
+
+using detail::AreaGroups;
 
 constexpr double kTwoPi = 2.0 * M_PI;
 

@@ -53,7 +53,7 @@ class GpfGroundFilter : public GroundFilterBase<PointT, GpfParams> {
   // along x in x order (GPF) or areas in AreaGrid id order (R-GPF).
 
   /// The area grid the last R-GPF call used (empty for GPF).
-  const AreaGrid& getAreaGrid() const { return workspace_.grid; }
+  const AreaGrid& getAreaGrid() const { return workspace_.grid(); }
 
  protected:
   void segment(const PointView& points, const pcl::Indices& entries,

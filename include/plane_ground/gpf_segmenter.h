@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <memory>
+
 #include <plane_ground/area_grid.h>
 #include <plane_ground/baseline_params.h>
 #include <plane_ground/ground_segmenter.h>
@@ -16,16 +18,31 @@
 
 namespace plane_ground {
 
-/// Reusable buffers of segment_ground_gpf(). Kept across calls, the steady state allocates nothing
-/// (a scan of the same size and layout reuses every buffer). Not shareable between concurrent
-/// calls.
-struct GpfWorkspace {
-  AreaGrid grid;           ///< R-GPF's areas (empty for GPF)
-  AreaLayout grid_layout;  ///< the layout `grid` was built from (rebuilt when it changes)
-  bool grid_valid = false;
-  std::vector<std::uint32_t> region_ids;    ///< per entry: segment (GPF) or area (R-GPF)
-  AreaGroups groups;                        ///< entries grouped by region
-  std::vector<std::vector<float>> scratch;  ///< per-thread heights for the lowest-point selection
+namespace detail {
+struct GpfWorkspaceData;  // src/core/workspace.h
+}
+
+/// Reusable buffers of segment_ground_gpf(), opaque. Kept across calls, the steady state allocates
+/// nothing (a scan of the same size and layout reuses every buffer). Not shareable between
+/// concurrent calls. Copies and moved-from objects start empty, like Workspace's.
+class GpfWorkspace {
+ public:
+  GpfWorkspace();
+  ~GpfWorkspace();
+  GpfWorkspace(const GpfWorkspace& other);
+  GpfWorkspace& operator=(const GpfWorkspace& other);
+  GpfWorkspace(GpfWorkspace&& other) noexcept;
+  GpfWorkspace& operator=(GpfWorkspace&& other) noexcept;
+
+  /// The area grid the last call built from its parameters' layout (empty before the first
+  /// call): maps the planes of a result to rings and sectors.
+  const AreaGrid& grid() const;
+
+  /// Internal: the buffers (src/core/workspace.h), created when missing.
+  detail::GpfWorkspaceData& data();
+
+ private:
+  std::unique_ptr<detail::GpfWorkspaceData> data_;
 };
 
 /// Segments ground with GPF (Zermas et al. 2017, Algorithm 1), per segment along x, or with R-GPF

@@ -55,7 +55,7 @@ class PlaneFitGroundFilter : public GroundFilterBase<PointT, PlaneFitParams> {
   // spacing.
 
   /// The area grid the last call used (to map getPlanes() entries to rings and sectors).
-  const AreaGrid& getAreaGrid() const { return workspace_.grid; }
+  const AreaGrid& getAreaGrid() const { return workspace_.grid(); }
 
   /// The last call's diagnosis: area counts, the ground height and tilt estimated from the scan
   /// against the configured ones, the beam spacing used, the ground fraction and the warnings.

@@ -1,5 +1,7 @@
 #include <plane_ground/area_grid.h>
 
+#include "area_groups.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -114,8 +116,8 @@ std::uint32_t AreaGrid::area_at(std::uint32_t ring_index, float azimuth) const {
   return ring.first_area + sector;
 }
 
-void AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n, std::uint32_t area_count,
-                       std::uint32_t slices, int threads) {
+void detail::AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n,
+                               std::uint32_t area_count, std::uint32_t slices, int threads) {
   cursors.assign(static_cast<std::size_t>(slices) * area_count, 0);
   // Counted run by run (see place_slice()): a run's length is added once instead of one increment
   // per entry, each of which would wait for the previous one's store.
@@ -165,8 +167,8 @@ __attribute__((target("avx2"))) std::uint32_t run_end_avx2(const std::uint32_t* 
 }  // namespace
 #endif
 
-std::uint32_t AreaGroups::run_end(const std::uint32_t* ids, std::uint32_t begin,
-                                  std::uint32_t end) {
+std::uint32_t detail::AreaGroups::run_end(const std::uint32_t* ids, std::uint32_t begin,
+                                          std::uint32_t end) {
 #if PLANE_GROUND_HAVE_AVX2_PATHS
   if (detail::avx2_kernels_enabled()) return run_end_avx2(ids, begin, end);
 #endif
@@ -175,7 +177,8 @@ std::uint32_t AreaGroups::run_end(const std::uint32_t* ids, std::uint32_t begin,
   return e;
 }
 
-void AreaGroups::build(const std::vector<std::uint32_t>& area_ids, std::uint32_t area_count) {
+void detail::AreaGroups::build(const std::vector<std::uint32_t>& area_ids,
+                               std::uint32_t area_count) {
   const auto n = static_cast<std::uint32_t>(area_ids.size());
   count(area_ids.data(), n, area_count, 1, 1);
   place_slice(area_ids.data(), n, area_count, 0, 1,

@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "core_support.h"
+#include "workspace.h"
 
 namespace plane_ground {
 
@@ -20,7 +21,7 @@ bool finite_point(const float* p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-void ensure_grid(const AreaLayout& layout, GpfWorkspace& ws) {
+void ensure_grid(const AreaLayout& layout, detail::GpfWorkspaceData& ws) {
   bool same = ws.grid_valid && ws.grid_layout.min_range_m == layout.min_range_m &&
               ws.grid_layout.zones.size() == layout.zones.size();
   for (std::size_t z = 0; same && z < layout.zones.size(); ++z) {
@@ -133,7 +134,8 @@ Plane fit_region(const PointView& points, const EntryMap& map, const GpfParams& 
 }  // namespace
 
 void segment_ground_gpf(const PointView& points, IndexSpan indices, const GpfParams& params,
-                        GpfWorkspace& ws, SegmentationResult& result) {
+                        GpfWorkspace& workspace, SegmentationResult& result) {
+  detail::GpfWorkspaceData& ws = workspace.data();
   params.validate();
   const EntryMap map = detail::checked_entries("segment_ground_gpf", points, indices);
   if (map.entry_count > 0xFFFFFFF0u)
@@ -186,6 +188,23 @@ void segment_ground_gpf(const PointView& points, IndexSpan indices, const GpfPar
   }
   result.non_finite_count = non_finite;
   result.reference_normal = Eigen::Vector3f::UnitZ();
+}
+
+GpfWorkspace::GpfWorkspace() : data_(std::make_unique<detail::GpfWorkspaceData>()) {}
+GpfWorkspace::~GpfWorkspace() = default;
+const AreaGrid& GpfWorkspace::grid() const {
+  static const AreaGrid kNone;
+  return data_ ? data_->grid : kNone;
+}
+GpfWorkspace::GpfWorkspace(const GpfWorkspace&) : GpfWorkspace() {}
+GpfWorkspace& GpfWorkspace::operator=(const GpfWorkspace&) {
+  return *this;
+}  // keeps its buffers
+GpfWorkspace::GpfWorkspace(GpfWorkspace&&) noexcept = default;
+GpfWorkspace& GpfWorkspace::operator=(GpfWorkspace&&) noexcept = default;
+detail::GpfWorkspaceData& GpfWorkspace::data() {
+  if (!data_) data_ = std::make_unique<detail::GpfWorkspaceData>();  // moved from
+  return *data_;
 }
 
 SegmentationResult segment_ground_gpf(const PointView& points, const GpfParams& params,

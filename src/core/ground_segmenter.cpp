@@ -18,6 +18,7 @@
 #include "fast_math.h"
 #include "mount.h"
 #include "parallel.h"
+#include "workspace.h"
 
 #if PLANE_GROUND_HAVE_AVX2_PATHS
 #include <immintrin.h>
@@ -52,7 +53,12 @@ namespace {
 
 constexpr float kDegToRad = static_cast<float>(M_PI / 180.0);
 
+using detail::AreaGroups;
+using detail::AreaScratch;
+using detail::CoordinateColumns;
 using detail::EntryMap;
+using detail::SlopeFront;
+using detail::WorkspaceData;
 
 // steady_clock for the step times: a few tens of nanoseconds per reading, seven per call.
 using Clock = std::chrono::steady_clock;
@@ -311,7 +317,7 @@ void polar_block(const PointView& points, const EntryMap& map, std::size_t first
 // Step 1 over every entry; with `with_histogram`, the beam spacing's elevation histogram into
 // ws.elevation_histogram too (one row per thread, summed in thread order: integers, exact).
 void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
-                  const ColumnGrid& columns, bool with_histogram, int threads, Workspace& ws) {
+                  const ColumnGrid& columns, bool with_histogram, int threads, WorkspaceData& ws) {
   ws.area_ids.resize(map.entry_count);
   ws.column_of.resize(map.entry_count);
   const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
@@ -351,7 +357,7 @@ float estimate_beam_spacing(const std::uint32_t* histogram);  // below
 // those between min_range_m and max_range_m of the sensor. Returns their number.
 std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
                                 const SensorFrame& sensor, float min_range_m, float max_range_m,
-                                Workspace& ws) {
+                                WorkspaceData& ws) {
   constexpr std::size_t kMountPoints = 512;
   // Every `every`-th entry of the beam spacing's sample (ElevationBins): its stride is odd, so the
   // points do not all come from every other beam of a cloud stored firing by firing.
@@ -381,7 +387,7 @@ std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
 // elevation histogram into ws.elevation_histogram: for a cloud not in the sensor frame, or to take
 // the elevations about other origins and axes too (clearest_beam_spacing()).
 void sample_elevations(const PointView& points, const EntryMap& map, const SensorFrame& sensor,
-                       bool with_histogram, Workspace& ws) {
+                       bool with_histogram, WorkspaceData& ws) {
   const std::size_t stride = ElevationBins::stride(map.entry_count);
   const std::size_t sampled = (map.entry_count + stride - 1) / stride;
   ws.elevation_sample.resize(sampled);
@@ -442,7 +448,7 @@ double histogram_blur(const std::uint32_t* histogram) {
 // 0.48).
 float clearest_beam_spacing(const Eigen::Matrix3f* rotations, const Eigen::Vector3f* origins,
                             const bool* refine_axes, std::size_t candidates, bool sensor_frame,
-                            Workspace& ws) {
+                            WorkspaceData& ws) {
   float best = 0.f;
   double best_blur = std::numeric_limits<double>::infinity();
   if (sensor_frame) {
@@ -539,7 +545,7 @@ void transform_entries(const PointView& points, const EntryMap& map,
 // other's (KITTI frames 0-2, 2 threads: 2.36 -> 2.16 ms; 1 thread: 3.52 -> 3.59 ms, and slower
 // still on a cloud stored firing by firing).
 void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t area_count,
-                     bool copy_points, int threads, Workspace& ws) {
+                     bool copy_points, int threads, WorkspaceData& ws) {
   AreaGroups& groups = ws.groups;
   const std::uint32_t* area_ids = ws.area_ids.data();
   const auto n = static_cast<std::uint32_t>(ws.area_ids.size());
@@ -889,7 +895,7 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
 // run on up to `threads` threads, each summing its inliers; the sums are merged in sector order, so
 // the plane is the same on any number of threads.
 Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const PointView& cloud,
-                            const EntryMap& map, Workspace& ws, int threads) {
+                            const EntryMap& map, WorkspaceData& ws, int threads) {
   const PlaneFitParams& prm = ctx.params;
   const Plane horizontal = horizontal_plane(ctx.ground_height_m);
   if (!prm.enable_fitting_point_screening) return horizontal;
@@ -1418,7 +1424,7 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   }
 }
 
-void ensure_grid(const PlaneFitParams& params, Workspace& ws) {
+void ensure_grid(const PlaneFitParams& params, WorkspaceData& ws) {
   // Compared with the wanted layout without building it: copying the zones would allocate on every
   // call, and the steady state allocates nothing (docs/ARCHITECTURE.md).
   const bool divided = params.enable_area_division;
@@ -1466,7 +1472,7 @@ template <typename BeamSpacing>
 void segment_in_working_frame(const PointView& points, const EntryMap& map,
                               const PlaneFitParams& params, float ground_height_m,
                               bool histogram_in_polar_pass, BeamSpacing&& beam_spacing, int threads,
-                              Workspace& ws, SegmentationResult& result) {
+                              WorkspaceData& ws, SegmentationResult& result) {
   const AreaGrid& grid = ws.grid;
   // Step 1: area division, then a counting sort by area.
   const ColumnGrid columns = ColumnGrid::make(params, grid.max_range_m());
@@ -1633,8 +1639,9 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
 }
 
 void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitParams& params,
-                    const SensorPose& pose, Workspace& ws, SegmentationResult& result) {
+                    const SensorPose& pose, Workspace& workspace, SegmentationResult& result) {
   params.validate();
+  WorkspaceData& ws = workspace.data();
   const EntryMap map = detail::checked_entries("segment_ground", points, indices);
   if (map.entry_count > 0xFFFFFFF0u)
     throw std::invalid_argument("segment_ground: more than 4294967280 entries");
@@ -1740,6 +1747,23 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
                              beam_spacing, threads, ws, result);
   }
   diagnose(params, result, d);
+}
+
+Workspace::Workspace() : data_(std::make_unique<WorkspaceData>()) {}
+Workspace::~Workspace() = default;
+const AreaGrid& Workspace::grid() const {
+  static const AreaGrid kNone;
+  return data_ ? data_->grid : kNone;
+}
+Workspace::Workspace(const Workspace&) : Workspace() {}
+Workspace& Workspace::operator=(const Workspace&) {
+  return *this;
+}  // keeps its own buffers
+Workspace::Workspace(Workspace&&) noexcept = default;
+Workspace& Workspace::operator=(Workspace&&) noexcept = default;
+WorkspaceData& Workspace::data() {
+  if (!data_) data_ = std::make_unique<WorkspaceData>();  // moved from
+  return *data_;
 }
 
 SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params,

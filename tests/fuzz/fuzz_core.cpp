@@ -94,7 +94,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   plane_ground::SegmentationResult r;
   plane_ground::segment_ground(view, span, p, ws, r);
   check_result(r, xyz.data(), n, entries);
-  plane_ground::fuzz::check(r.planes.size() == ws.grid.area_count(), "one plane per area");
+  plane_ground::fuzz::check(
+      r.planes.size() == plane_ground::AreaGrid(p.effective_layout()).area_count(),
+      "one plane per area");
   // The workspace is reusable: a second call gives the same labels.
   const std::vector<std::uint8_t> first = r.ground;
   plane_ground::segment_ground(view, span, p, ws, r);
