@@ -26,14 +26,15 @@ namespace plane_ground {
 /// Same contract as PlaneFitGroundFilter: `filter()` keeps the ground points, `setNegative(true)`
 /// the others; `*indices_` is honoured, removed indices are filled when constructed with
 /// `extract_removed_indices = true`, setKeepOrganized(true) works; non-finite points are never
-/// ground.
+/// ground; segment() gives both sides from one segmentation.
 ///
 /// @code
 ///   plane_ground::GpfParams params;
 ///   params.regionwise = true;  // R-GPF
 ///   plane_ground::GpfGroundFilter<pcl::PointXYZ> filter(params);
 ///   filter.setInputCloud(cloud);
-///   filter.filter(ground);
+///   pcl::Indices ground, obstacles;
+///   filter.segment(ground, obstacles);
 /// @endcode
 template <typename PointT>
 class GpfGroundFilter : public GroundFilterBase<PointT, GpfParams> {
@@ -49,15 +50,16 @@ class GpfGroundFilter : public GroundFilterBase<PointT, GpfParams> {
   explicit GpfGroundFilter(const GpfParams& params, bool extract_removed_indices = false);
 
   // setParams / getParams, setSensorHeight, setDistanceThreshold, setNumberOfThreads: see
-  // GroundFilterBase. getPlanes(): every region's plane from the last filter() call, segments
-  // along x in x order (GPF) or areas in AreaGrid id order (R-GPF).
+  // GroundFilterBase. segment(), getLabels(): see GroundFilterBase. getPlanes(): every region's
+  // plane from the last filter() or segment() call, segments along x in x order (GPF) or areas in
+  // AreaGrid id order (R-GPF).
 
   /// The area grid the last R-GPF call used (empty for GPF).
   const AreaGrid& getAreaGrid() const { return workspace_.grid; }
 
  protected:
-  void segment(const PointView& points, const pcl::Indices& entries,
-               SegmentationResult& result) override;
+  void labelEntries(const PointView& points, const pcl::Indices& entries,
+                    SegmentationResult& result) override;
 
  private:
   GpfWorkspace workspace_;

@@ -1,12 +1,15 @@
 /// @file ground_filter_base.h
-/// @brief What every plane_ground filter shares: the parameter setters, the last call's result and
-/// PCL's applyFilter contract. A method only says how it segments (segment()).
+/// @brief What every plane_ground filter shares: the parameter setters, the last call's result,
+/// PCL's applyFilter contract and segment() (both sides from one segmentation). A method only says
+/// how it labels the points (labelEntries()).
 ///
 /// Thread safety: one filter object must not be used from two threads at once (it reuses its
 /// buffers across calls); separate filter objects are independent and may run concurrently.
 #pragma once
 
+#include <cstdint>
 #include <exception>
+#include <string>
 #include <vector>
 
 #include <pcl/filters/filter_indices.h>
@@ -25,6 +28,9 @@ namespace plane_ground {
 /// setNegative(true)), fills the removed indices when asked, and so PCL's own
 /// applyFilter(PointCloud&) gives setKeepOrganized(true). Errors are reported with
 /// PCL_ERROR("[plane_ground::<class>::applyFilter] ...") and the outputs cleared.
+///
+/// For both sides of a scan, call segment(ground, non_ground) once rather than filter() twice with
+/// setNegative() toggled: filter() segments the scan on every call.
 template <typename PointT, typename Params>
 class GroundFilterBase : public pcl::FilterIndices<PointT> {
  protected:
@@ -63,10 +69,55 @@ class GroundFilterBase : public pcl::FilterIndices<PointT> {
   }
   int getNumberOfThreads() const { return params_.num_threads; }
 
-  /// Every area's (region's) plane from the last filter() call; empty before the first call or
-  /// after a call that failed. The order is the method's (see its class).
+  /// Segments the input cloud once and gives both sides: `ground` gets the input's indices whose
+  /// points are ground, `non_ground` all the others, each in the order of the input's indices.
+  /// The input's indices are those given to setIndices(), or every point 0..size-1 when none were
+  /// given. The two lists are disjoint and together hold exactly the input's indices (an index
+  /// given twice is in them twice), so `ground` is what filter() returns and `non_ground` what
+  /// filter() returns with setNegative(true), at the cost of one segmentation instead of two.
+  /// setNegative() and setKeepOrganized() do not change what segment() returns; when the filter
+  /// extracts removed indices, getRemovedIndices() afterwards holds what filter() would have
+  /// removed (`non_ground`, or `ground` with setNegative(true)). getLabels(), getPlanes() and
+  /// getResult() describe this call. Both lists keep their capacity, so reusing them across scans
+  /// does not allocate.
+  ///
+  /// On failure (no input cloud, an index outside the cloud, ...) both lists are cleared, as are
+  /// the removed indices and the result, and the error is reported with
+  /// PCL_ERROR("[plane_ground::<class>::segment] ..."); nothing is thrown.
+  ///
+  /// @param[out] ground     indices of the ground points; must not be the same list as
+  ///                        `non_ground`
+  /// @param[out] non_ground indices of every other point (obstacles, non-finite points)
+  void segment(pcl::Indices& ground, pcl::Indices& non_ground) {
+    // The input is checked here rather than left to initCompute(), so that a missing cloud is
+    // reported like every other failure. initCompute() sets PCL's fake 0..n-1 indices when none
+    // were given.
+    if (!this->input_ || !this->initCompute()) {
+      failSegment("no input cloud (call setInputCloud() first)", ground, non_ground);
+      return;
+    }
+    std::string error;
+    if (labelIndices(error)) {
+      detail::split_indices(*this->indices_, this->fake_indices_, result_.ground,
+                            /*negative=*/false, /*extract_removed=*/true, ground, non_ground);
+      if (this->extract_removed_indices_)
+        *this->removed_indices_ = this->negative_ ? ground : non_ground;
+    } else {
+      failSegment(error.c_str(), ground, non_ground);
+    }
+    this->deinitCompute();
+  }
+
+  /// The ground labels of the last filter() or segment() call: one per entry of the input's
+  /// indices, in their order (entry k labels index (*getIndices())[k], or point k when no indices
+  /// were set), 1 for ground and 0 for not ground. Empty before the first call and after a call
+  /// that failed. The same vector as getResult().ground.
+  const std::vector<std::uint8_t>& getLabels() const { return result_.ground; }
+  /// Every area's (region's) plane from the last filter() or segment() call; empty before the
+  /// first call or after a call that failed. The order is the method's (see its class).
   const std::vector<Plane>& getPlanes() const { return result_.planes; }
-  /// The whole result of the last call: per-entry ground labels (in `*indices_` order), planes.
+  /// The whole result of the last filter() or segment() call: the per-entry ground labels
+  /// (`ground`, see getLabels()), the planes, and the method's diagnostics.
   const SegmentationResult& getResult() const { return result_; }
 
  protected:
@@ -77,19 +128,16 @@ class GroundFilterBase : public pcl::FilterIndices<PointT> {
 
   /// The method: one ground label per entry of `entries` (indices into `points`) into `result`.
   /// Throws (std::invalid_argument, ...) on input it cannot segment.
-  virtual void segment(const PointView& points, const pcl::Indices& entries,
-                       SegmentationResult& result) = 0;
-  /// Called when segment() threw, after the result was cleared: drop per-call state.
+  virtual void labelEntries(const PointView& points, const pcl::Indices& entries,
+                            SegmentationResult& result) = 0;
+  /// Called when labelEntries() threw, after the result was cleared: drop per-call state.
   virtual void clearAfterFailure() {}
 
   using Base::applyFilter;  // keep PCL's applyFilter(PointCloud&), which handles keep-organized
   void applyFilter(pcl::Indices& indices) override {
-    try {
-      segment(detail::view_of(*this->input_), *this->indices_, result_);
-    } catch (const std::exception& error) {
-      result_ = SegmentationResult{};
-      clearAfterFailure();
-      detail::fail_filter(this->getClassName(), error.what(), this->input_->size(),
+    std::string error;
+    if (!labelIndices(error)) {
+      detail::fail_filter(this->getClassName(), error.c_str(), this->input_->size(),
                           this->keep_organized_, indices, *this->removed_indices_);
       return;
     }
@@ -100,6 +148,32 @@ class GroundFilterBase : public pcl::FilterIndices<PointT> {
 
   Params params_;
   SegmentationResult result_;
+
+ private:
+  // Labels every entry of `*indices_` into result_ (after initCompute()). On failure clears the
+  // result and the method's per-call state, so that no stale planes outlive a failed call, and
+  // returns false with the reason in `error`.
+  bool labelIndices(std::string& error) {
+    try {
+      labelEntries(detail::view_of(*this->input_), *this->indices_, result_);
+      return true;
+    } catch (const std::exception& failure) {
+      result_ = SegmentationResult{};
+      clearAfterFailure();
+      error = failure.what();
+      return false;
+    }
+  }
+
+  // segment()'s failure path: nothing of an earlier call may look like this call's output.
+  void failSegment(const char* what, pcl::Indices& ground, pcl::Indices& non_ground) {
+    ground.clear();
+    non_ground.clear();
+    this->removed_indices_->clear();
+    result_ = SegmentationResult{};
+    clearAfterFailure();
+    detail::report_failure(this->getClassName(), "segment", what);
+  }
 };
 
 }  // namespace plane_ground

@@ -22,18 +22,19 @@ namespace plane_ground {
 
 /// Ground segmentation by plane fitting per area (Wang et al. 2023; see docs/ARCHITECTURE.md):
 /// `filter()` keeps the ground points, `setNegative(true)` keeps the non-ground (obstacle) points.
-/// Works on
-/// `*indices_` when setIndices() was called, fills the removed indices when constructed with
-/// `extract_removed_indices = true`, and keeps the cloud organized with setKeepOrganized(true).
-/// Non-finite points are never ground.
+/// Works on `*indices_` when setIndices() was called, fills the removed indices when constructed
+/// with `extract_removed_indices = true`, and keeps the cloud organized with
+/// setKeepOrganized(true). Non-finite points are never ground. segment() gives the ground and the
+/// non-ground indices from one segmentation.
 ///
 /// @code
 ///   plane_ground::PlaneFitGroundFilter<pcl::PointXYZ> filter;
 ///   filter.setInputCloud(cloud);
 ///   pcl::PointCloud<pcl::PointXYZ> ground;
-///   filter.filter(ground);                     // ground points
-///   filter.setNegative(true);
-///   filter.filter(obstacles);                  // everything else
+///   filter.filter(ground);                     // ground points only
+///
+///   pcl::Indices ground_indices, obstacle_indices;
+///   filter.segment(ground_indices, obstacle_indices);  // both sides, one segmentation
 /// @endcode
 template <typename PointT>
 class PlaneFitGroundFilter : public GroundFilterBase<PointT, PlaneFitParams> {
@@ -49,10 +50,10 @@ class PlaneFitGroundFilter : public GroundFilterBase<PointT, PlaneFitParams> {
   explicit PlaneFitGroundFilter(const PlaneFitParams& params, bool extract_removed_indices = false);
 
   // setParams / getParams, setSensorHeight, setDistanceThreshold, setNumberOfThreads: see
-  // GroundFilterBase. getPlanes(): every area's plane from the last filter() call, in area id
-  // order (normal, d, centroid, eigenvalues, point counts, status: fitted, borrowed, or why
-  // rejected). getResult(): per-entry labels in `*indices_` order, planes, reference normal, beam
-  // spacing.
+  // GroundFilterBase. segment(), getLabels(): see GroundFilterBase. getPlanes(): every area's
+  // plane from the last filter() or segment() call, in area id order (normal, d, centroid,
+  // eigenvalues, point counts, status: fitted, borrowed, or why rejected). getResult(): per-entry
+  // labels in `*indices_` order, planes, reference normal, beam spacing.
 
   /// The area grid the last call used (to map getPlanes() entries to rings and sectors).
   const AreaGrid& getAreaGrid() const { return workspace_.grid; }
@@ -75,8 +76,8 @@ class PlaneFitGroundFilter : public GroundFilterBase<PointT, PlaneFitParams> {
   double getWarningInterval() const { return warning_interval_s_; }
 
  protected:
-  void segment(const PointView& points, const pcl::Indices& entries,
-               SegmentationResult& result) override;
+  void labelEntries(const PointView& points, const pcl::Indices& entries,
+                    SegmentationResult& result) override;
 
  private:
   // PCL_WARN for the last result's warnings, rate-limited per kind.

@@ -28,8 +28,9 @@ namespace plane_ground {
 /// Same contract as PlaneFitGroundFilter: `filter()` keeps the ground points, `setNegative(true)`
 /// the others; `*indices_` is honoured, removed indices are filled when constructed with
 /// `extract_removed_indices = true`, setKeepOrganized(true) works; non-finite points are never
-/// ground. No plane found, or a plane further than RansacParams::kMaxHeightErrorM from the expected
-/// ground height: nothing is ground (getPlane().status says kEmpty or kRejectedHeight).
+/// ground; segment() gives both sides from one segmentation. No plane found, or a plane further
+/// than RansacParams::kMaxHeightErrorM from the expected ground height: nothing is ground
+/// (getPlane().status says kEmpty or kRejectedHeight).
 template <typename PointT>
 class RansacGroundFilter : public GroundFilterBase<PointT, RansacParams> {
   using Base = GroundFilterBase<PointT, RansacParams>;
@@ -44,16 +45,17 @@ class RansacGroundFilter : public GroundFilterBase<PointT, RansacParams> {
   explicit RansacGroundFilter(const RansacParams& params, bool extract_removed_indices = false);
 
   // setParams / getParams, setSensorHeight, setDistanceThreshold (inlier and classification
-  // distance), setNumberOfThreads (the classification pass): see GroundFilterBase. getPlanes():
-  // the plane as a one-area list.
+  // distance), setNumberOfThreads (the classification pass), segment(), getLabels(): see
+  // GroundFilterBase. getPlanes(): the plane as a one-area list.
 
-  /// The ground plane of the last filter() call (status kFitted, or kEmpty / kRejectedHeight when
-  /// no plane was accepted); fit_point_count = RANSAC inliers, area_point_count = candidates.
+  /// The ground plane of the last filter() or segment() call (status kFitted, or kEmpty /
+  /// kRejectedHeight when no plane was accepted); fit_point_count = RANSAC inliers,
+  /// area_point_count = candidates.
   const Plane& getPlane() const { return plane_; }
 
  protected:
-  void segment(const PointView& points, const pcl::Indices& entries,
-               SegmentationResult& result) override;
+  void labelEntries(const PointView& points, const pcl::Indices& entries,
+                    SegmentationResult& result) override;
   void clearAfterFailure() override { plane_ = Plane{}; }
 
  private:

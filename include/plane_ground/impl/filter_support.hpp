@@ -66,13 +66,19 @@ inline void split_indices(const pcl::Indices& entries, bool entries_are_position
     removed.clear();
 }
 
+/// Reports a failed segmentation the PCL way, naming the class and the public call that failed
+/// ("[plane_ground::<class>::<method>] <what>").
+inline void report_failure(const std::string& class_name, const char* method, const char* what) {
+  PCL_ERROR("[plane_ground::%s::%s] %s\n", class_name.c_str(), method, what);
+}
+
 /// What a filter's applyFilter does when segmentation fails: report it the PCL way, then clear the
 /// outputs. With keep-organized, PCL's applyFilter(PointCloud&) copies the input and blanks the
 /// removed points, so "cleared" means every point of the cloud removed (an all-NaN cloud of the
 /// same shape) rather than an empty list, which would hand the input back unchanged.
 inline void fail_filter(const std::string& class_name, const char* what, std::size_t cloud_size,
                         bool keep_organized, pcl::Indices& kept, pcl::Indices& removed) {
-  PCL_ERROR("[plane_ground::%s::applyFilter] %s\n", class_name.c_str(), what);
+  report_failure(class_name, "applyFilter", what);
   kept.clear();
   removed.clear();
   if (keep_organized)

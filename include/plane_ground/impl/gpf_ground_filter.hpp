@@ -19,8 +19,8 @@ GpfGroundFilter<PointT>::GpfGroundFilter(const GpfParams& params, bool extract_r
 }
 
 template <typename PointT>
-void GpfGroundFilter<PointT>::segment(const PointView& points, const pcl::Indices& entries,
-                                      SegmentationResult& result) {
+void GpfGroundFilter<PointT>::labelEntries(const PointView& points, const pcl::Indices& entries,
+                                           SegmentationResult& result) {
   segment_ground_gpf(points, detail::span_of(entries), this->params_, workspace_, result);
 }
 

@@ -26,8 +26,9 @@ PlaneFitGroundFilter<PointT>::PlaneFitGroundFilter(const PlaneFitParams& params,
 }
 
 template <typename PointT>
-void PlaneFitGroundFilter<PointT>::segment(const PointView& points, const pcl::Indices& entries,
-                                           SegmentationResult& result) {
+void PlaneFitGroundFilter<PointT>::labelEntries(const PointView& points,
+                                                const pcl::Indices& entries,
+                                                SegmentationResult& result) {
   // PCL's own 0..n-1 list when the caller set no indices: the core then reads the cloud in order
   // and skips checking every index (same labels).
   const IndexSpan span = this->fake_indices_ ? IndexSpan{} : detail::span_of(entries);

@@ -35,8 +35,8 @@ RansacGroundFilter<PointT>::RansacGroundFilter(const RansacParams& params,
 }
 
 template <typename PointT>
-void RansacGroundFilter<PointT>::segment(const PointView& points, const pcl::Indices& entries,
-                                         SegmentationResult& result) {
+void RansacGroundFilter<PointT>::labelEntries(const PointView& points, const pcl::Indices& entries,
+                                              SegmentationResult& result) {
   this->params_.validate();
   const RansacParams& prm = this->params_;
 
