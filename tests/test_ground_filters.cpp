@@ -1,8 +1,11 @@
 // What the three PCL filters (PlaneFitGroundFilter, RansacGroundFilter, GpfGroundFilter in its GPF
 // and R-GPF forms) share through GroundFilterBase, tested once for all of them:
-// segment(ground, non_ground) gives both sides from one segmentation, equal to filter() and to
-// filter() with setNegative(true), disjoint, together exactly the input's indices; errors clear
-// both.
+// - segment(ground, non_ground): both sides from one segmentation, equal to filter() and to
+//   filter() with setNegative(true), disjoint, together exactly the input's indices, errors clear
+//   both;
+// - a point type the library does not precompile, used by including the filters' impl headers
+//   only: this file is compiled without PCL_NO_PRECOMPILE, so it links only if those headers bring
+//   every PCL template definition the filters need.
 #include <cstdint>
 #include <initializer_list>
 #include <map>
@@ -14,12 +17,33 @@
 #include <gtest/gtest.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/register_point_struct.h>
 
 #include <plane_ground/gpf_ground_filter.h>
 #include <plane_ground/plane_fit_ground_filter.h>
 #include <plane_ground/ransac_ground_filter.h>
 
+// For LidarPoint below; each of these alone must be enough for its filter.
+#include <plane_ground/impl/gpf_ground_filter.hpp>
+#include <plane_ground/impl/plane_fit_ground_filter.hpp>
+#include <plane_ground/impl/ransac_ground_filter.hpp>
+
 #include "baseline_scenes.h"
+
+#ifdef PCL_NO_PRECOMPILE
+#error "this test proves that custom point types link without PCL_NO_PRECOMPILE"
+#endif
+
+// A user's own point type, as a driver might define it: x, y, z plus a float the filters do not
+// read, registered with PCL, 16-byte aligned.
+struct EIGEN_ALIGN16 LidarPoint {
+  PCL_ADD_POINT4D;
+  float reflectivity;
+  PCL_MAKE_ALIGNED_OPERATOR_NEW
+};
+POINT_CLOUD_REGISTER_POINT_STRUCT(LidarPoint,
+                                  (float, x, x)(float, y, y)(float, z, z)(float, reflectivity,
+                                                                          reflectivity))
 
 namespace {
 
@@ -295,6 +319,47 @@ TYPED_TEST(GroundFilters, SegmentWithoutInputCloudClearsBothListsAndReportsIt) {
       << error;
   EXPECT_TRUE(ground.empty());
   EXPECT_TRUE(non_ground.empty());
+}
+
+// ---- a point type the library does not precompile -----------------------------------------------
+
+TYPED_TEST(GroundFilters, CustomPointTypeGivesTheSameGroundAsPointXYZ) {
+  const auto& xyz = this->scan().cloud;
+  auto custom = std::make_shared<pcl::PointCloud<LidarPoint>>(xyz->width, xyz->height);
+  custom->is_dense = xyz->is_dense;
+  for (std::size_t i = 0; i < xyz->size(); ++i) {
+    LidarPoint& p = (*custom)[i];
+    p.x = (*xyz)[i].x, p.y = (*xyz)[i].y, p.z = (*xyz)[i].z;
+    p.reflectivity = static_cast<float>(i % 256);  // a field the filters must step over
+  }
+
+  typename TestFixture::template Filter<pcl::PointXYZ> on_xyz(TypeParam::params());
+  typename TestFixture::template Filter<LidarPoint> on_custom(TypeParam::params());
+  on_xyz.setInputCloud(xyz);
+  on_custom.setInputCloud(custom);
+
+  pcl::Indices xyz_ground, custom_ground;
+  on_xyz.filter(xyz_ground);
+  on_custom.filter(custom_ground);
+  ASSERT_FALSE(xyz_ground.empty());
+  EXPECT_EQ(custom_ground, xyz_ground);
+  ASSERT_EQ(on_custom.getPlanes().size(), on_xyz.getPlanes().size());
+  for (std::size_t k = 0; k < on_xyz.getPlanes().size(); ++k) {
+    EXPECT_EQ(on_custom.getPlanes()[k].status, on_xyz.getPlanes()[k].status) << k;
+    EXPECT_EQ(on_custom.getPlanes()[k].d, on_xyz.getPlanes()[k].d) << k;
+  }
+
+  pcl::Indices ground, non_ground;
+  on_custom.segment(ground, non_ground);
+  EXPECT_EQ(ground, xyz_ground);
+  EXPECT_EQ(ground.size() + non_ground.size(), custom->size());
+
+  // The cloud output keeps the custom field of each kept point.
+  pcl::PointCloud<LidarPoint> ground_cloud;
+  on_custom.filter(ground_cloud);
+  ASSERT_EQ(ground_cloud.size(), xyz_ground.size());
+  for (std::size_t k = 0; k < ground_cloud.size(); k += 101)
+    EXPECT_EQ(ground_cloud[k].reflectivity, (*custom)[xyz_ground[k]].reflectivity) << k;
 }
 
 }  // namespace

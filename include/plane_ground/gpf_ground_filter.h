@@ -36,6 +36,11 @@ namespace plane_ground {
 ///   pcl::Indices ground, obstacles;
 ///   filter.segment(ground, obstacles);
 /// @endcode
+///
+/// Point types: precompiled for the common PCL types (impl/instantiate.h). For another one with
+/// x, y, z as consecutive floats, e.g. your own registered with POINT_CLOUD_REGISTER_POINT_STRUCT,
+/// include <plane_ground/impl/gpf_ground_filter.hpp> where you use the filter (no
+/// PCL_NO_PRECOMPILE needed); see GroundFilterBase.
 template <typename PointT>
 class GpfGroundFilter : public GroundFilterBase<PointT, GpfParams> {
   using Base = GroundFilterBase<PointT, GpfParams>;

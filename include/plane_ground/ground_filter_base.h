@@ -31,6 +31,26 @@ namespace plane_ground {
 ///
 /// For both sides of a scan, call segment(ground, non_ground) once rather than filter() twice with
 /// setNegative() toggled: filter() segments the scan on every call.
+///
+/// Point types: the common PCL types (pcl::PointXYZ, PointXYZI, PointXYZRGB, PointXYZRGBA,
+/// PointXYZL, PointXYZINormal, PointNormal) are precompiled in the library. Any other type whose
+/// x, y, z (metres) are three consecutive floats, as PCL_ADD_POINT4D declares them, works too, a
+/// PCL type or one of your own registered with POINT_CLOUD_REGISTER_POINT_STRUCT: include the
+/// filter's impl header (e.g. <plane_ground/impl/gpf_ground_filter.hpp>) in the file that uses
+/// it. That header also brings the PCL template definitions the filter needs, so
+/// PCL_NO_PRECOMPILE is not needed.
+///
+/// @code
+///   struct EIGEN_ALIGN16 MyPoint {
+///     PCL_ADD_POINT4D;
+///     float reflectivity;
+///     PCL_MAKE_ALIGNED_OPERATOR_NEW
+///   };
+///   POINT_CLOUD_REGISTER_POINT_STRUCT(MyPoint, (float, x, x)(float, y, y)(float, z, z)
+///                                              (float, reflectivity, reflectivity))
+///   #include <plane_ground/impl/ransac_ground_filter.hpp>
+///   plane_ground::RansacGroundFilter<MyPoint> filter;
+/// @endcode
 template <typename PointT, typename Params>
 class GroundFilterBase : public pcl::FilterIndices<PointT> {
  protected:

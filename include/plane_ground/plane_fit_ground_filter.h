@@ -36,6 +36,11 @@ namespace plane_ground {
 ///   pcl::Indices ground_indices, obstacle_indices;
 ///   filter.segment(ground_indices, obstacle_indices);  // both sides, one segmentation
 /// @endcode
+///
+/// Point types: precompiled for the common PCL types (impl/instantiate.h). For another one with
+/// x, y, z as consecutive floats, e.g. your own registered with POINT_CLOUD_REGISTER_POINT_STRUCT,
+/// include <plane_ground/impl/plane_fit_ground_filter.hpp> where you use the filter (no
+/// PCL_NO_PRECOMPILE needed); see GroundFilterBase.
 template <typename PointT>
 class PlaneFitGroundFilter : public GroundFilterBase<PointT, PlaneFitParams> {
   using Base = GroundFilterBase<PointT, PlaneFitParams>;

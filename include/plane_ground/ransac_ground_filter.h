@@ -31,6 +31,12 @@ namespace plane_ground {
 /// ground; segment() gives both sides from one segmentation. No plane found, or a plane further
 /// than RansacParams::kMaxHeightErrorM from the expected ground height: nothing is ground
 /// (getPlane().status says kEmpty or kRejectedHeight).
+///
+/// Point types: precompiled for the common PCL types (impl/instantiate.h). For another one with
+/// x, y, z as consecutive floats, e.g. your own registered with POINT_CLOUD_REGISTER_POINT_STRUCT,
+/// include <plane_ground/impl/ransac_ground_filter.hpp> where you use the filter (no
+/// PCL_NO_PRECOMPILE needed; it compiles PCL's RANSAC and plane models for that type); see
+/// GroundFilterBase.
 template <typename PointT>
 class RansacGroundFilter : public GroundFilterBase<PointT, RansacParams> {
   using Base = GroundFilterBase<PointT, RansacParams>;

@@ -3,6 +3,7 @@
 /// split of per-entry ground labels into kept and removed indices under PCL's negative flag.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <type_traits>
@@ -19,6 +20,11 @@ namespace plane_ground::detail {
 /// The cloud's x, y, z as a strided view (no copy).
 template <typename PointT>
 PointView view_of(const pcl::PointCloud<PointT>& cloud) {
+  // The view reads y and z right after x: a custom point type laid out otherwise would be
+  // segmented from the wrong numbers, so it must not compile.
+  static_assert(offsetof(PointT, y) == offsetof(PointT, x) + sizeof(float) &&
+                    offsetof(PointT, z) == offsetof(PointT, x) + 2 * sizeof(float),
+                "plane_ground filters need x, y, z as three consecutive floats (PCL_ADD_POINT4D)");
   if (cloud.empty()) return {};
   return PointView(&cloud[0].x, cloud.size(), sizeof(PointT));
 }

@@ -5,6 +5,7 @@
 
 #include <plane_ground/gpf_ground_filter.h>
 #include <plane_ground/impl/filter_support.hpp>
+#include <plane_ground/impl/ground_filter_base.hpp>  // PCL's definitions for a custom PointT
 
 namespace plane_ground {
 

@@ -6,7 +6,9 @@
 #include <pcl/point_types.h>
 
 /// Declares `Filter<T>` as explicitly instantiated in the library (src/*.cpp) for the common PCL
-/// point types, so including a filter's header does not compile its templates again.
+/// point types, so including a filter's header does not compile its templates again. Also used
+/// for the PCL class templates that PCL's own libraries instantiate for these types
+/// (impl/ransac_ground_filter.hpp).
 #define PLANE_GROUND_EXTERN_FILTER(Filter)            \
   extern template class Filter<pcl::PointXYZ>;        \
   extern template class Filter<pcl::PointXYZI>;       \

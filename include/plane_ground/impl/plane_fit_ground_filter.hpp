@@ -3,14 +3,9 @@
 /// PLANE_GROUND_NO_PRECOMPILE) to use the filter with a point type that is not precompiled.
 #pragma once
 
-// PCL precompiles PCLBase and FilterIndices only for its own point types (unless
-// PCL_NO_PRECOMPILE): their definitions are needed here so that a custom PointT links by including
-// this header alone.
-#include <pcl/filters/impl/filter_indices.hpp>
-#include <pcl/impl/pcl_base.hpp>
-
 #include <plane_ground/plane_fit_ground_filter.h>
 #include <plane_ground/impl/filter_support.hpp>
+#include <plane_ground/impl/ground_filter_base.hpp>  // PCL's definitions for a custom PointT
 
 namespace plane_ground {
 

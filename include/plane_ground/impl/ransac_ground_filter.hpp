@@ -6,20 +6,39 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
 #include <omp.h>
 
-#include <pcl/ModelCoefficients.h>
-#include <pcl/PointIndices.h>
-#include <pcl/console/print.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
+#include <Eigen/Core>
 
+// PCL compiles its RANSAC and plane models only for its own point types (unless
+// PCL_NO_PRECOMPILE): their definitions are here so that a custom PointT links by including this
+// header alone. The filter drives the model and RANSAC itself, as pcl::SACSegmentation does for
+// SACMODEL_PERPENDICULAR_PLANE with SAC_RANSAC, because SACSegmentation's definitions would pull in
+// every model and method of PCL (minutes of compile time per point type) for this one pair.
+#include <pcl/sample_consensus/impl/ransac.hpp>
+#include <pcl/sample_consensus/impl/sac_model_perpendicular_plane.hpp>
+#include <pcl/sample_consensus/impl/sac_model_plane.hpp>
+
+#include <plane_ground/impl/instantiate.h>
 #include <plane_ground/ransac_ground_filter.h>
 #include <plane_ground/impl/filter_support.hpp>
+#include <plane_ground/impl/ground_filter_base.hpp>  // PCL's definitions for a custom PointT
+
+#if !defined(PCL_NO_PRECOMPILE) && !defined(PCL_ONLY_CORE_POINT_TYPES)
+// The point types the library precompiles keep the RANSAC that libpcl_sample_consensus compiled
+// for them (it does for every PCL XYZ type), rather than a second copy built from the definitions
+// above: the same code, hence the same planes, as when the filter called pcl::SACSegmentation.
+PLANE_GROUND_EXTERN_FILTER(pcl::RandomSampleConsensus)
+PLANE_GROUND_EXTERN_FILTER(pcl::SampleConsensusModelPlane)
+PLANE_GROUND_EXTERN_FILTER(pcl::SampleConsensusModelPerpendicularPlane)
+#endif
 
 namespace plane_ground {
 
@@ -56,33 +75,35 @@ void RansacGroundFilter<PointT>::labelEntries(const PointView& points, const pcl
       candidates_.push_back(i);
   }
 
-  // The one plane: PCL's RANSAC with its fixed seed (random = false) and on one thread, so the
-  // same scan gives the same plane on every run.
+  // The one plane: PCL's RANSAC with its fixed seed (random = false) and on one thread (PCL's
+  // default), so the same scan gives the same plane on every run. The steps are those of
+  // pcl::SACSegmentation::segment() with optimized coefficients: RANSAC, a least-squares refit on
+  // its inliers, the inliers again within the threshold of the refitted plane.
   plane_ = Plane{};
   plane_.area_point_count = static_cast<std::uint32_t>(candidates_.size());
   if (candidates_.size() >= 3) {
-    pcl::SACSegmentation<PointT> sac(/*random=*/false);
-    sac.setOptimizeCoefficients(true);
-    sac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-    sac.setMethodType(pcl::SAC_RANSAC);
-    sac.setAxis(Eigen::Vector3f::UnitZ());
-    sac.setEpsAngle(static_cast<double>(prm.max_angle_deg) * M_PI / 180.0);
-    sac.setDistanceThreshold(prm.distance_threshold_m);
-    sac.setMaxIterations(prm.max_iterations);
-    sac.setInputCloud(this->input_);
-    // SACSegmentation holds its indices by shared pointer; this one lives only for the call.
-    sac.setIndices(pcl::IndicesPtr(&candidates_, [](pcl::Indices*) {}));
-    pcl::PointIndices inliers;
-    pcl::ModelCoefficients coefficients;
-    sac.segment(inliers, coefficients);
-    if (coefficients.values.size() == 4 && inliers.indices.size() >= 3) {
-      Eigen::Vector4f c(coefficients.values[0], coefficients.values[1], coefficients.values[2],
-                        coefficients.values[3]);
+    const auto model = std::make_shared<pcl::SampleConsensusModelPerpendicularPlane<PointT>>(
+        this->input_, candidates_, /*random=*/false);
+    model->setAxis(Eigen::Vector3f::UnitZ());
+    model->setEpsAngle(static_cast<double>(prm.max_angle_deg) * M_PI / 180.0);
+    pcl::RandomSampleConsensus<PointT> ransac(model, prm.distance_threshold_m);
+    ransac.setMaxIterations(prm.max_iterations);
+    pcl::Indices inliers;
+    Eigen::VectorXf refined;
+    if (ransac.computeModel()) {
+      Eigen::VectorXf coefficients;
+      ransac.getInliers(inliers);
+      ransac.getModelCoefficients(coefficients);
+      model->optimizeModelCoefficients(inliers, coefficients, refined);
+      model->selectWithinDistance(refined, prm.distance_threshold_m, inliers);
+    }
+    if (refined.size() == 4 && inliers.size() >= 3) {
+      Eigen::Vector4f c = refined.head<4>();
       const float norm = c.head<3>().norm();
       if (std::isfinite(norm) && norm > 0.f) {
         c /= c.z() < 0.f ? -norm : norm;  // unit normal, oriented up
         CovarianceAccumulator fitted;
-        for (const pcl::index_t i : inliers.indices) {
+        for (const pcl::index_t i : inliers) {
           const float* p = points.xyz(static_cast<std::size_t>(i));
           fitted.add(p[0], p[1], p[2]);
         }
