@@ -5,6 +5,7 @@
 
 #include <plane_ground/gpf_ground_filter.h>
 #include <plane_ground/impl/filter_support.hpp>
+#include <plane_ground/impl/ground_filter_base.hpp>  // PCL's definitions for a custom PointT
 
 namespace plane_ground {
 
@@ -19,8 +20,8 @@ GpfGroundFilter<PointT>::GpfGroundFilter(const GpfParams& params, bool extract_r
 }
 
 template <typename PointT>
-void GpfGroundFilter<PointT>::segment(const PointView& points, const pcl::Indices& entries,
-                                      SegmentationResult& result) {
+void GpfGroundFilter<PointT>::labelEntries(const PointView& points, const pcl::Indices& entries,
+                                           SegmentationResult& result) {
   segment_ground_gpf(points, detail::span_of(entries), this->params_, workspace_, result);
 }
 
