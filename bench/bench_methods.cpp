@@ -143,6 +143,36 @@ void planefit_filter(benchmark::State& state, const Input& input, int threads) {
   filter_path(state, input, filter);
 }
 
+/// Both sides of a scan, as a user gets them: one segment(ground, non_ground) call
+/// (planefit_both_sides), or the PCL idiom of two filter() calls with setNegative toggled
+/// (planefit_filter_twice), which segments the scan twice.
+void planefit_both_sides(benchmark::State& state, const Input& input, bool twice) {
+  const auto points = cloud_or_skip(state, input);
+  if (!points) return;
+  PlaneFitParams params;
+  params.sensor_height_m = input.sensor_height_m;
+  params.num_threads = 1;
+  PlaneFitGroundFilter<pcl::PointXYZ> filter(params);
+  filter.setInputCloud(points);
+  pcl::Indices ground, non_ground;
+  filter.segment(ground, non_ground);  // warm-up
+  for (auto _ : state) {
+    if (twice) {
+      filter.setNegative(false);
+      filter.filter(ground);
+      filter.setNegative(true);
+      filter.filter(non_ground);
+    } else {
+      filter.segment(ground, non_ground);
+    }
+    benchmark::DoNotOptimize(ground.data());
+    benchmark::DoNotOptimize(non_ground.data());
+    benchmark::ClobberMemory();
+  }
+  set_scan_counters(state, input, points->size());
+  set_ground_fraction(state, ground.size(), points->size());
+}
+
 void ransac_filter(benchmark::State& state, const Input& input) {
   RansacParams params;
   params.sensor_height_m = input.sensor_height_m;
@@ -185,6 +215,10 @@ void register_method_benchmarks() {
   for (const Input& input : real_inputs()) {
     register_floor(input);
     register_planefit_benchmarks(input);
+    add("planefit_both_sides/" + input.name,
+        [input](benchmark::State& state) { planefit_both_sides(state, input, false); });
+    add("planefit_filter_twice/" + input.name,
+        [input](benchmark::State& state) { planefit_both_sides(state, input, true); });
     add("ransac_filter/" + input.name,
         [input](benchmark::State& state) { ransac_filter(state, input); });
     add("gpf_filter/" + input.name,

@@ -1,7 +1,6 @@
 // Removes the ground from a .pcd with the PCL filter: reads IN.pcd (any point type with x, y, z;
 // read as pcl::PointXYZ), writes the points that are not ground to OUT.pcd, and says how many
-// were ground. One segmentation gives both sides: the kept indices are the non-ground ones
-// (setNegative), the removed ones the ground.
+// were ground. One segmentation gives both sides (segment()).
 //
 //   example_remove_ground_pcd IN.pcd OUT.pcd [SENSOR_HEIGHT_M]
 #include <cstdio>
@@ -21,13 +20,11 @@ int main(int argc, char** argv) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   if (pcl::io::loadPCDFile(argv[1], *cloud) != 0) return 1;  // PCL says why
 
-  plane_ground::PlaneFitGroundFilter<pcl::PointXYZ> filter(/*extract_removed_indices=*/true);
+  plane_ground::PlaneFitGroundFilter<pcl::PointXYZ> filter;
   if (argc > 3) filter.setSensorHeight(std::strtof(argv[3], nullptr));  // metres
   filter.setInputCloud(cloud);
-  filter.setNegative(true);  // keep what is not ground
-  pcl::Indices obstacles;
-  filter.filter(obstacles);
-  const pcl::Indices& ground = *filter.getRemovedIndices();
+  pcl::Indices ground, obstacles;
+  filter.segment(ground, obstacles);  // errors: PCL_ERROR, both lists empty
 
   pcl::PointCloud<pcl::PointXYZ> out;
   pcl::copyPointCloud(*cloud, obstacles, out);
