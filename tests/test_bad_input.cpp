@@ -282,12 +282,12 @@ TEST(BadInputCore, OutOfRangeIndexThrowsNamingIt) {
   const std::int32_t indices[] = {0, 7};
   const plane_ground::IndexSpan span{indices, 2};
   try {
-    plane_ground::segment_ground(view, PlaneFitParams{}, span);
+    plane_ground::segment_ground(view, span, PlaneFitParams{});
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("index 7 at position 1"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(plane_ground::segment_ground_gpf(view, GpfParams{}, span), std::invalid_argument);
+  EXPECT_THROW(plane_ground::segment_ground_gpf(view, span, GpfParams{}), std::invalid_argument);
 }
 
 TEST(BadInputCore, EmptyViewGivesEmptyResult) {

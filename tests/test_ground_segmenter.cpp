@@ -148,16 +148,48 @@ TEST(GroundSegmenter, OutputIsIdenticalForAnyThreadCount) {
   for (std::size_t i = 0; i < scan.size(); i += 2) indices.push_back(static_cast<std::int32_t>(i));
   params.num_threads = 1;
   const SegmentationResult sub1 =
-      segment_ground(view_of(scan), params, IndexSpan{indices.data(), indices.size()});
+      segment_ground(view_of(scan), IndexSpan{indices.data(), indices.size()}, params);
   params.num_threads = 8;
   const SegmentationResult sub8 =
-      segment_ground(view_of(scan), params, IndexSpan{indices.data(), indices.size()});
+      segment_ground(view_of(scan), IndexSpan{indices.data(), indices.size()}, params);
   expect_identical(sub1, sub8, "indices, 8 threads");
 }
 
 // The parallel paths that depend on the grids' shapes: an odd sector count keeps the fits ring by
 // ring (no azimuth wedges), an odd number of column azimuth bins keeps the column scatter on one
 // thread. Each must still give the one-thread result.
+// The class that owns parameters, buffers and result gives what segment_ground() gives, scan after
+// scan (its workspace reused across different scenes), with indices and with a pose; bad
+// parameters are refused and leave the old ones.
+TEST(GroundSegmenter, ClassGivesTheFreeFunctionsResultScanAfterScan) {
+  PlaneFitParams params;
+  params.num_threads = 2;
+  GroundSegmenter segmenter(params);
+  EXPECT_TRUE(segmenter.result().ground.empty());
+  for (const char* name : {"urban_flat", "hills", "crowded", "urban_flat"}) {
+    const sim::Scan scan = sim::simulate(sim::scenario(name), kSeed);
+    expect_identical(segmenter.segment(view_of(scan)), segment_ground(view_of(scan), params), name);
+    EXPECT_EQ(segmenter.grid().area_count(), segmenter.result().planes.size()) << name;
+    std::vector<std::int32_t> every_other;
+    for (std::size_t i = 0; i < scan.size(); i += 2)
+      every_other.push_back(static_cast<std::int32_t>(i));
+    const IndexSpan span{every_other.data(), every_other.size()};
+    expect_identical(segmenter.segment(view_of(scan), span),
+                     segment_ground(view_of(scan), span, params), name);
+    SensorPose lifted;
+    lifted.z_m = 0.5f;
+    Workspace ws;
+    SegmentationResult posed;
+    segment_ground(view_of(scan), {}, params, lifted, ws, posed);
+    expect_identical(segmenter.segment(view_of(scan), {}, lifted), posed, name);
+  }
+  PlaneFitParams bad = params;
+  bad.distance_threshold_m = -1.f;
+  EXPECT_THROW(segmenter.setParams(bad), std::invalid_argument);
+  EXPECT_EQ(segmenter.params().distance_threshold_m, params.distance_threshold_m);
+  EXPECT_THROW(GroundSegmenter{bad}, std::invalid_argument);
+}
+
 TEST(GroundSegmenter, OutputIsIdenticalForAnyThreadCountOnOddGrids) {
   const sim::Scan scan = sim::simulate(sim::scenario("urban_flat"), kSeed);
   for (const bool odd_sectors : {false, true}) {
@@ -177,10 +209,10 @@ TEST(GroundSegmenter, OutputIsIdenticalForAnyThreadCountOnOddGrids) {
   }
 }
 
-// The hand-written AVX2 kernels (src/core/fast_math.h) against the portable code, on every simulated
-// scenario: the same labels and planes, bit for bit. (The compiler's AVX2 copies of the loops,
-// target_clones, cannot be switched off at run time; they were checked the same way against a
-// build without them.)
+// The hand-written AVX2 kernels (src/core/fast_math.h) against the portable code, on every
+// simulated scenario: the same labels and planes, bit for bit. (The compiler's AVX2 copies of the
+// loops, target_clones, cannot be switched off at run time; they were checked the same way against
+// a build without them.)
 TEST(GroundSegmenter, Avx2KernelsGiveThePortableCodesBits) {
   if (!detail::use_avx2_kernels(true)) GTEST_SKIP() << "this CPU (or build) has no AVX2 kernels";
   for (const std::string& name : sim::scenario_names()) {
@@ -643,7 +675,7 @@ TEST(GroundSegmenter, EmptyCloudGivesEmptyResult) {
   const std::vector<float> xyz = {5.f, 0.f, -1.73f};
   const std::int32_t dummy = 0;
   const SegmentationResult none =
-      segment_ground(PointView::packed(xyz.data(), 1), PlaneFitParams{}, IndexSpan{&dummy, 0});
+      segment_ground(PointView::packed(xyz.data(), 1), IndexSpan{&dummy, 0}, PlaneFitParams{});
   EXPECT_TRUE(none.ground.empty());
 }
 
@@ -654,7 +686,7 @@ TEST(GroundSegmenter, IndexOutOfRangeThrows) {
        {static_cast<std::int32_t>(tiny.size()), -1, std::numeric_limits<std::int32_t>::min()}) {
     const std::vector<std::int32_t> indices = {0, 1, bad, 2};
     try {
-      segment_ground(view, PlaneFitParams{}, IndexSpan{indices.data(), indices.size()});
+      segment_ground(view, IndexSpan{indices.data(), indices.size()}, PlaneFitParams{});
       FAIL() << "index " << bad << " accepted";
     } catch (const std::invalid_argument& error) {
       EXPECT_NE(std::string(error.what()).find(std::to_string(bad)), std::string::npos)

@@ -1,5 +1,5 @@
-// The core's parallel loops (src/core/parallel.h): every index runs once, and an exception thrown by the
-// body leaves the OpenMP region as an ordinary exception (std::terminate otherwise).
+// The core's parallel loops (src/core/parallel.h): every index runs once, and an exception thrown
+// by the body leaves the OpenMP region as an ordinary exception (std::terminate otherwise).
 #include <atomic>
 #include <stdexcept>
 #include <string>

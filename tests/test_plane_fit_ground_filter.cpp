@@ -60,7 +60,7 @@ std::vector<std::uint8_t> core_labels(const test::TinyCloud& tiny,
                                       const PlaneFitParams& params = {}) {
   IndexSpan span;
   if (indices) span = {indices->data(), indices->size()};
-  return segment_ground(PointView::packed(tiny.xyz.data(), tiny.size()), params, span).ground;
+  return segment_ground(PointView::packed(tiny.xyz.data(), tiny.size()), span, params).ground;
 }
 
 // The entries of `entries` whose label is (ground != negative), in order.

@@ -63,8 +63,10 @@ class GpfWorkspace {
 void segment_ground_gpf(const PointView& points, IndexSpan indices, const GpfParams& params,
                         GpfWorkspace& workspace, SegmentationResult& result);
 
-/// Convenience overload with a throw-away workspace.
-SegmentationResult segment_ground_gpf(const PointView& points, const GpfParams& params,
-                                      IndexSpan indices = {});
+/// Convenience overload with a throw-away workspace (the arguments in the order above).
+SegmentationResult segment_ground_gpf(const PointView& points, IndexSpan indices,
+                                      const GpfParams& params);
+/// The same for every point of `points`.
+SegmentationResult segment_ground_gpf(const PointView& points, const GpfParams& params);
 
 }  // namespace plane_ground

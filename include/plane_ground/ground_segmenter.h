@@ -165,8 +165,43 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
                     const SensorPose& sensor_pose, Workspace& workspace,
                     SegmentationResult& result);
 
-/// Convenience overload with a throw-away workspace.
-SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params,
-                                  IndexSpan indices = {});
+/// Convenience overload with a throw-away workspace (the arguments in the order above).
+SegmentationResult segment_ground(const PointView& points, IndexSpan indices,
+                                  const PlaneFitParams& params);
+/// The same for every point of `points`.
+SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params);
+
+/// Owns the parameters, the reusable buffers and the last result: the simplest way to segment a
+/// stream of scans with the core. After the first scan, a scan of the same size allocates nothing.
+/// Not for use from two threads at once; separate objects are independent.
+class GroundSegmenter {
+ public:
+  /// @throws std::invalid_argument naming the bad field if `params` is invalid (validate())
+  explicit GroundSegmenter(const PlaneFitParams& params = PlaneFitParams{});
+
+  /// Replaces every parameter. @throws std::invalid_argument naming the bad field (the old ones
+  /// stay).
+  void setParams(const PlaneFitParams& params);
+  const PlaneFitParams& params() const { return params_; }
+
+  /// Segments the entries `indices` of `points` (nullptr data: every point), the sensor's pose in
+  /// the cloud's frame from params().sensor_pose, or from `pose` in the second form.
+  /// @return the result, valid until the next call: `ground` one label per entry (1 ground),
+  ///         `planes` one per area in grid() id order, the diagnosis.
+  /// @throws std::invalid_argument for an index outside [0, points.size())
+  const SegmentationResult& segment(const PointView& points, IndexSpan indices = {});
+  const SegmentationResult& segment(const PointView& points, IndexSpan indices,
+                                    const SensorPose& pose);
+
+  /// The last call's result (empty before the first).
+  const SegmentationResult& result() const { return result_; }
+  /// The area grid the last call used.
+  const AreaGrid& grid() const { return workspace_.grid(); }
+
+ private:
+  PlaneFitParams params_;
+  Workspace workspace_;
+  SegmentationResult result_;
+};
 
 }  // namespace plane_ground

@@ -207,8 +207,12 @@ detail::GpfWorkspaceData& GpfWorkspace::data() {
   return *data_;
 }
 
-SegmentationResult segment_ground_gpf(const PointView& points, const GpfParams& params,
-                                      IndexSpan indices) {
+SegmentationResult segment_ground_gpf(const PointView& points, const GpfParams& params) {
+  return segment_ground_gpf(points, IndexSpan{}, params);
+}
+
+SegmentationResult segment_ground_gpf(const PointView& points, IndexSpan indices,
+                                      const GpfParams& params) {
   GpfWorkspace workspace;
   SegmentationResult result;
   segment_ground_gpf(points, indices, params, workspace, result);

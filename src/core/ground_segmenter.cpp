@@ -1766,8 +1766,32 @@ WorkspaceData& Workspace::data() {
   return *data_;
 }
 
-SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params,
-                                  IndexSpan indices) {
+SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params) {
+  return segment_ground(points, IndexSpan{}, params);
+}
+
+GroundSegmenter::GroundSegmenter(const PlaneFitParams& params) {
+  setParams(params);
+}
+
+void GroundSegmenter::setParams(const PlaneFitParams& params) {
+  params.validate();
+  params_ = params;
+}
+
+const SegmentationResult& GroundSegmenter::segment(const PointView& points, IndexSpan indices) {
+  segment_ground(points, indices, params_, workspace_, result_);
+  return result_;
+}
+
+const SegmentationResult& GroundSegmenter::segment(const PointView& points, IndexSpan indices,
+                                                   const SensorPose& pose) {
+  segment_ground(points, indices, params_, pose, workspace_, result_);
+  return result_;
+}
+
+SegmentationResult segment_ground(const PointView& points, IndexSpan indices,
+                                  const PlaneFitParams& params) {
   Workspace workspace;
   SegmentationResult result;
   segment_ground(points, indices, params, workspace, result);

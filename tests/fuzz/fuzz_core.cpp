@@ -110,7 +110,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   g.segments_along_x = 1 + b[4] / 16;
   g.regionwise = b[0] & 64;
   g.layout = p.layout;
-  const plane_ground::SegmentationResult gr = plane_ground::segment_ground_gpf(view, g, span);
+  const plane_ground::SegmentationResult gr = plane_ground::segment_ground_gpf(view, span, g);
   check_result(gr, xyz.data(), n, entries);
   return 0;
 }
