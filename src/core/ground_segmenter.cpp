@@ -542,8 +542,7 @@ void transform_entries(const PointView& points, const EntryMap& map,
 // side by side. On several, each area's fit gathers its own from the cloud into its thread's
 // scratch (gather_area()) instead: the copy's 12 bytes per point of writes do not get faster on a
 // second core of these machines, and its lines would have to move from one core's cache to the
-// other's (KITTI frames 0-2, 2 threads: 2.36 -> 2.16 ms; 1 thread: 3.52 -> 3.59 ms, and slower
-// still on a cloud stored firing by firing).
+// other's (docs/ARCHITECTURE.md, "Measured choices").
 void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t area_count,
                      bool copy_points, int threads, WorkspaceData& ws) {
   AreaGroups& groups = ws.groups;
@@ -1084,7 +1083,7 @@ void label_area(const AreaContext& ctx, const PointColumns& area, const CellBox&
   // The lowest height above the threshold (and under the cap) in each column. Neighbouring
   // entries often share a column, so one pass in order would wait on each update's store before
   // the next load; the area's four quarters are taken in turn instead (a minimum in any order is
-  // the same). KITTI frames 0-2: 2.81 -> 2.79 ms on 1 thread, 1.72 -> 1.70 on 2.
+  // the same; docs/ARCHITECTURE.md, "Measured choices").
   const float cap = prm.column_cap_m;
   auto lower_floor = [&](std::uint32_t k) {
     const float height = heights[k];
