@@ -9,10 +9,9 @@
 #include <cstdint>
 #include <vector>
 
-#include <memory>
-
 #include <plane_ground/area_grid.h>
 #include <plane_ground/baseline_params.h>
+#include <plane_ground/buffers.h>
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/point_view.h>
 
@@ -27,22 +26,15 @@ struct GpfWorkspaceData;  // src/core/workspace.h
 /// concurrent calls. Copies and moved-from objects start empty, like Workspace's.
 class GpfWorkspace {
  public:
-  GpfWorkspace();
-  ~GpfWorkspace();
-  GpfWorkspace(const GpfWorkspace& other);
-  GpfWorkspace& operator=(const GpfWorkspace& other);
-  GpfWorkspace(GpfWorkspace&& other) noexcept;
-  GpfWorkspace& operator=(GpfWorkspace&& other) noexcept;
-
   /// The area grid the last call built from its parameters' layout (empty before the first
   /// call): maps the planes of a result to rings and sectors.
   const AreaGrid& grid() const;
 
   /// Internal: the buffers (src/core/workspace.h), created when missing.
-  detail::GpfWorkspaceData& data();
+  detail::GpfWorkspaceData& data() { return buffers_.data(); }
 
  private:
-  std::unique_ptr<detail::GpfWorkspaceData> data_;
+  detail::Buffers<detail::GpfWorkspaceData> buffers_;
 };
 
 /// Segments ground with GPF (Zermas et al. 2017, Algorithm 1), per segment along x, or with R-GPF

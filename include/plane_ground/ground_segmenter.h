@@ -9,11 +9,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include <plane_ground/area_grid.h>
+#include <plane_ground/buffers.h>
 #include <plane_ground/plane.h>
 #include <plane_ground/plane_fit_params.h>
 #include <plane_ground/point_view.h>
@@ -129,22 +129,15 @@ struct WorkspaceData;  // src/core/workspace.h
 /// next call refills); a moved-from Workspace is empty too and stays usable.
 class Workspace {
  public:
-  Workspace();
-  ~Workspace();
-  Workspace(const Workspace& other);
-  Workspace& operator=(const Workspace& other);
-  Workspace(Workspace&& other) noexcept;
-  Workspace& operator=(Workspace&& other) noexcept;
-
   /// The area grid the last call built from its parameters' layout (empty before the first
   /// call): maps the planes of a result to rings and sectors.
   const AreaGrid& grid() const;
 
   /// Internal: the buffers (src/core/workspace.h), created when missing.
-  detail::WorkspaceData& data();
+  detail::WorkspaceData& data() { return buffers_.data(); }
 
  private:
-  std::unique_ptr<detail::WorkspaceData> data_;
+  detail::Buffers<detail::WorkspaceData> buffers_;
 };
 
 /// Segments ground (docs/ARCHITECTURE.md "The method", steps 1-5).

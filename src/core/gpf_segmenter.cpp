@@ -8,6 +8,7 @@
 
 #include <omp.h>
 
+#include "buffers_impl.h"
 #include "core_support.h"
 #include "workspace.h"
 
@@ -190,21 +191,11 @@ void segment_ground_gpf(const PointView& points, IndexSpan indices, const GpfPar
   result.reference_normal = Eigen::Vector3f::UnitZ();
 }
 
-GpfWorkspace::GpfWorkspace() : data_(std::make_unique<detail::GpfWorkspaceData>()) {}
-GpfWorkspace::~GpfWorkspace() = default;
+template class detail::Buffers<detail::GpfWorkspaceData>;
+
 const AreaGrid& GpfWorkspace::grid() const {
   static const AreaGrid kNone;
-  return data_ ? data_->grid : kNone;
-}
-GpfWorkspace::GpfWorkspace(const GpfWorkspace&) : GpfWorkspace() {}
-GpfWorkspace& GpfWorkspace::operator=(const GpfWorkspace&) {
-  return *this;
-}  // keeps its buffers
-GpfWorkspace::GpfWorkspace(GpfWorkspace&&) noexcept = default;
-GpfWorkspace& GpfWorkspace::operator=(GpfWorkspace&&) noexcept = default;
-detail::GpfWorkspaceData& GpfWorkspace::data() {
-  if (!data_) data_ = std::make_unique<detail::GpfWorkspaceData>();  // moved from
-  return *data_;
+  return buffers_.get() ? buffers_.get()->grid : kNone;
 }
 
 SegmentationResult segment_ground_gpf(const PointView& points, const GpfParams& params) {

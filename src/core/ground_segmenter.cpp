@@ -13,6 +13,7 @@
 
 #include <omp.h>
 
+#include "buffers_impl.h"
 #include "compress_table.h"
 #include "core_support.h"
 #include "fast_math.h"
@@ -1748,21 +1749,11 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   diagnose(params, result, d);
 }
 
-Workspace::Workspace() : data_(std::make_unique<WorkspaceData>()) {}
-Workspace::~Workspace() = default;
+template class detail::Buffers<WorkspaceData>;
+
 const AreaGrid& Workspace::grid() const {
   static const AreaGrid kNone;
-  return data_ ? data_->grid : kNone;
-}
-Workspace::Workspace(const Workspace&) : Workspace() {}
-Workspace& Workspace::operator=(const Workspace&) {
-  return *this;
-}  // keeps its own buffers
-Workspace::Workspace(Workspace&&) noexcept = default;
-Workspace& Workspace::operator=(Workspace&&) noexcept = default;
-WorkspaceData& Workspace::data() {
-  if (!data_) data_ = std::make_unique<WorkspaceData>();  // moved from
-  return *data_;
+  return buffers_.get() ? buffers_.get()->grid : kNone;
 }
 
 SegmentationResult segment_ground(const PointView& points, const PlaneFitParams& params) {
