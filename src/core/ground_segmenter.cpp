@@ -1362,15 +1362,10 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
       if (ground_row < 0) continue;
       start = static_cast<std::uint32_t>(ground_row);
     }
-    // The rows with returns, through the bits: no branch per empty cell.
+    // The rows with returns, through the bits (lowest_row()): no branch per empty cell.
     auto next_filled = [&](std::uint32_t row) {  // the first at or after `row`, or `rows`
-      while (row < rows) {
-        const std::uint32_t count = std::min<std::uint32_t>(64, rows - row);
-        const std::uint64_t bits = bits_at(filled_bits, first_cell + row, count);
-        if (bits != 0) return row + static_cast<std::uint32_t>(__builtin_ctzll(bits));
-        row += count;
-      }
-      return rows;
+      const std::int32_t found = lowest_row(filled_bits, first_cell, row, rows);
+      return found < 0 ? rows : static_cast<std::uint32_t>(found);
     };
     for (std::uint32_t row = start; row <= last_followable; row = next_filled(row + 1)) {
       const float cell_z = column_low[row];
