@@ -69,22 +69,37 @@ function(plane_ground_layer layer target)
   plane_ground_set_warnings(${target})
 endfunction()
 
-plane_ground_layer(core plane_ground_core
-  src/core/area_grid.cpp
-  src/core/plane.cpp
-  src/core/plane_fit_params.cpp
+# The core: segment_ground()'s steps one file each (src/core/ground_segmenter.cpp lists them), the
+# SIMD kernels beside their portable copies (src/core/kernels/), the GPF baselines' core.
+set(PLANE_GROUND_CORE_STEPS
   src/core/ground_segmenter.cpp
+  src/core/working_frame.cpp
   src/core/mount.cpp
+  src/core/polar_pass.cpp
+  src/core/area_sort.cpp
+  src/core/beam_spacing.cpp
+  src/core/area_fit.cpp
+  src/core/classify.cpp
+  src/core/slope_following.cpp
+  src/core/plane.cpp
+)
+plane_ground_layer(core plane_ground_core
+  ${PLANE_GROUND_CORE_STEPS}
+  src/core/area_grid.cpp
+  src/core/plane_fit_params.cpp
   src/core/baseline_params.cpp
   src/core/gpf_segmenter.cpp
-  src/core/count_labels.cpp
+  src/core/labels.cpp
+  src/core/kernels/cpu.cpp
+  src/core/kernels/portable.cpp
+  src/core/kernels/avx2.cpp
 )
 target_link_libraries(plane_ground_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # The core's per-point loops vectorise only when the compiler may drop errno for sqrt and evaluate
 # a select's float operations on lanes whose result is unused. Neither changes a computed value
 # (no FMA contraction, no reassociation): results stay bit-identical to the scalar code.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/core/ground_segmenter.cpp src/core/plane.cpp src/core/mount.cpp
+  set_source_files_properties(${PLANE_GROUND_CORE_STEPS}
     PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 endif()
 
@@ -92,7 +107,6 @@ plane_ground_layer(pcl plane_ground_pcl
   src/filters/plane_fit_ground_filter.cpp
   src/filters/ransac_ground_filter.cpp
   src/filters/gpf_ground_filter.cpp
-  src/filters/select_entries.cpp
 )
 target_link_libraries(plane_ground_pcl PUBLIC plane_ground_core ${PCL_COMMON_LIBRARIES}
   ${PCL_FILTERS_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})

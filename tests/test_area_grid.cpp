@@ -12,8 +12,8 @@
 
 #include <plane_ground/area_grid.h>
 
-#include "core/area_groups.h"  // detail::AreaGroups
-#include "core/fast_math.h"    // detail::use_avx2_kernels
+#include "core/area_groups.h"      // detail::AreaGroups
+#include "core/kernels/kernels.h"  // detail::use_avx2_kernels, detail::area_run_end
 #include "test_helpers.h"
 
 namespace plane_ground {
@@ -283,8 +283,8 @@ TEST(AreaGroups, CountingSortGroupsEveryEntryExactlyOnceInAscendingOrder) {
     EXPECT_EQ(seen[e], ids[e] == AreaGrid::kNoArea ? 0 : 1) << "entry " << e;
 }
 
-// run_end() against a plain scan, with the AVX2 kernel and without: runs of every length from 1 to
-// 40 (across the 8-lane steps), a run reaching the end, and kNoArea ids.
+// area_run_end() against a plain scan, with the AVX2 kernel and without: runs of every length from
+// 1 to 40 (across the 8-lane steps), a run reaching the end, and kNoArea ids.
 TEST(AreaGroups, RunEndFindsTheFirstDifferentId) {
   std::vector<std::uint32_t> ids;
   for (std::uint32_t length = 1; length <= 40; ++length)
@@ -296,7 +296,7 @@ TEST(AreaGroups, RunEndFindsTheFirstDifferentId) {
       for (const std::uint32_t end : {n, std::min(n, begin + 9)}) {
         std::uint32_t expected = begin + 1;
         while (expected < end && ids[expected] == ids[begin]) ++expected;
-        ASSERT_EQ(AreaGroups::run_end(ids.data(), begin, end), expected)
+        ASSERT_EQ(detail::area_run_end(ids.data(), begin, end), expected)
             << "begin " << begin << " end " << end << (avx2 ? ", AVX2" : ", portable");
       }
   }

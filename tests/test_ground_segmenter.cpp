@@ -22,7 +22,7 @@
 #include <plane_ground/metrics.h>
 #include <plane_ground/sim/simulator.h>
 
-#include "core/fast_math.h"  // detail::use_avx2_kernels
+#include "core/kernels/cpu.h"  // detail::use_avx2_kernels
 #include "test_helpers.h"
 
 // ---- a counting allocator: every heap allocation of this test binary goes through here ----------
@@ -209,7 +209,7 @@ TEST(GroundSegmenter, OutputIsIdenticalForAnyThreadCountOnOddGrids) {
   }
 }
 
-// The hand-written AVX2 kernels (src/core/fast_math.h) against the portable code, on every
+// The hand-written AVX2 kernels (src/core/kernels/) against the portable code, on every
 // simulated scenario: the same labels and planes, bit for bit. (The compiler's AVX2 copies of the
 // loops, target_clones, cannot be switched off at run time; they were checked the same way against
 // a build without them.)
@@ -607,8 +607,9 @@ TEST(GroundSegmenter, SlopeFollowingFollowsBanksAndDitchesButNotWalls) {
     EXPECT_GE(c_on.precision(), c_off.precision() - 0.003) << c.name;
     // A wall is not a bank: following calls none of a retaining wall's or a close wall's points
     // ground that the planes did not (0.04 % more measured on road_cut).
-    if (std::string(c.name) == "road_cut" || std::string(c.name) == "wall_close")
+    if (std::string(c.name) == "road_cut" || std::string(c.name) == "wall_close") {
       EXPECT_LE(wall_on, wall_off + 0.001) << c.name;
+    }
   }
 }
 

@@ -23,7 +23,7 @@
 #include <plane_ground/plane_fit_ground_filter.h>
 #include <plane_ground/impl/plane_fit_ground_filter.hpp>  // for the custom point type below
 
-#include "core/fast_math.h"  // detail::use_avx2_kernels
+#include "core/kernels/cpu.h"  // detail::use_avx2_kernels
 #include "test_helpers.h"
 
 // A point type the library does not precompile: x, y, z plus one float, as a user might define it.

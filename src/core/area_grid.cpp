@@ -8,11 +8,8 @@
 #include <stdexcept>
 
 #include "fast_math.h"
+#include "kernels/kernels.h"
 #include "parallel.h"
-
-#if PLANE_GROUND_HAVE_AVX2_PATHS
-#include <immintrin.h>
-#endif
 
 namespace plane_ground {
 
@@ -127,7 +124,7 @@ void detail::AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n,
     const std::uint32_t end = slice_begin(n, slice + 1, slices);
     for (std::uint32_t e = slice_begin(n, slice, slices); e < end;) {
       const std::uint32_t area = area_ids[e];
-      const std::uint32_t stop = run_end(area_ids, e, end);
+      const std::uint32_t stop = area_run_end(area_ids, e, end);
       if (area != AreaGrid::kNoArea) counts[area] += stop - e;
       e = stop;
     }
@@ -146,35 +143,6 @@ void detail::AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n,
   }
   offsets[area_count] = total;
   entries.resize(total);
-}
-
-#if PLANE_GROUND_HAVE_AVX2_PATHS
-namespace {
-// Eight ids at a time: the first lane that differs from the run's id ends it.
-__attribute__((target("avx2"))) std::uint32_t run_end_avx2(const std::uint32_t* ids,
-                                                           std::uint32_t begin, std::uint32_t end) {
-  const __m256i id = _mm256_set1_epi32(static_cast<int>(ids[begin]));
-  std::uint32_t e = begin + 1;
-  for (; e + 8 <= end; e += 8) {
-    const __m256i lanes = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ids + e));
-    const auto same = static_cast<unsigned>(
-        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(lanes, id))));
-    if (same != 0xFFu) return e + static_cast<std::uint32_t>(__builtin_ctz(~same));
-  }
-  while (e < end && ids[e] == ids[begin]) ++e;
-  return e;
-}
-}  // namespace
-#endif
-
-std::uint32_t detail::AreaGroups::run_end(const std::uint32_t* ids, std::uint32_t begin,
-                                          std::uint32_t end) {
-#if PLANE_GROUND_HAVE_AVX2_PATHS
-  if (detail::avx2_kernels_enabled()) return run_end_avx2(ids, begin, end);
-#endif
-  std::uint32_t e = begin + 1;
-  while (e < end && ids[e] == ids[begin]) ++e;
-  return e;
 }
 
 void detail::AreaGroups::build(const std::vector<std::uint32_t>& area_ids,

@@ -57,9 +57,6 @@ struct AreaGroups {
     }
     if (run_area != kNoGroup) slice_cursors[run_area] = cursor;
   }
-  /// The end of the run of equal ids starting at `begin` (< end): the first position after it
-  /// whose id differs, or `end`.
-  static std::uint32_t run_end(const std::uint32_t* ids, std::uint32_t begin, std::uint32_t end);
   std::uint32_t begin(std::uint32_t area) const { return offsets[area]; }
   std::uint32_t end(std::uint32_t area) const { return offsets[area + 1]; }
 

@@ -12,7 +12,7 @@
 
 namespace plane_ground::detail {
 
-/// The number of non-zero labels among `labels[0, n)` (src/core/count_labels.cpp, which the
+/// The number of non-zero labels among `labels[0, n)` (src/core/labels.cpp, which the
 /// filters' impl/filter_support.hpp declares too).
 std::size_t count_nonzero(const std::uint8_t* labels, std::size_t n);
 

@@ -7,26 +7,7 @@
 
 #include <cmath>
 
-/// On the hot loops' functions: an AVX2 copy beside the baseline one, chosen at load time by the
-/// CPU (GCC's function multi-versioning). AVX2 without FMA: every operation rounds as the
-/// baseline's does and the loops keep their order, so both copies give the same bits.
-/// PLANE_GROUND_HAVE_AVX2_PATHS: hand-written AVX2 kernels beside the portable ones, picked at run
-/// time (__builtin_cpu_supports), under the same conditions.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define PLANE_GROUND_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#define PLANE_GROUND_HAVE_AVX2_PATHS 1
-#else
-#define PLANE_GROUND_VECTOR_CLONES
-#define PLANE_GROUND_HAVE_AVX2_PATHS 0
-#endif
-
 namespace plane_ground::detail {
-
-/// Whether the hand-written AVX2 kernels run (by default: when the CPU has AVX2).
-bool avx2_kernels_enabled();
-/// Turns them on or off (for tests: both must give the same bits); returns whether they are on,
-/// which they cannot be without the CPU's support. Not for use while a segmentation runs.
-bool use_avx2_kernels(bool wanted);
 
 /// atan(t) on [0, 1] as an odd polynomial (max error 1.7e-6 rad).
 inline float atan_unit(float t) {

@@ -5,7 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "fast_math.h"
+#include "kernels/cpu.h"
 
 namespace plane_ground {
 

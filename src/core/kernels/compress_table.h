@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "fast_math.h"
+#include "cpu.h"
 
 #if PLANE_GROUND_HAVE_AVX2_PATHS
 #include <immintrin.h>

@@ -1,0 +1,25 @@
+// Internal: what the per-area steps (fit, classification, slope following) read about the scan.
+// Not installed.
+#pragma once
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include <plane_ground/plane_fit_params.h>
+
+namespace plane_ground::detail {
+
+constexpr float kDegToRad = static_cast<float>(M_PI / 180.0);
+
+// Everything one area's fit needs to know, read-only.
+struct AreaContext {
+  const PlaneFitParams& params;
+  const Eigen::Vector3f& reference_normal;
+  float min_range_m;
+  float max_range_m;
+  float ground_height_m;  // the sensor's height above the ground in use: the prior or the estimate
+  float rise_per_metre;   // slope following's steepest rise: tan(max_slope_deg), once per scan
+};
+
+}  // namespace plane_ground::detail

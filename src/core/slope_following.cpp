@@ -1,0 +1,266 @@
+#include "slope_following.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "kernels/cpu.h"
+#include "kernels/kernels.h"
+
+namespace plane_ground::detail {
+
+std::pair<std::uint32_t, std::uint32_t> owned_azimuth_bins(std::uint32_t sector,
+                                                           std::uint32_t sectors,
+                                                           std::uint32_t azimuth_bins) {
+  // Bin c's centre (c + 1/2) / A turns lies in [s / S, (s + 1) / S) when
+  // 2 s A <= (2 c + 1) S < 2 (s + 1) A.
+  const std::uint64_t a = azimuth_bins, count = sectors;
+  auto first_at_or_after = [&](std::uint64_t s) {
+    const std::uint64_t bound = 2 * s * a;  // smallest c with (2 c + 1) S >= bound
+    return bound <= count
+               ? 0u
+               : static_cast<std::uint32_t>((bound - count + 2 * count - 1) / (2 * count));
+  };
+  return {std::min<std::uint32_t>(first_at_or_after(sector), azimuth_bins),
+          std::min<std::uint32_t>(first_at_or_after(sector + 1), azimuth_bins)};
+}
+
+namespace {
+
+// `count` (1-64) bits of `bits` from bit `offset` on, the first the lowest. Reads up to 9 bytes
+// from byte offset / 8: the arrays carry that much padding.
+std::uint64_t bits_at(const std::uint8_t* bits, std::size_t offset, std::uint32_t count) {
+  std::uint64_t word;
+  std::memcpy(&word, bits + offset / 8, sizeof word);
+  const auto shift = static_cast<std::uint32_t>(offset % 8);
+  word >>= shift;
+  if (count + shift > 64) word |= static_cast<std::uint64_t>(bits[offset / 8 + 8]) << (64 - shift);
+  return count == 64 ? word : word & ((std::uint64_t{1} << count) - 1);
+}
+
+}  // namespace
+
+// Slope following (step 5, after the column check; docs/ARCHITECTURE.md): ground that rises or
+// falls steadily away from the plane of its area (an embankment, a ditch, a hillside beside the
+// road) is followed along each azimuth bin of the column grid, outwards from the cells the plane
+// labelled ground. A cell continues the ground when its lowest return lies within max_slope_deg of
+// the last ground cell seen along the bin (see the walk below for the exact rule), its returns
+// span no more than the distance threshold in height (a wall's, a car side's or a car body's over
+// it do), and the next cell out does not climb steeply; its returns within the distance threshold
+// of its lowest are ground. Any other cell ends the ground along the bin until the next labelled
+// ground cell. The last ground cell of each bin is handed to the next ring through `front_out`
+// (one per bin), read from `front_in` by the ring after.
+PLANE_GROUND_VECTOR_CLONES
+void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellBox& box,
+                   const ColumnGrid& columns, std::pair<std::uint32_t, std::uint32_t> owned,
+                   float gap_per_metre, const SlopeFront* front_in, SlopeFront* front_out,
+                   AreaScratch& scratch) {
+  const PlaneFitParams& prm = ctx.params;
+  const auto n = static_cast<std::uint32_t>(area.size);
+  const float* heights = scratch.plane_height.data();
+  std::uint8_t* point_label = scratch.point_label.data();
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  const std::uint32_t width = box.width, rows = box.rows;
+  const std::uint32_t radial_min = box.radial_min, azimuth_min = box.azimuth_min;
+  const std::uint32_t azimuth_max = azimuth_min + width - 1;
+  const std::size_t size = box.size();
+  if (scratch.cell_low.size() < size)
+    scratch.cell_low.resize(size), scratch.cell_top.resize(size), scratch.cell_limit.resize(size);
+  // Per cell, all floats (a byte store may alias anything and keeps the loops below scalar): its
+  // lowest z (empty: +infinity); its highest z, +infinity when its area's plane labelled any of
+  // its points ground (empty: -infinity); the highest z of a point made ground by following
+  // (none: -infinity; filled only once a cell is followed).
+  float* __restrict low = scratch.cell_low.data();
+  float* __restrict top = scratch.cell_top.data();
+  float* __restrict limit = scratch.cell_limit.data();
+  std::fill(low, low + size, kNone);
+  std::fill(top, top + size, -kNone);
+  const std::uint32_t* local = scratch.point_cell.data();
+  const float* z = area.z;
+  // Each point's contribution first, as vector loops (selects the compiler would otherwise turn
+  // into branches in the scatter): its z for its cell's lowest and highest (+-infinity when not
+  // classified; +infinity for the highest when labelled ground). Every point is classified when
+  // classify_out_of_range is on (the default): then the lowest takes z itself.
+  if (scratch.slope_point_z.size() < 2 * static_cast<std::size_t>(n))
+    scratch.slope_point_z.resize(2 * static_cast<std::size_t>(n));
+  float* __restrict low_z = scratch.slope_point_z.data();
+  float* __restrict top_z = low_z + n;
+  const float* lowest_z = z;
+  if (!prm.classify_out_of_range) {
+    for (std::uint32_t k = 0; k < n; ++k) low_z[k] = heights[k] == heights[k] ? z[k] : kNone;
+    lowest_z = low_z;
+  }
+  // As bit operations: a select on the label became a branch, mispredicted half the time.
+  std::uint32_t none_bits, below_bits;
+  std::memcpy(&none_bits, &kNone, sizeof none_bits);
+  const float below = -kNone;
+  std::memcpy(&below_bits, &below, sizeof below_bits);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t ground = 0u - static_cast<std::uint32_t>(point_label[k] & 1);  // all ones
+    const std::uint32_t classified = 0u - static_cast<std::uint32_t>(heights[k] == heights[k]);
+    std::uint32_t bits;
+    std::memcpy(&bits, z + k, sizeof bits);
+    bits = (((bits & ~ground) | (none_bits & ground)) & classified) | (below_bits & ~classified);
+    std::memcpy(top_z + k, &bits, sizeof bits);
+  }
+  auto add_point = [&](std::uint32_t k) {
+    const std::uint32_t cell = local[k];
+    low[cell] = std::min(low[cell], lowest_z[k]);
+    top[cell] = std::max(top[cell], top_z[k]);
+  };
+  // Neighbouring points often share a cell: the area's quarters in turn, so that an update does
+  // not wait on the store of the one before (as in label_area()).
+  const std::uint32_t quarter = n / 4;
+  for (std::uint32_t k = 0; k < quarter; ++k)
+    add_point(k), add_point(quarter + k), add_point(2 * quarter + k), add_point(3 * quarter + k);
+  for (std::uint32_t k = 4 * quarter; k < n; ++k) add_point(k);
+  const float threshold = prm.distance_threshold_m;
+  const std::size_t bytes = size / 8 + 1;
+  if (scratch.cell_bits.size() < 3 * (bytes + 8)) scratch.cell_bits.assign(3 * (bytes + 8), 0);
+  std::uint8_t* filled_bits = scratch.cell_bits.data();
+  std::uint8_t* followable_bits = filled_bits + bytes + 8;
+  std::uint8_t* ground_bits = followable_bits + bytes + 8;
+  cell_bits(low, top, size, threshold, filled_bits, followable_bits, ground_bits);
+  const float rise_per_metre = ctx.rise_per_metre;
+  constexpr std::uint32_t kLookAhead = 5;  // cells
+  bool followed_any = false;
+  auto range_of = [&](std::uint32_t row) {
+    return (static_cast<float>(radial_min + row) + 0.5f) * columns.radial_m;
+  };
+  // Cells that could be followed: holding returns, none labelled ground, spanning no more than
+  // the threshold. Any other cell with returns sets the front: a ground cell starts one, a cell
+  // spanning more ends it. So a bin without a followable cell leaves the front its last cell with
+  // returns sets, and one with followable cells is walked only from the first to the last, entered
+  // with the front the last cell with returns before them leaves. Most bins hold none (two thirds
+  // on KITTI 00). The rows come from the bits, 64 at a time: a branch per row, or per bin, was
+  // mostly mispredicted, and cost more than the rest of the following.
+  auto highest_bit = [](std::uint64_t bits) {
+    return static_cast<std::int32_t>(63 - __builtin_clzll(bits));
+  };
+  // The highest row below `end_row` of a column (from cell `first_cell`) set in `bits`, or -1.
+  auto highest_row = [&](const std::uint8_t* bits, std::size_t first_cell, std::uint32_t end_row) {
+    for (std::uint32_t end = end_row; end > 0;) {
+      const std::uint32_t count = std::min<std::uint32_t>(64, end);
+      const std::uint64_t word = bits_at(bits, first_cell + end - count, count);
+      if (word != 0) return static_cast<std::int32_t>(end - count) + highest_bit(word);
+      end -= count;
+    }
+    return std::int32_t{-1};
+  };
+  // The lowest row in [from_row, end_row) of a column set in `bits`, or -1.
+  auto lowest_row = [&](const std::uint8_t* bits, std::size_t first_cell, std::uint32_t from_row,
+                        std::uint32_t end_row) {
+    for (std::uint32_t row = from_row; row < end_row;) {
+      const std::uint32_t count = std::min<std::uint32_t>(64, end_row - row);
+      const std::uint64_t word = bits_at(bits, first_cell + row, count);
+      if (word != 0) return static_cast<std::int32_t>(row) + __builtin_ctzll(word);
+      row += count;
+    }
+    return std::int32_t{-1};
+  };
+  // The front a cell with returns leaves (none: `front` passes on).
+  auto front_left_by = [&](std::size_t first_cell, std::int32_t row, SlopeFront& front) {
+    if (row < 0) return;
+    const std::size_t cell = first_cell + static_cast<std::uint32_t>(row);
+    const float range = range_of(static_cast<std::uint32_t>(row));
+    front = top[cell] == kNone ? SlopeFront{range, low[cell], range, low[cell]} : SlopeFront{};
+  };
+  // The owned bins' fronts as if nothing were followed; the walks below redo theirs.
+  const std::uint32_t owned_first = std::max(owned.first, azimuth_min);
+  const std::uint32_t owned_end = std::min(owned.second, azimuth_max + 1);
+  for (std::uint32_t bin = owned_first; bin < owned_end; ++bin) {
+    const std::size_t first_cell = static_cast<std::size_t>(bin - azimuth_min) * rows;
+    SlopeFront front = front_in[bin];
+    front_left_by(first_cell, highest_row(filled_bits, first_cell, rows), front);
+    front_out[bin] = front;
+  }
+  // The bins holding followable cells, from the followable bits a word at a time.
+  for (std::size_t cell = 0; cell < size;) {
+    const auto count = static_cast<std::uint32_t>(std::min<std::size_t>(64, size - cell));
+    const std::uint64_t word = bits_at(followable_bits, cell, count);
+    if (word == 0) {
+      cell += count;
+      continue;
+    }
+    const std::size_t first = cell + static_cast<std::size_t>(__builtin_ctzll(word));
+    const auto column = static_cast<std::uint32_t>(first / rows);
+    const std::uint32_t bin = azimuth_min + column;
+    const std::size_t first_cell = static_cast<std::size_t>(column) * rows;
+    cell = first_cell + rows;  // the next bin
+    const float* column_low = low + first_cell;
+    const float* column_top = top + first_cell;
+    float* column_limit = limit + first_cell;
+    const auto first_followable = static_cast<std::uint32_t>(first - first_cell);
+    const auto last_followable =
+        static_cast<std::uint32_t>(highest_row(followable_bits, first_cell, rows));
+    SlopeFront front = front_in[bin];
+    front_left_by(first_cell, highest_row(filled_bits, first_cell, first_followable), front);
+    // Without a front, nothing is followed before the next labelled ground cell: the walk starts
+    // there, and without one (behind an obstacle, say) the bin keeps the front its last cell with
+    // returns leaves, as set above.
+    std::uint32_t start = first_followable;
+    if (!front.valid()) {
+      const std::int32_t ground_row =
+          lowest_row(ground_bits, first_cell, first_followable, last_followable + 1);
+      if (ground_row < 0) continue;
+      start = static_cast<std::uint32_t>(ground_row);
+    }
+    // The rows with returns, through the bits (lowest_row()): no branch per empty cell.
+    auto next_filled = [&](std::uint32_t row) {  // the first at or after `row`, or `rows`
+      const std::int32_t found = lowest_row(filled_bits, first_cell, row, rows);
+      return found < 0 ? rows : static_cast<std::uint32_t>(found);
+    };
+    for (std::uint32_t row = start; row <= last_followable; row = next_filled(row + 1)) {
+      const float cell_z = column_low[row];
+      const float range = range_of(row);
+      if (column_top[row] == kNone) {  // labelled ground
+        front = {range, cell_z, range, cell_z};
+        continue;
+      }
+      if (!front.valid()) continue;
+      // From the last cell followed: one step climbs at most what the next beam up could see at
+      // the range. From the last labelled ground cell: no faster than the steepest slope, so that
+      // steps within the threshold cannot add up to a car's flank.
+      const float run = std::max(range - front.range_m, 0.f);
+      const float step = std::min(rise_per_metre * run, gap_per_metre * range) + threshold;
+      const float anchor_run = std::max(range - front.anchor_range_m, 0.f);
+      const float climb = rise_per_metre * anchor_run + threshold;
+      const bool continues =
+          std::fabs(cell_z - front.z_m) <= step && std::fabs(cell_z - front.anchor_z_m) <= climb;
+      // Returns spread over more than the threshold in height: a surface rising from the cell (a
+      // wall, a car side) or one over it (a car body); either way not a slope to follow.
+      const bool stacked = column_top[row] - cell_z > threshold;
+      // The foot of a surface rising steeply from the cell (a car's sill, a wall's plinth) is not
+      // ground either: the next cell out along the bin would climb too fast.
+      const std::uint32_t ahead = next_filled(row + 1);
+      const bool climbs =
+          ahead <= row + kLookAhead && ahead < rows &&
+          column_low[ahead] - cell_z >
+              rise_per_metre * static_cast<float>(ahead - row) * columns.radial_m + threshold;
+      if (continues && !stacked && !climbs) {
+        if (!followed_any) std::fill(limit, limit + size, -kNone), followed_any = true;
+        column_limit[row] = cell_z + threshold;
+        front.range_m = range, front.z_m = cell_z;
+      } else {
+        front = SlopeFront{};
+      }
+    }
+    const std::int32_t last_filled = highest_row(filled_bits, first_cell, rows);
+    if (last_filled > static_cast<std::int32_t>(last_followable))
+      front_left_by(first_cell, last_filled, front);
+    if (bin >= owned.first && bin < owned.second) front_out[bin] = front;
+  }
+  // Owned bins the area's points do not reach pass the nearer ring's front on.
+  for (std::uint32_t bin = owned.first; bin < std::min(owned.second, azimuth_min); ++bin)
+    front_out[bin] = front_in[bin];
+  for (std::uint32_t bin = std::max(owned.first, azimuth_max + 1); bin < owned.second; ++bin)
+    front_out[bin] = front_in[bin];
+  if (!followed_any) return;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const bool classified = heights[k] == heights[k];
+    point_label[k] |= static_cast<std::uint8_t>(classified & (z[k] <= limit[local[k]]));
+  }
+}
+
+}  // namespace plane_ground::detail

@@ -1,0 +1,60 @@
+#include "working_frame.h"
+
+#include <algorithm>
+
+#include "parallel.h"
+#include "polar_pass.h"
+
+namespace plane_ground::detail {
+
+std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
+                                const SensorFrame& sensor, float min_range_m, float max_range_m,
+                                WorkspaceData& ws) {
+  constexpr std::size_t kMountPoints = 512;
+  // Every `every`-th entry of the beam spacing's sample (ElevationBins): its stride is odd, so the
+  // points do not all come from every other beam of a cloud stored firing by firing.
+  const std::size_t sample_stride = ElevationBins::stride(map.entry_count);
+  const std::size_t sampled = (map.entry_count + sample_stride - 1) / sample_stride;
+  const std::size_t stride = sample_stride * std::max<std::size_t>(1, sampled / kMountPoints);
+  ws.mount_points.resize(map.entry_count / stride + 1);
+  float *mx = ws.mount_points.x.data(), *my = ws.mount_points.y.data(),
+        *mz = ws.mount_points.z.data();
+  const float min_r2 = min_range_m * min_range_m, max_r2 = max_range_m * max_range_m;
+  std::size_t kept = 0;
+  for (std::size_t e = 0; e < map.entry_count; e += stride) {
+    const float* raw = points.xyz(map.point(e));
+    float x = raw[0], y = raw[1], z = raw[2];
+    if (!sensor.identity) {
+      const Eigen::Vector3f q = sensor.to_sensor * (Eigen::Vector3f(x, y, z) - sensor.origin);
+      x = q.x(), y = q.y(), z = q.z();
+    }
+    const float r2 = x * x + y * y + z * z;  // false for NaN and infinity below
+    if (r2 >= min_r2 && r2 <= max_r2) mx[kept] = x, my[kept] = y, mz[kept++] = z;
+  }
+  return kept;
+}
+
+void transform_entries(const PointView& points, const EntryMap& map,
+                       const Eigen::Matrix3f& rotation, const Eigen::Vector3f& shift, int threads,
+                       std::vector<float>& out) {
+  if (out.size() < 3 * map.entry_count) out.resize(3 * map.entry_count);
+  float* o = out.data();
+  const float r00 = rotation(0, 0), r01 = rotation(0, 1), r02 = rotation(0, 2);
+  const float r10 = rotation(1, 0), r11 = rotation(1, 1), r12 = rotation(1, 2);
+  const float r20 = rotation(2, 0), r21 = rotation(2, 1), r22 = rotation(2, 2);
+  const float sx = shift.x(), sy = shift.y(), sz = shift.z();
+  const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
+  detail::parallel_for(blocks, threads, [&](std::int64_t block) {
+    const std::size_t first = static_cast<std::size_t>(block * kBlock);
+    const std::size_t end = std::min<std::size_t>(first + kBlock, map.entry_count);
+    for (std::size_t e = first; e < end; ++e) {
+      const float* p = points.xyz(map.point(e));
+      const float x = p[0], y = p[1], z = p[2];
+      o[3 * e] = r00 * x + r01 * y + r02 * z + sx;
+      o[3 * e + 1] = r10 * x + r11 * y + r12 * z + sy;
+      o[3 * e + 2] = r20 * x + r21 * y + r22 * z + sz;
+    }
+  });
+}
+
+}  // namespace plane_ground::detail
