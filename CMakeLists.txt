@@ -112,8 +112,8 @@ target_link_libraries(plane_ground_pcl PUBLIC plane_ground_core ${PCL_COMMON_LIB
   ${PCL_FILTERS_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})
 
 plane_ground_layer(io plane_ground_io
-  src/io/io.cpp
-  src/io/cloud_io.cpp
+  src/io/scans.cpp
+  src/io/clouds.cpp
   src/io/pcd_reader.cpp
   src/io/params_yaml.cpp
 )

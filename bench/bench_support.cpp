@@ -9,7 +9,7 @@
 
 #include <pcl/io/pcd_io.h>
 
-#include <plane_ground/io.h>
+#include <plane_ground/io/scans.h>
 #include <plane_ground/sim/simulator.h>
 
 #ifndef PLANE_GROUND_BENCH_DATA_DIR
@@ -34,7 +34,7 @@ std::shared_ptr<Cloud> load_real(const Input& input) {
       throw std::runtime_error(input.path + ": unreadable .pcd");
     return cloud;
   }
-  const KittiScan scan = read_kitti_bin(input.path);
+  const io::KittiScan scan = io::read_kitti_bin(input.path);
   cloud->resize(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i)
     (*cloud)[i] = pcl::PointXYZ(scan.xyzi[4 * i], scan.xyzi[4 * i + 1], scan.xyzi[4 * i + 2]);

@@ -34,7 +34,7 @@ each call, with its built-in thread count: it reads n_threads only from a TOML f
 file changes its other defaults too (its sensor height falls back to 0.4 m), so it runs as shipped.
 
 Perturbation mode (--perturb LIST|all): accuracy, not speed, under the mount perturbations of
-include/plane_ground/perturb.h (the reference; src/eval/perturb.cpp), the cases of plane_ground_eval
+include/plane_ground/eval/perturb.h (the reference; src/eval/perturb.cpp), the cases of plane_ground_eval
 --perturb in the same order: none; the told sensor height off by -1.0, -0.5, +0.5, +0.8, +1.5 m;
 vehicle_frame (z += the nominal height: ground at z = 0); origin_raised_0.8 (z -= 0.8 m); pitch -10,
 3, 6, 10, 15, 20, 30 degrees; roll 5, 10, 20; yaw90; upside_down; drop50, drop90. LIST is a
@@ -188,7 +188,7 @@ def mean_metrics(frames):
 
 
 # ----------------------------------------------------------------------------------------------
-# Perturbations: a port of src/eval/perturb.cpp (include/plane_ground/perturb.h, the reference), the
+# Perturbations: a port of src/eval/perturb.cpp (include/plane_ground/eval/perturb.h, the reference), the
 # suite plane_ground_eval --perturb runs, in its order. Fields as in struct Perturbation; the C++
 # holds them as float, so they are read through float32 where they touch the cloud.
 def _perturbation(name, told=0.0, shift_heights=0.0, shift_m=0.0, roll=0.0, pitch=0.0, yaw=0.0,
@@ -852,7 +852,7 @@ def main(argv=None):
     parser.add_argument("--json", help="write the results as JSON to this file")
     parser.add_argument("--perturb", metavar="LIST|all",
                         help="accuracy under mount perturbations instead of the speed comparison: "
-                        "a comma-separated list of cases of include/plane_ground/perturb.h (none, "
+                        "a comma-separated list of cases of include/plane_ground/eval/perturb.h (none, "
                         "height-1.0, ..., pitch10, ..., drop90) or all; planefit through "
                         "plane_ground_eval --perturb, Patchwork++ and PatchWork on the same "
                         "perturbed scans; one scored pass, no timing")
@@ -1238,7 +1238,7 @@ def print_perturb_report(report, cases, cells):
     v = report["versions"]
     print("peers: " + ", ".join(f"{k} {v[k]}" for k in ("pypatchworkpp", "numpy") if k in v)
           + f"; python {report['python']}")
-    print(f"rule: {report['rule']}; perturbations of include/plane_ground/perturb.h (planefit: "
+    print(f"rule: {report['rule']}; perturbations of include/plane_ground/eval/perturb.h (planefit: "
           "plane_ground_eval --perturb; peers: the same in numpy); F1 in percent")
     for note in report["notes"]:
         print(f"note: {note}")

@@ -3,7 +3,7 @@
 # bounded time from its seed corpus (tests/fuzz/corpus/<fuzzer>). New inputs go to the build
 # folder, never into the repository; a crash, leak, timeout or out-of-memory fails the script
 # and leaves the input in $FUZZ_BUILD_DIR/artifacts/ (turn it into a regression test in
-# tests/test_bad_input.cpp or tests/test_bad_files.cpp).
+# tests/robustness/test_bad_input.cpp or tests/io/test_bad_files.cpp).
 #
 # Usage: scripts/fuzz.sh [SECONDS_TOTAL]   (default 60: 15 s per fuzzer)
 # Environment: JOBS (default nproc), FUZZ_BUILD_DIR (build-fuzz), FUZZERS (names to run).

@@ -6,17 +6,67 @@ include(GoogleTest)
 set(PLANE_GROUND_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder of the real labelled scans (shared/data)")
 
-plane_ground_add_test(test_area_grid test_area_grid.cpp)
-target_include_directories(test_area_grid PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/fast_math.h
-target_link_libraries(test_area_grid PRIVATE plane_ground_sim)  # test_helpers.h
-plane_ground_add_test(test_plane_fit test_plane_fit.cpp)
-target_link_libraries(test_plane_fit PRIVATE plane_ground_sim)  # test_helpers.h
-plane_ground_add_test(test_plane_fit_ground_filter test_plane_fit_ground_filter.cpp)
-target_link_libraries(test_plane_fit_ground_filter PRIVATE plane_ground_sim)
-target_include_directories(test_plane_fit_ground_filter PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/fast_math.h
-plane_ground_add_test(test_ground_segmenter test_ground_segmenter.cpp)
-target_link_libraries(test_ground_segmenter PRIVATE plane_ground_sim)
-target_include_directories(test_ground_segmenter PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/fast_math.h
+# Grouped as the libraries are (docs/ARCHITECTURE.md, "Layers"): core/, pcl/ (the filters), io/,
+# eval/, sim/; real_data/ on the labelled scans; robustness/ across the layers; tools/ the CLIs and
+# examples; support/ the helpers they share ("test_helpers.h" and the like).
+function(plane_ground_layer_test name source)
+  plane_ground_add_test(${name} ${source})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+endfunction()
+# Tests of internal headers ("core/kernels/kernels.h" and the like) see src/.
+function(plane_ground_internal_test name source)
+  plane_ground_layer_test(${name} ${source})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+endfunction()
+
+# core: plane_ground::core
+plane_ground_internal_test(test_area_grid core/test_area_grid.cpp)
+plane_ground_layer_test(test_plane_fit core/test_plane_fit.cpp)
+plane_ground_internal_test(test_ground_segmenter core/test_ground_segmenter.cpp)
+plane_ground_layer_test(test_mount core/test_mount.cpp)
+plane_ground_internal_test(test_parallel core/test_parallel.cpp)
+plane_ground_internal_test(test_kernels core/test_kernels.cpp)
+foreach(t test_area_grid test_plane_fit test_ground_segmenter test_mount)
+  target_link_libraries(${t} PRIVATE plane_ground_sim)  # test_helpers.h
+endforeach()
+
+# pcl: plane_ground::pcl, the filters
+plane_ground_layer_test(test_plane_fit_ground_filter pcl/test_plane_fit_ground_filter.cpp)
+plane_ground_layer_test(test_ransac_ground_filter pcl/test_ransac_ground_filter.cpp)
+plane_ground_layer_test(test_gpf_ground_filter pcl/test_gpf_ground_filter.cpp)
+plane_ground_layer_test(test_ground_filters pcl/test_ground_filters.cpp)
+foreach(t test_plane_fit_ground_filter test_ransac_ground_filter test_gpf_ground_filter
+          test_ground_filters)
+  target_link_libraries(${t} PRIVATE plane_ground_sim)
+endforeach()
+
+# io: plane_ground::io
+plane_ground_layer_test(test_cloud_io io/test_cloud_io.cpp)
+plane_ground_internal_test(test_pcd_reader io/test_pcd_reader.cpp)  # io/pcd_reader.h
+plane_ground_layer_test(test_params_yaml io/test_params_yaml.cpp)
+plane_ground_layer_test(test_bad_files io/test_bad_files.cpp)
+
+# eval: plane_ground::eval
+plane_ground_layer_test(test_metrics eval/test_metrics.cpp)
+plane_ground_layer_test(test_perturb eval/test_perturb.cpp)
+plane_ground_layer_test(test_bev eval/test_bev.cpp)
+
+# sim: plane_ground::sim
+plane_ground_layer_test(test_simulator sim/test_simulator.cpp)
+plane_ground_layer_test(test_scenarios sim/test_scenarios.cpp)
+target_link_libraries(test_simulator PRIVATE plane_ground_sim)
+target_link_libraries(test_scenarios PRIVATE plane_ground_sim)
+
+# real_data: the labelled scans of ../shared/data (skipped, saying so, without them)
+plane_ground_layer_test(test_real_data real_data/test_real_data.cpp)
+plane_ground_layer_test(test_mount_real_data real_data/test_mount_real_data.cpp)
+plane_ground_layer_test(test_baselines_real_data real_data/test_baselines_real_data.cpp)
+
+# robustness (issue 7): bad input to every filter and core; filters used concurrently
+plane_ground_layer_test(test_bad_input robustness/test_bad_input.cpp)
+plane_ground_layer_test(test_concurrency robustness/test_concurrency.cpp)
+target_link_libraries(test_bad_input PRIVATE plane_ground_sim)
+target_link_libraries(test_concurrency PRIVATE plane_ground_sim)
 
 # Installs this build into a scratch prefix and builds + runs tests/consumer against it, so a broken
 # install() rule or package config fails here (consumer_test.cmake).
@@ -42,30 +92,10 @@ foreach(component "" core pcl io eval sim)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 900)
 endforeach()
-plane_ground_add_test(test_real_data test_real_data.cpp)
-plane_ground_add_test(test_mount_real_data test_mount_real_data.cpp)
-plane_ground_add_test(test_mount test_mount.cpp)
-target_link_libraries(test_mount PRIVATE plane_ground_sim)
-plane_ground_add_test(test_ransac_ground_filter test_ransac_ground_filter.cpp)
-target_link_libraries(test_ransac_ground_filter PRIVATE plane_ground_sim)
-plane_ground_add_test(test_gpf_ground_filter test_gpf_ground_filter.cpp)
-target_link_libraries(test_gpf_ground_filter PRIVATE plane_ground_sim)
-plane_ground_add_test(test_ground_filters test_ground_filters.cpp)
-target_link_libraries(test_ground_filters PRIVATE plane_ground_sim)
-plane_ground_add_test(test_baselines_real_data test_baselines_real_data.cpp)
-plane_ground_add_test(test_cloud_io test_cloud_io.cpp)
-plane_ground_add_test(test_params_yaml test_params_yaml.cpp)
-plane_ground_add_test(test_metrics test_metrics.cpp)
-plane_ground_add_test(test_perturb test_perturb.cpp)
-plane_ground_add_test(test_bev test_bev.cpp)
-plane_ground_add_test(test_simulator test_simulator.cpp)
-target_link_libraries(test_simulator PRIVATE plane_ground_sim)
-plane_ground_add_test(test_scenarios test_scenarios.cpp)
-target_link_libraries(test_scenarios PRIVATE plane_ground_sim)
 
 # CLI smoke tests of the tools (exit codes, outputs, shard + merge = one run): test_tools_cli.cmake.
 if(PLANE_GROUND_BUILD_TOOLS)  # the tools are defined later (tools/), known at generate time
-  add_executable(json_metrics_close json_metrics_close.cpp)
+  add_executable(json_metrics_close tools/json_metrics_close.cpp)
   target_link_libraries(json_metrics_close PRIVATE yaml-cpp)
   foreach(mode errors config_round_trip demo simulate real_pcd eval shard_merge perturb)
     add_test(NAME tools_cli_${mode}
@@ -73,29 +103,20 @@ if(PLANE_GROUND_BUILD_TOOLS)  # the tools are defined later (tools/), known at g
                      -DEVAL=$<TARGET_FILE:plane_ground_eval>
                      -DCOMPARE=$<TARGET_FILE:json_metrics_close> -DDATA=${PLANE_GROUND_DATA_DIR}
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tools_cli_${mode}
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/test_tools_cli.cmake)
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_tools_cli.cmake)
     set_tests_properties(tools_cli_${mode} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: real scans")
   endforeach()
 endif()
 
-# Robustness (issue 7): bad input, bad files, concurrency; the tools on bad files; fuzzers.
-plane_ground_add_test(test_bad_input test_bad_input.cpp)
-target_link_libraries(test_bad_input PRIVATE plane_ground_sim)
-plane_ground_add_test(test_bad_files test_bad_files.cpp)
-plane_ground_add_test(test_pcd_reader test_pcd_reader.cpp)
-target_include_directories(test_pcd_reader PRIVATE ${PROJECT_SOURCE_DIR}/src)  # io/pcd_reader.h
-plane_ground_add_test(test_parallel test_parallel.cpp)
-target_include_directories(test_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/parallel.h
-plane_ground_add_test(test_concurrency test_concurrency.cpp)
-target_link_libraries(test_concurrency PRIVATE plane_ground_sim)
+# The tools on bad files (issue 7).
 if(PLANE_GROUND_BUILD_TOOLS)
   add_test(NAME tools_bad_files
            COMMAND ${CMAKE_COMMAND} -DSEGMENT=$<TARGET_FILE:plane_ground_segment>
                    -DEVAL=$<TARGET_FILE:plane_ground_eval>
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tools_bad_files
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_files_cli.cmake)
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_bad_files_cli.cmake)
 endif()
-# The examples, run as their comments say (test_examples.cmake); the .pcd one reads the tool's
+# The examples, run as their comments say (tools/test_examples.cmake); the .pcd one reads the tool's
 # built-in scan, the KITTI one a real scan (skipped without ../shared/data).
 if(PLANE_GROUND_BUILD_EXAMPLES AND PLANE_GROUND_BUILD_TOOLS)
   foreach(example remove_ground_pcd core_kitti_bin custom_point_type)
@@ -103,7 +124,7 @@ if(PLANE_GROUND_BUILD_EXAMPLES AND PLANE_GROUND_BUILD_TOOLS)
              COMMAND ${CMAKE_COMMAND} -DMODE=${example} -DEXAMPLE=$<TARGET_FILE:example_${example}>
                      -DSEGMENT=$<TARGET_FILE:plane_ground_segment> -DDATA=${PLANE_GROUND_DATA_DIR}
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_${example}
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/test_examples.cmake)
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_examples.cmake)
     set_tests_properties(example_${example} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: real scans")
   endforeach()
 endif()

@@ -5,7 +5,7 @@
 
 #include <plane_ground/baseline_params.h>
 #include <plane_ground/gpf_ground_filter.h>
-#include <plane_ground/params_yaml.h>
+#include <plane_ground/io/params_yaml.h>
 #include <plane_ground/plane_fit_ground_filter.h>
 #include <plane_ground/ransac_ground_filter.h>
 
@@ -63,7 +63,7 @@ Params resolve(Params params, const std::string& yaml_text, const std::string& s
                const MethodOverrides& overrides) {
   if (overrides.default_sensor_height_m)
     params.sensor_height_m = *overrides.default_sensor_height_m;
-  if (!yaml_text.empty()) from_yaml(yaml_text, params, source);
+  if (!yaml_text.empty()) io::from_yaml(yaml_text, params, source);
   if (overrides.sensor_height_m) params.sensor_height_m = *overrides.sensor_height_m;
   if (overrides.num_threads) params.num_threads = *overrides.num_threads;
   if constexpr (std::is_same_v<Params, PlaneFitParams>) {
@@ -86,13 +86,13 @@ Method make_method(const std::string& name, const std::string& yaml_text, const 
     // A pose on the command line has the last word, over a cloud's VIEWPOINT too.
     if (overrides.sensor_pose) filter->setUseCloudSensorPose(false);
     method.filter = std::move(filter);
-    method.params_yaml = to_yaml(params);
+    method.params_yaml = io::to_yaml(params);
     method.sensor_height_m = params.sensor_height_m;
     method.layout = params.effective_layout();
   } else if (name == "ransac") {
     const RansacParams params = resolve(RansacParams{}, yaml_text, source, overrides);
     method.filter = std::make_unique<RansacGroundFilter<pcl::PointXYZ>>(params);
-    method.params_yaml = to_yaml(params);
+    method.params_yaml = io::to_yaml(params);
     method.sensor_height_m = params.sensor_height_m;
   } else if (name == "gpf" || name == "rgpf") {
     const bool regionwise = name == "rgpf";
@@ -106,7 +106,7 @@ Method make_method(const std::string& name, const std::string& yaml_text, const 
                                   " needs " + (regionwise ? "true" : "false") + " (use --method " +
                                   (params.regionwise ? "rgpf" : "gpf") + ")");
     method.filter = std::make_unique<GpfGroundFilter<pcl::PointXYZ>>(params);
-    method.params_yaml = to_yaml(params);
+    method.params_yaml = io::to_yaml(params);
     method.sensor_height_m = params.sensor_height_m;
     if (regionwise) method.layout = params.layout;
   } else {

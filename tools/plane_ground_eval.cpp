@@ -21,11 +21,11 @@
 
 #include <unistd.h>
 
+#include <plane_ground/eval/metrics.h>
+#include <plane_ground/eval/perturb.h>
 #include <plane_ground/ground_segmenter.h>
-#include <plane_ground/io.h>
-#include <plane_ground/metrics.h>
-#include <plane_ground/params_yaml.h>
-#include <plane_ground/perturb.h>
+#include <plane_ground/io/params_yaml.h>
+#include <plane_ground/io/scans.h>
 #include <plane_ground/plane_fit_ground_filter.h>
 
 #include "cli.h"
@@ -43,7 +43,7 @@ std::string perturbation_list(std::size_t first_line_used = 0, std::size_t inden
                               std::size_t width = 1000) {
   std::string list;
   std::size_t column = first_line_used;
-  const auto& suite = standard_perturbations();
+  const auto& suite = eval::standard_perturbations();
   for (std::size_t k = 0; k < suite.size(); ++k) {
     const std::string item = suite[k].name + (k + 1 < suite.size() ? "," : "");
     if (k > 0 && column + 1 + item.size() > width) {
@@ -122,10 +122,10 @@ struct Options {
   std::string root;
   std::vector<std::string> methods{"planefit"};
   std::string labels = "auto";
-  EvaluationRule rule = EvaluationRule::kPatchworkPlusPlus;
+  eval::EvaluationRule rule = eval::EvaluationRule::kPatchworkPlusPlus;
   std::string config;
   MethodOverrides overrides;  // --sensor-height, --sensor-pose, --mount-estimation, --threads
-  std::vector<const Perturbation*> perturbations;  // --perturb, in the suite's order
+  std::vector<const eval::Perturbation*> perturbations;  // --perturb, in the suite's order
   std::size_t shard_index = 0, shard_count = 1;
   std::string json, csv;
   std::vector<std::string> merge;
@@ -134,7 +134,7 @@ struct Options {
 
 // --perturb LIST: names of the standard suite, comma-separated, or "all"; the suite's order,
 // each once.
-std::vector<const Perturbation*> parse_perturbations(const std::string& list) {
+std::vector<const eval::Perturbation*> parse_perturbations(const std::string& list) {
   std::set<std::string> wanted;
   if (list != "all") {
     std::size_t start = 0;
@@ -143,7 +143,7 @@ std::vector<const Perturbation*> parse_perturbations(const std::string& list) {
       const std::string name = list.substr(start, comma - start);
       if (name.empty()) throw UsageError("--perturb: empty name in '" + list + "'");
       try {
-        find_perturbation(name);
+        eval::find_perturbation(name);
       } catch (const std::invalid_argument&) {
         throw UsageError("--perturb: unknown case '" + name +
                          "' (expected all or a comma-separated list of: " + perturbation_list() +
@@ -153,8 +153,8 @@ std::vector<const Perturbation*> parse_perturbations(const std::string& list) {
       start = comma + 1;
     }
   }
-  std::vector<const Perturbation*> cases;
-  for (const Perturbation& p : standard_perturbations())
+  std::vector<const eval::Perturbation*> cases;
+  for (const eval::Perturbation& p : eval::standard_perturbations())
     if (list == "all" || wanted.count(p.name)) cases.push_back(&p);
   return cases;
 }
@@ -179,14 +179,14 @@ Options parse(int argc, char** argv) {
       o.labels = option_value(argc, argv, i);
       if (o.labels != "auto") {
         try {
-          parse_label_preset(o.labels);
+          eval::parse_label_preset(o.labels);
         } catch (const std::invalid_argument& e) {
           throw UsageError(std::string("--labels: ") + e.what());
         }
       }
     } else if (a == "--rule") {
       try {
-        o.rule = parse_rule(option_value(argc, argv, i));
+        o.rule = eval::parse_rule(option_value(argc, argv, i));
       } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--rule: ") + e.what());
       }
@@ -242,16 +242,16 @@ Options parse(int argc, char** argv) {
 struct Sequence {
   std::string name;  // "<preset>/<folder>", as the JSON reports it
   fs::path dir;
-  LabelPreset preset;
+  eval::LabelPreset preset;
 };
 
 bool is_sequence_dir(const fs::path& dir) {
   return fs::is_directory(dir / "velodyne");
 }
 
-std::optional<LabelPreset> preset_named(const std::string& name) {
+std::optional<eval::LabelPreset> preset_named(const std::string& name) {
   try {
-    return parse_label_preset(name);
+    return eval::parse_label_preset(name);
   } catch (const std::invalid_argument&) {
     return std::nullopt;
   }
@@ -270,20 +270,22 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
   const fs::path root_clean = root.filename().empty() ? root.parent_path() : root;
   if (!fs::is_directory(root_clean))
     throw std::runtime_error(root_in.string() + ": no such folder");
-  const std::optional<LabelPreset> forced =
-      labels == "auto" ? std::nullopt : std::optional<LabelPreset>(parse_label_preset(labels));
+  const std::optional<eval::LabelPreset> forced =
+      labels == "auto" ? std::nullopt
+                       : std::optional<eval::LabelPreset>(eval::parse_label_preset(labels));
   // Sequences named after the preset folder they sit in; `fallback` when the folder says nothing.
-  auto preset_for = [&](const fs::path& folder,
-                        std::optional<LabelPreset> fallback) -> std::optional<LabelPreset> {
+  auto preset_for =
+      [&](const fs::path& folder,
+          std::optional<eval::LabelPreset> fallback) -> std::optional<eval::LabelPreset> {
     if (forced) return forced;
     if (auto p = preset_named(folder.filename().string())) return p;
     return fallback;
   };
   std::vector<Sequence> found;
-  auto add = [&](const fs::path& dir, LabelPreset preset) {
+  auto add = [&](const fs::path& dir, eval::LabelPreset preset) {
     found.push_back({std::string(to_string(preset)) + "/" + dir.filename().string(), dir, preset});
   };
-  auto add_children = [&](const fs::path& parent, LabelPreset preset) {
+  auto add_children = [&](const fs::path& parent, eval::LabelPreset preset) {
     for (const fs::path& d : sorted_subdirs(parent))
       if (is_sequence_dir(d)) add(d, preset);
   };
@@ -291,8 +293,8 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
   if (is_sequence_dir(root_clean)) {
     // ROOT is a sequence: its parent names the preset (or "sequences" of SemanticKITTI).
     const fs::path parent = root_clean.parent_path();
-    std::optional<LabelPreset> p = preset_for(parent, std::nullopt);
-    if (!p && parent.filename() == "sequences") p = LabelPreset::kSemanticKitti;
+    std::optional<eval::LabelPreset> p = preset_for(parent, std::nullopt);
+    if (!p && parent.filename() == "sequences") p = eval::LabelPreset::kSemanticKitti;
     if (!p)
       throw std::runtime_error(root_in.string() +
                                ": cannot tell its label preset from the folder names; pass "
@@ -302,7 +304,7 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
   }
   if (fs::is_directory(root_clean / "sequences")) {
     add_children(root_clean / "sequences",
-                 preset_for(root_clean, LabelPreset::kSemanticKitti).value());
+                 preset_for(root_clean, eval::LabelPreset::kSemanticKitti).value());
   }
   if (auto p = preset_for(root_clean, std::nullopt); p && !forced) {
     add_children(root_clean, *p);  // ROOT is a preset folder
@@ -311,7 +313,7 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
     if (d.filename() == "sequences") continue;
     // Only folders named after a preset (with --labels, after that preset): unlabeled/ and the
     // like hold nothing the evaluator can score.
-    const std::optional<LabelPreset> p = preset_named(d.filename().string());
+    const std::optional<eval::LabelPreset> p = preset_named(d.filename().string());
     if (!p || (forced && *p != *forced)) continue;
     if (fs::is_directory(d / "sequences")) add_children(d / "sequences", *p);
     add_children(d, *p);
@@ -339,14 +341,14 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
 struct Result {
   std::string sequence, method;
   std::string perturbation;  // the --perturb case ("" without --perturb)
-  MeanMetrics metrics;
+  eval::MeanMetrics metrics;
   double ms_sum = 0, points_sum = 0;
   float sensor_height_m = 0.f;       // the height the method was told (m)
   std::size_t no_ground_frames = 0;  // frames with no point predicted ground
   // Frames whose planefit ScanDiagnosis raised each warning (all_scan_warnings() order); empty for
   // the baselines, which have no diagnosis.
   std::vector<std::size_t> warning_frames;
-  ErrorBreakdown errors;  // with --errors (not written to JSON: a run's, not a shard's)
+  eval::ErrorBreakdown errors;  // with --errors (not written to JSON: a run's, not a shard's)
 
   bool has_counts() const {
     return no_ground_frames > 0 || std::any_of(warning_frames.begin(), warning_frames.end(),
@@ -376,9 +378,9 @@ void heights_above_planes(const PlaneFitGroundFilter<pcl::PointXYZ>& filter,
 // The --errors breakdown of one result: the false ground and the missed ground, each by class (the
 // largest first, up to 8), by range band and by height above the local plane.
 void print_errors(const Result& r) {
-  const ErrorBreakdown& e = r.errors;
+  const eval::ErrorBreakdown& e = r.errors;
   const std::string preset_name = r.sequence.substr(0, r.sequence.find('/'));
-  const LabelPreset preset = parse_label_preset(preset_name);
+  const eval::LabelPreset preset = eval::parse_label_preset(preset_name);
   std::printf("\nerrors: %s %s%s%s\n", r.sequence.c_str(), r.method.c_str(),
               r.perturbation.empty() ? "" : " ", r.perturbation.c_str());
   auto band = [](const std::vector<float>& edges, std::size_t b) {
@@ -407,17 +409,17 @@ void print_errors(const Result& r) {
     });
     std::printf("    by class:");
     for (std::size_t k = 0; k < classes.size() && k < 8; ++k)
-      std::printf(" %s %llu%s", class_name(classes[k].second, preset).c_str(),
+      std::printf(" %s %llu%s", eval::class_name(classes[k].second, preset).c_str(),
                   static_cast<unsigned long long>(classes[k].first),
                   k + 1 < std::min<std::size_t>(classes.size(), 8) ? "," : "");
     std::printf("\n    by range (m):");
     for (std::size_t b = 0; b < by_range.size(); ++b)
-      std::printf(" %s %llu%s", band(ErrorBreakdown::range_edges(), b).c_str(),
+      std::printf(" %s %llu%s", band(eval::ErrorBreakdown::range_edges(), b).c_str(),
                   static_cast<unsigned long long>(by_range[b]), b + 1 < by_range.size() ? "," : "");
     std::printf("\n    by height above the local plane (m):");
     for (std::size_t b = 0; b < by_height.size(); ++b)
       if (by_height[b] > 0)
-        std::printf(" %s %llu;", band(ErrorBreakdown::height_edges(), b).c_str(),
+        std::printf(" %s %llu;", band(eval::ErrorBreakdown::height_edges(), b).c_str(),
                     static_cast<unsigned long long>(by_height[b]));
     std::printf("\n");
   };
@@ -462,12 +464,13 @@ void write_text(const std::string& path, const std::string& text) {
   if (ec) throw std::runtime_error(path + ": cannot move into place (" + ec.message() + ")");
 }
 
-void write_json(const std::string& path, EvaluationRule rule, const std::vector<Result>& results) {
+void write_json(const std::string& path, eval::EvaluationRule rule,
+                const std::vector<Result>& results) {
   std::ostringstream out;
   out << "{\"rule\": " << json_string(to_string(rule)) << ", \"results\": [";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const Result& r = results[i];
-    const MeanMetrics& m = r.metrics;
+    const eval::MeanMetrics& m = r.metrics;
     out << (i ? ",\n  " : "\n  ") << "{\"sequence\": " << json_string(r.sequence)
         << ", \"method\": " << json_string(r.method)
         << ", \"perturbation\": " << json_string(r.perturbation) << ", \"frames\": " << m.frames
@@ -490,7 +493,8 @@ void write_json(const std::string& path, EvaluationRule rule, const std::vector<
   write_text(path, out.str());
 }
 
-void write_csv(const std::string& path, EvaluationRule rule, const std::vector<Result>& results) {
+void write_csv(const std::string& path, eval::EvaluationRule rule,
+               const std::vector<Result>& results) {
   std::ostringstream out;
   out << "rule,sequence,method,perturbation,frames,points_per_frame,precision,recall,f1,accuracy,"
          "ms_per_frame,sensor_height_m,precision_sum,recall_sum,f1_sum,accuracy_sum,ms_sum,"
@@ -499,7 +503,7 @@ void write_csv(const std::string& path, EvaluationRule rule, const std::vector<R
   for (const ScanWarning w : all_scan_warnings()) out << ",warning_" << to_string(w) << "_frames";
   out << '\n';
   for (const Result& r : results) {
-    const MeanMetrics& m = r.metrics;
+    const eval::MeanMetrics& m = r.metrics;
     out << to_string(rule) << ',' << r.sequence << ',' << r.method << ',' << r.perturbation << ','
         << m.frames << ',' << number(r.points_per_frame()) << ',' << number(m.precision()) << ','
         << number(m.recall()) << ',' << number(m.f1()) << ',' << number(m.accuracy()) << ','
@@ -516,7 +520,7 @@ void write_csv(const std::string& path, EvaluationRule rule, const std::vector<R
   write_text(path, out.str());
 }
 
-void print_table(EvaluationRule rule, const std::vector<Result>& results) {
+void print_table(eval::EvaluationRule rule, const std::vector<Result>& results) {
   // A case column when any result is of a perturbation (--perturb, or merged files of one).
   const bool cases = std::any_of(results.begin(), results.end(),
                                  [](const Result& r) { return !r.perturbation.empty(); });
@@ -526,7 +530,7 @@ void print_table(EvaluationRule rule, const std::vector<Result>& results) {
   std::printf("%6s %9s %7s %7s %8s %9s %8s\n", "frames", "precision", "F1", "recall", "accuracy",
               "ms/frame", "Hz");
   for (const Result& r : results) {
-    const MeanMetrics& m = r.metrics;
+    const eval::MeanMetrics& m = r.metrics;
     const double ms = r.ms_per_frame();
     std::printf("%-26s %-9s ", r.sequence.c_str(), r.method.c_str());
     if (cases) std::printf("%-17s ", r.perturbation.c_str());
@@ -588,7 +592,7 @@ std::vector<fs::path> shard_frames(const Sequence& s, const Options& o) {
 
 std::vector<Result> evaluate(const Options& o) {
   const std::vector<Sequence> sequences = find_sequences(o.root, o.labels);
-  const std::string yaml = o.config.empty() ? std::string() : read_text_file(o.config);
+  const std::string yaml = o.config.empty() ? std::string() : io::read_text_file(o.config);
   std::vector<std::vector<fs::path>> frames;
   std::size_t total = 0;
   for (const Sequence& s : sequences) {
@@ -596,7 +600,7 @@ std::vector<Result> evaluate(const Options& o) {
     total += frames.back().size();
   }
   // Without --perturb, one pass as given (nullptr); with it, one per case.
-  std::vector<const Perturbation*> cases = o.perturbations;
+  std::vector<const eval::Perturbation*> cases = o.perturbations;
   if (cases.empty()) cases.push_back(nullptr);
   Progress progress(total);
   std::vector<Result> results;
@@ -604,13 +608,14 @@ std::vector<Result> evaluate(const Options& o) {
     const Sequence& seq = sequences[q];
     // The dataset's sensor height: what the rule's vegetation test and the perturbations use,
     // whatever a method is told.
-    const float nominal = o.overrides.sensor_height_m.value_or(default_sensor_height(seq.preset));
+    const float nominal =
+        o.overrides.sensor_height_m.value_or(eval::default_sensor_height(seq.preset));
     // methods[c][m], seq_results[c][m]: case c, method m.
     std::vector<std::vector<Method>> methods(cases.size());
     std::vector<std::vector<Result>> seq_results(cases.size());
     for (std::size_t c = 0; c < cases.size(); ++c) {
       MethodOverrides overrides = o.overrides;
-      overrides.default_sensor_height_m = default_sensor_height(seq.preset);
+      overrides.default_sensor_height_m = eval::default_sensor_height(seq.preset);
       if (cases[c]) overrides.sensor_height_m = cases[c]->told_height(nominal);
       for (const std::string& name : o.methods) {
         try {
@@ -646,9 +651,9 @@ std::vector<Result> evaluate(const Options& o) {
         progress.step(seq.name);
         continue;
       }
-      const KittiScan scan = read_kitti_bin(scan_path.string());
+      const io::KittiScan scan = io::read_kitti_bin(scan_path.string());
       const std::vector<std::uint32_t> all_labels =
-          read_labels(label_path.string(), label_format(seq.preset));
+          io::read_labels(label_path.string(), eval::label_format(seq.preset));
       if (all_labels.size() != scan.size())
         throw std::runtime_error(label_path.string() + ": " + std::to_string(all_labels.size()) +
                                  " labels for the " + std::to_string(scan.size()) + " points of " +
@@ -665,7 +670,7 @@ std::vector<Result> evaluate(const Options& o) {
       for (std::size_t c = 0; c < cases.size(); ++c) {
         perturbed = points;
         labels = point_labels;
-        if (cases[c]) apply_perturbation(*cases[c], nominal, 3, perturbed, labels);
+        if (cases[c]) eval::apply_perturbation(*cases[c], nominal, 3, perturbed, labels);
         cloud->clear();
         cloud->reserve(labels.size());
         for (std::size_t i = 0; i < labels.size(); ++i)
@@ -685,7 +690,8 @@ std::vector<Result> evaluate(const Options& o) {
                   .count();
           predicted.assign(cloud->size(), 0);
           for (const auto i : ground) predicted[static_cast<std::size_t>(i)] = 1;
-          result.metrics.add(score_frame(view, predicted, labels, seq.preset, o.rule, nominal));
+          result.metrics.add(
+              eval::score_frame(view, predicted, labels, seq.preset, o.rule, nominal));
           result.ms_sum += ms;
           result.points_sum += static_cast<double>(cloud->size());
           if (ground.empty()) ++result.no_ground_frames;
@@ -735,7 +741,7 @@ std::size_t get_count(const YAML::Node& entry, const char* key, const std::strin
   return static_cast<std::size_t>(v);
 }
 
-std::vector<Result> merge(const std::vector<std::string>& files, EvaluationRule& rule) {
+std::vector<Result> merge(const std::vector<std::string>& files, eval::EvaluationRule& rule) {
   std::vector<Result> merged;
   // (sequence, method, case): results of different cases stay apart.
   std::map<std::tuple<std::string, std::string, std::string>, std::size_t> where;
@@ -790,7 +796,7 @@ std::vector<Result> merge(const std::vector<std::string>& files, EvaluationRule&
           r.warning_frames[k] += get_count(warnings, name.c_str(), file);
         }
       }
-      MeanMetrics shard;
+      eval::MeanMetrics shard;
       shard.frames = static_cast<std::size_t>(get_number(entry, "frames", file));
       shard.precision_sum = get_number(entry, "precision_sum", file);
       shard.recall_sum = get_number(entry, "recall_sum", file);
@@ -801,7 +807,7 @@ std::vector<Result> merge(const std::vector<std::string>& files, EvaluationRule&
       r.points_sum += get_number(entry, "points_sum", file);
     }
   }
-  rule = parse_rule(rule_name.value_or("patchwork++"));
+  rule = eval::parse_rule(rule_name.value_or("patchwork++"));
   // The order of a single run: sequences by name, methods in Table 1 order.
   auto method_rank = [](const std::string& m) {
     const auto& names = method_names();
@@ -810,9 +816,9 @@ std::vector<Result> merge(const std::vector<std::string>& files, EvaluationRule&
   // Cases in the suite's order ("" first: no perturbation; unknown names last).
   auto case_rank = [](const std::string& name) -> std::ptrdiff_t {
     if (name.empty()) return -1;
-    const auto& suite = standard_perturbations();
+    const auto& suite = eval::standard_perturbations();
     return std::find_if(suite.begin(), suite.end(),
-                        [&](const Perturbation& p) { return p.name == name; }) -
+                        [&](const eval::Perturbation& p) { return p.name == name; }) -
            suite.begin();
   };
   std::stable_sort(merged.begin(), merged.end(), [&](const Result& a, const Result& b) {
@@ -828,7 +834,7 @@ int run(const Options& o) {
   // The filter reports scan warnings through PCL_WARN; the evaluator counts them instead, so the
   // progress output stays clean (run_tool() lowers the verbosity already; this says why here).
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  EvaluationRule rule = o.rule;
+  eval::EvaluationRule rule = o.rule;
   const std::vector<Result> results = o.merge.empty() ? evaluate(o) : merge(o.merge, rule);
   print_table(rule, results);
   if (o.errors)

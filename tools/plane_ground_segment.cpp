@@ -13,11 +13,11 @@
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
 
-#include <plane_ground/bev.h>
-#include <plane_ground/cloud_io.h>
+#include <plane_ground/eval/bev.h>
+#include <plane_ground/eval/metrics.h>
 #include <plane_ground/ground_segmenter.h>
-#include <plane_ground/metrics.h>
-#include <plane_ground/params_yaml.h>
+#include <plane_ground/io/clouds.h>
+#include <plane_ground/io/params_yaml.h>
 #include <plane_ground/plane_fit_ground_filter.h>
 
 #ifdef PLANE_GROUND_HAVE_SIM
@@ -89,7 +89,7 @@ struct Options {
   bool print_config = false;
   std::string ground_out, nonground_out, bev_out;
   MethodOverrides overrides;
-  LabelFieldType label_type = LabelFieldType::kUint8;
+  io::LabelFieldType label_type = io::LabelFieldType::kUint8;
   bool demo = false;
   std::string simulate, sensor;
   std::uint64_t seed = 1;
@@ -122,9 +122,9 @@ Options parse(int argc, char** argv) {
     } else if (a == "--label-type") {
       const std::string t = option_value(argc, argv, i);
       if (t == "uint8") {
-        o.label_type = LabelFieldType::kUint8;
+        o.label_type = io::LabelFieldType::kUint8;
       } else if (t == "uint32") {
-        o.label_type = LabelFieldType::kUint32;
+        o.label_type = io::LabelFieldType::kUint32;
       } else {
         throw UsageError("--label-type: '" + t + "' (expected uint8 or uint32)");
       }
@@ -208,29 +208,30 @@ void write_bev(const std::string& path, const Method& method,
                const pcl::PointCloud<pcl::PointXYZ>& xyz,
                const std::vector<std::uint32_t>& labels) {
   std::vector<std::uint8_t> ground(labels.begin(), labels.end());
-  BevOptions options;
+  eval::BevOptions options;
   options.layout = method.layout;
-  write_png(path,
-            render_bev(PointView(&xyz[0].x, xyz.size(), sizeof(pcl::PointXYZ)), ground, options));
+  eval::write_png(path, eval::render_bev(PointView(&xyz[0].x, xyz.size(), sizeof(pcl::PointXYZ)),
+                                         ground, options));
 }
 
 // The outputs every mode shares: labelled cloud, ground / non-ground subsets, picture, summary
 // line.
 void write_outputs(const Options& o, const std::string& name, const std::string& output,
-                   const std::string& bev, Method& method, const LoadedCloud& cloud,
+                   const std::string& bev, Method& method, const io::LoadedCloud& cloud,
                    const Segmented& s) {
   if (!output.empty()) {
     // The input's VIEWPOINT (the sensor's pose) goes to every output.
     const Eigen::Vector4f& origin = cloud.xyz.sensor_origin_;
     const Eigen::Quaternionf& orientation = cloud.xyz.sensor_orientation_;
-    const pcl::PCLPointCloud2 labelled = with_label_field(cloud.fields, s.labels, o.label_type);
-    write_pcd_binary(output, labelled, origin, orientation);
+    const pcl::PCLPointCloud2 labelled = io::with_label_field(cloud.fields, s.labels, o.label_type);
+    io::write_pcd_binary(output, labelled, origin, orientation);
     if (!o.ground_out.empty())
-      write_pcd_binary(o.ground_out, select_points(labelled, s.ground), origin, orientation);
+      io::write_pcd_binary(o.ground_out, io::select_points(labelled, s.ground), origin,
+                           orientation);
     if (!o.nonground_out.empty())
-      write_pcd_binary(o.nonground_out,
-                       select_points(labelled, complement(s.ground, cloud.xyz.size())), origin,
-                       orientation);
+      io::write_pcd_binary(o.nonground_out,
+                           io::select_points(labelled, complement(s.ground, cloud.xyz.size())),
+                           origin, orientation);
   }
   if (!bev.empty()) write_bev(bev, method, cloud.xyz, s.labels);
   std::printf("%s: %zu points in, %zu ground, %zu non-ground, %.2f ms (%s)%s\n", name.c_str(),
@@ -245,8 +246,8 @@ void write_outputs(const Options& o, const std::string& name, const std::string&
 
 #ifdef PLANE_GROUND_HAVE_SIM
 // A simulated scan as a file would hold it: x, y, z and the simulator's class as `class_field`.
-LoadedCloud cloud_of(const sim::Scan& scan, const std::string& class_field) {
-  LoadedCloud cloud;
+io::LoadedCloud cloud_of(const sim::Scan& scan, const std::string& class_field) {
+  io::LoadedCloud cloud;
   cloud.xyz.resize(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i) {
     cloud.xyz[i].x = scan.xyz[3 * i];
@@ -256,18 +257,18 @@ LoadedCloud cloud_of(const sim::Scan& scan, const std::string& class_field) {
   cloud.xyz.width = scan.width;
   cloud.xyz.height = scan.height;
   cloud.xyz.is_dense = scan.height == 1;
-  cloud.fields =
-      with_label_field(packed_xyz_fields(cloud.xyz), scan.labels, LabelFieldType::kUint32);
+  cloud.fields = io::with_label_field(io::packed_xyz_fields(cloud.xyz), scan.labels,
+                                      io::LabelFieldType::kUint32);
   cloud.fields.fields.back().name = class_field;
   return cloud;
 }
 
-void print_scores(const LoadedCloud& cloud, const sim::Scan& scan, const Segmented& s,
+void print_scores(const io::LoadedCloud& cloud, const sim::Scan& scan, const Segmented& s,
                   float sensor_height_m) {
   std::vector<std::uint8_t> predicted(s.labels.begin(), s.labels.end());
-  const Confusion c = score_frame(
+  const eval::Confusion c = eval::score_frame(
       PointView(&cloud.xyz[0].x, cloud.xyz.size(), sizeof(pcl::PointXYZ)), predicted, scan.labels,
-      LabelPreset::kSemanticKitti, EvaluationRule::kPatchworkPlusPlus, sensor_height_m);
+      eval::LabelPreset::kSemanticKitti, eval::EvaluationRule::kPatchworkPlusPlus, sensor_height_m);
   std::printf(
       "vs ground truth (patchwork++ rule): precision %.2f  recall %.2f  F1 %.2f  "
       "accuracy %.2f (%%)\n",
@@ -279,7 +280,7 @@ int run(const Options& o) {
   // The filter reports its scan warnings through PCL_WARN too; this tool prints them itself
   // (write_outputs), once each. (run_tool() lowers the verbosity already; this says why here.)
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  const std::string yaml = o.config.empty() ? std::string() : read_text_file(o.config);
+  const std::string yaml = o.config.empty() ? std::string() : io::read_text_file(o.config);
   MethodOverrides overrides = o.overrides;
   Method method = make_method(o.method, yaml, o.config, overrides);
   if (o.print_config) {
@@ -296,7 +297,7 @@ int run(const Options& o) {
     overrides.default_sensor_height_m = scenario.mount.height_m;
     method = make_method(o.method, yaml, o.config, overrides);
     const sim::Scan scan = sim::simulate(scenario, o.seed);
-    const LoadedCloud cloud = cloud_of(scan, o.demo ? "class" : "label");
+    const io::LoadedCloud cloud = cloud_of(scan, o.demo ? "class" : "label");
     const Segmented s = segment(method, cloud.xyz);
     if (o.demo) {
       const std::string output = o.output.empty() ? "demo_labeled.pcd" : o.output;
@@ -304,7 +305,7 @@ int run(const Options& o) {
       write_outputs(o, "demo (" + scenario.name + ")", output, bev, method, cloud, s);
       std::printf("wrote %s and %s\n", output.c_str(), bev.c_str());
     } else {
-      write_pcd_binary(o.output, cloud.fields);
+      io::write_pcd_binary(o.output, cloud.fields);
       write_outputs(o, "simulated " + scenario.name + " (" + scenario.sensor.name + ")", "",
                     o.bev_out, method, cloud, s);
       std::printf("wrote %s (label = simulator class)\n", o.output.c_str());
@@ -318,7 +319,7 @@ int run(const Options& o) {
 #endif
   }
 
-  const LoadedCloud cloud = read_cloud(o.input);
+  const io::LoadedCloud cloud = io::read_cloud(o.input);
   const Segmented s = segment(method, cloud.xyz);
   const std::string output =
       o.output.empty() ? fs::path(o.input).stem().string() + "_labeled.pcd" : o.output;

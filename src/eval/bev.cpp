@@ -1,4 +1,4 @@
-#include <plane_ground/bev.h>
+#include <plane_ground/eval/bev.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -10,7 +10,7 @@
 
 #include <png.h>
 
-namespace plane_ground {
+namespace plane_ground::eval {
 
 namespace {
 
@@ -210,4 +210,4 @@ void write_png(const std::string& path, const RgbImage& image) {
   }
 }
 
-}  // namespace plane_ground
+}  // namespace plane_ground::eval

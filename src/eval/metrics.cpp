@@ -1,10 +1,10 @@
-#include <plane_ground/metrics.h>
+#include <plane_ground/eval/metrics.h>
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-namespace plane_ground {
+namespace plane_ground::eval {
 
 LabelPreset parse_label_preset(const std::string& name) {
   if (name == "semantickitti") return LabelPreset::kSemanticKitti;
@@ -37,8 +37,8 @@ const char* to_string(EvaluationRule rule) {
   return rule == EvaluationRule::kPatchwork ? "patchwork" : "patchwork++";
 }
 
-LabelFormat label_format(LabelPreset preset) {
-  return preset == LabelPreset::kNuScenes ? LabelFormat::kUint8 : LabelFormat::kUint32;
+io::LabelFormat label_format(LabelPreset preset) {
+  return preset == LabelPreset::kNuScenes ? io::LabelFormat::kUint8 : io::LabelFormat::kUint32;
 }
 
 float default_sensor_height(LabelPreset preset) {
@@ -356,4 +356,4 @@ ErrorBreakdown& ErrorBreakdown::operator+=(const ErrorBreakdown& other) {
   return *this;
 }
 
-}  // namespace plane_ground
+}  // namespace plane_ground::eval

@@ -1,11 +1,11 @@
-#include <plane_ground/perturb.h>
+#include <plane_ground/eval/perturb.h>
 
 #include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 
-namespace plane_ground {
+namespace plane_ground::eval {
 
 namespace {
 Perturbation told(const char* name, float offset_m) {
@@ -114,4 +114,4 @@ void apply_perturbation(const Perturbation& p, float nominal_height_m, std::size
   if (!labels.empty()) labels.resize(kept);
 }
 
-}  // namespace plane_ground
+}  // namespace plane_ground::eval

@@ -1,4 +1,4 @@
-#include <plane_ground/params_yaml.h>
+#include <plane_ground/io/params_yaml.h>
 
 #include <cerrno>
 #include <cmath>
@@ -14,7 +14,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-namespace plane_ground {
+namespace plane_ground::io {
 
 namespace {
 
@@ -440,4 +440,4 @@ std::string read_text_file(const std::string& path) {
   return out.str();
 }
 
-}  // namespace plane_ground
+}  // namespace plane_ground::io

@@ -19,7 +19,7 @@
 
 #include <pcl/PCLPointField.h>
 
-namespace plane_ground::pcd {
+namespace plane_ground::io::pcd {
 
 namespace {
 
@@ -565,4 +565,4 @@ pcl::PCLPointCloud2 read_pcd(const std::string& path, Viewpoint& viewpoint) {
   return cloud;
 }
 
-}  // namespace plane_ground::pcd
+}  // namespace plane_ground::io::pcd

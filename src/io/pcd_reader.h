@@ -13,7 +13,7 @@
 
 #include <pcl/PCLPointCloud2.h>
 
-namespace plane_ground::pcd {
+namespace plane_ground::io::pcd {
 
 /// A file's VIEWPOINT (the sensor's pose in the cloud's frame), as PCL's reader returns it and as a
 /// pcl::PointCloud carries it: origin (tx, ty, tz, 0) and orientation (qw, qx, qy, qz), here
@@ -49,4 +49,4 @@ pcl::PCLPointCloud2 read_pcd(const std::string& path, Viewpoint& viewpoint);
 std::string lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* out,
                            std::size_t out_size);
 
-}  // namespace plane_ground::pcd
+}  // namespace plane_ground::io::pcd

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <vector>
 
+#include <plane_ground/eval/metrics.h>
 #include <plane_ground/ground_segmenter.h>
-#include <plane_ground/metrics.h>
 
 #include "synthetic_scan.h"
 
@@ -18,9 +18,9 @@ int main() {
   constexpr std::uint32_t kRoad = 40, kBuilding = 50;  // SemanticKITTI class ids
   std::vector<std::uint32_t> labels(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i) labels[i] = i < scan.box_begin ? kRoad : kBuilding;
-  const plane_ground::Confusion confusion = plane_ground::score_frame(
-      view, result.ground, labels, plane_ground::LabelPreset::kSemanticKitti,
-      plane_ground::EvaluationRule::kPatchworkPlusPlus, 1.73f);
+  const plane_ground::eval::Confusion confusion = plane_ground::eval::score_frame(
+      view, result.ground, labels, plane_ground::eval::LabelPreset::kSemanticKitti,
+      plane_ground::eval::EvaluationRule::kPatchworkPlusPlus, 1.73f);
   std::printf("plane_ground::eval consumer: F1 %.2f over %llu points\n", 100.0 * confusion.f1(),
               static_cast<unsigned long long>(confusion.counted()));
   return confusion.f1() > 0.9 ? 0 : 1;

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include <plane_ground/cloud_io.h>
-#include <plane_ground/params_yaml.h>
+#include <plane_ground/io/clouds.h>
+#include <plane_ground/io/params_yaml.h>
 #include <plane_ground/plane_fit_params.h>
 
 #include "synthetic_scan.h"
@@ -20,8 +20,8 @@ int main(int argc, char** argv) {
     cloud.push_back(pcl::PointXYZ(scan.xyz[3 * i], scan.xyz[3 * i + 1], scan.xyz[3 * i + 2]));
   std::vector<std::uint32_t> labels(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i) labels[i] = i < scan.box_begin;
-  plane_ground::write_labeled_pcd(path, plane_ground::packed_xyz_fields(cloud), labels);
-  const plane_ground::LoadedCloud read = plane_ground::read_cloud(path);
+  plane_ground::io::write_labeled_pcd(path, plane_ground::io::packed_xyz_fields(cloud), labels);
+  const plane_ground::io::LoadedCloud read = plane_ground::io::read_cloud(path);
   bool same = read.xyz.size() == cloud.size();
   for (std::size_t i = 0; same && i < cloud.size(); ++i)
     same =
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   plane_ground::PlaneFitParams params;
   params.distance_threshold_m = 0.25f;
   plane_ground::PlaneFitParams back;
-  plane_ground::from_yaml(plane_ground::to_yaml(params), back);
+  plane_ground::io::from_yaml(plane_ground::io::to_yaml(params), back);
   same = same && back.distance_threshold_m == 0.25f;
   std::printf("plane_ground::io consumer: %zu points written and read back %s\n", cloud.size(),
               same ? "unchanged" : "CHANGED");

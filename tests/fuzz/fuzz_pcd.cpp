@@ -5,7 +5,7 @@
 
 #include <pcl/console/print.h>
 
-#include <plane_ground/cloud_io.h>
+#include <plane_ground/io/clouds.h>
 
 #include "fuzz_file.h"
 
@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)quiet;
   const std::string path = plane_ground::fuzz::bytes_as_file(data, size, ".pcd");
   try {
-    const plane_ground::LoadedCloud cloud = plane_ground::read_cloud(path);
+    const plane_ground::io::LoadedCloud cloud = plane_ground::io::read_cloud(path);
     const std::size_t n = static_cast<std::size_t>(cloud.fields.width) * cloud.fields.height;
     check(n > 0 && cloud.xyz.size() == n, "point count differs from width x height");
     check(cloud.fields.data.size() >= n * cloud.fields.point_step, "data shorter than the points");

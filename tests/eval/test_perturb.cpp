@@ -1,5 +1,5 @@
-// The mount perturbations (include/plane_ground/perturb.h): the suite's names and order, the lookup
-// by name, and apply_perturbation() on hand-made points, worked out by hand from the header.
+// The mount perturbations (include/plane_ground/eval/perturb.h): the suite's names and order, the
+// lookup by name, and apply_perturbation() on hand-made points, worked out by hand from the header.
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -8,11 +8,11 @@
 
 #include <gtest/gtest.h>
 
-#include <plane_ground/perturb.h>
+#include <plane_ground/eval/perturb.h>
 
 namespace {
 
-using plane_ground::Perturbation;
+using plane_ground::eval::Perturbation;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -26,8 +26,8 @@ std::vector<float> three_points() {
 std::vector<float> perturbed(const std::string& name, std::vector<float> points,
                              std::size_t stride = 4, float nominal = 1.73f) {
   std::vector<std::uint32_t> labels;
-  plane_ground::apply_perturbation(plane_ground::find_perturbation(name), nominal, stride, points,
-                                   labels);
+  plane_ground::eval::apply_perturbation(plane_ground::eval::find_perturbation(name), nominal,
+                                         stride, points, labels);
   return points;
 }
 
@@ -46,10 +46,12 @@ TEST(Perturb, SuiteNamesInOrderNoneFirst) {
       "pitch15",       "pitch20",           "pitch30",    "roll5",      "roll10",     "roll20",
       "yaw90",         "upside_down",       "drop50",     "drop90"};
   std::vector<std::string> names;
-  for (const Perturbation& p : plane_ground::standard_perturbations()) names.push_back(p.name);
+  for (const plane_ground::eval::Perturbation& p : plane_ground::eval::standard_perturbations())
+    names.push_back(p.name);
   EXPECT_EQ(names, expected);
   // "none" changes nothing and tells the nominal height.
-  const Perturbation& none = plane_ground::standard_perturbations().front();
+  const plane_ground::eval::Perturbation& none =
+      plane_ground::eval::standard_perturbations().front();
   EXPECT_EQ(none.told_height(1.73f), 1.73f);
   EXPECT_EQ(none.shift_heights, 0.f);
   EXPECT_EQ(none.shift_m, 0.f);
@@ -62,20 +64,21 @@ TEST(Perturb, SuiteNamesInOrderNoneFirst) {
 }
 
 TEST(Perturb, FindByNameAndTheToldHeight) {
-  EXPECT_EQ(plane_ground::find_perturbation("pitch10").pitch_deg, 10.f);
-  EXPECT_EQ(&plane_ground::find_perturbation("none"), &plane_ground::standard_perturbations()[0]);
-  EXPECT_FLOAT_EQ(plane_ground::find_perturbation("height+0.5").told_height(1.84f), 2.34f);
-  EXPECT_FLOAT_EQ(plane_ground::find_perturbation("height-1.0").told_height(1.73f), 0.73f);
+  EXPECT_EQ(plane_ground::eval::find_perturbation("pitch10").pitch_deg, 10.f);
+  EXPECT_EQ(&plane_ground::eval::find_perturbation("none"),
+            &plane_ground::eval::standard_perturbations()[0]);
+  EXPECT_FLOAT_EQ(plane_ground::eval::find_perturbation("height+0.5").told_height(1.84f), 2.34f);
+  EXPECT_FLOAT_EQ(plane_ground::eval::find_perturbation("height-1.0").told_height(1.73f), 0.73f);
   // Frame changes tell the nominal height: the method must find out for itself.
-  EXPECT_EQ(plane_ground::find_perturbation("vehicle_frame").told_height(1.73f), 1.73f);
-  EXPECT_EQ(plane_ground::find_perturbation("pitch30").told_height(1.73f), 1.73f);
+  EXPECT_EQ(plane_ground::eval::find_perturbation("vehicle_frame").told_height(1.73f), 1.73f);
+  EXPECT_EQ(plane_ground::eval::find_perturbation("pitch30").told_height(1.73f), 1.73f);
   try {
-    plane_ground::find_perturbation("pitch11");
+    plane_ground::eval::find_perturbation("pitch11");
     ADD_FAILURE() << "unknown name accepted";
   } catch (const std::invalid_argument& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("'pitch11'"), std::string::npos) << message;
-    for (const Perturbation& p : plane_ground::standard_perturbations())
+    for (const plane_ground::eval::Perturbation& p : plane_ground::eval::standard_perturbations())
       EXPECT_NE(message.find(p.name), std::string::npos) << p.name << " not listed: " << message;
   }
 }
@@ -136,9 +139,9 @@ TEST(Perturb, DropKeepsTheHashedHalfWithTheirLabels) {
   // 0.619 0.682 0.033 0.316 (the same in bench/compare_peers.py).
   const std::string kept_at_half = "111000101100";
   for (std::size_t i = 0; i < kept_at_half.size(); ++i)
-    EXPECT_EQ(plane_ground::keeps_point(i, 0.5f), kept_at_half[i] == '1') << "index " << i;
-  EXPECT_FALSE(plane_ground::keeps_point(0, 0.9f));
-  EXPECT_TRUE(plane_ground::keeps_point(12345, 0.f));
+    EXPECT_EQ(plane_ground::eval::keeps_point(i, 0.5f), kept_at_half[i] == '1') << "index " << i;
+  EXPECT_FALSE(plane_ground::eval::keeps_point(0, 0.9f));
+  EXPECT_TRUE(plane_ground::eval::keeps_point(12345, 0.f));
 
   const std::size_t n = 10000;
   std::vector<float> points(4 * n);
@@ -150,14 +153,14 @@ TEST(Perturb, DropKeepsTheHashedHalfWithTheirLabels) {
     points[4 * i + 3] = static_cast<float>(i % 7);
     labels[i] = static_cast<std::uint32_t>(40 + i);
   }
-  plane_ground::apply_perturbation(plane_ground::find_perturbation("drop50"), 1.73f, 4, points,
-                                   labels);
+  plane_ground::eval::apply_perturbation(plane_ground::eval::find_perturbation("drop50"), 1.73f, 4,
+                                         points, labels);
   const std::size_t kept = labels.size();
   ASSERT_EQ(points.size(), 4 * kept);
   EXPECT_NEAR(static_cast<double>(kept), n / 2.0, 0.03 * n);
   std::size_t k = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!plane_ground::keeps_point(i, 0.5f)) continue;
+    if (!plane_ground::eval::keeps_point(i, 0.5f)) continue;
     ASSERT_LT(k, kept);
     EXPECT_EQ(points[4 * k], static_cast<float>(i)) << "kept point " << k;
     EXPECT_EQ(points[4 * k + 2], -1.5f);                      // not moved
@@ -170,27 +173,29 @@ TEST(Perturb, DropKeepsTheHashedHalfWithTheirLabels) {
   // drop90 keeps about a tenth; without labels, the points alone.
   std::vector<float> xyz(3 * n, 1.f);
   std::vector<std::uint32_t> none;
-  plane_ground::apply_perturbation(plane_ground::find_perturbation("drop90"), 1.73f, 3, xyz, none);
+  plane_ground::eval::apply_perturbation(plane_ground::eval::find_perturbation("drop90"), 1.73f, 3,
+                                         xyz, none);
   EXPECT_NEAR(static_cast<double>(xyz.size() / 3), n / 10.0, 0.02 * n);
   EXPECT_TRUE(none.empty());
 }
 
 TEST(Perturb, SizeMismatchesThrow) {
-  const Perturbation& p = plane_ground::find_perturbation("pitch10");
+  const plane_ground::eval::Perturbation& p = plane_ground::eval::find_perturbation("pitch10");
   std::vector<float> points = three_points();
   std::vector<std::uint32_t> labels = {40, 40};  // 3 points, 2 labels
-  EXPECT_THROW(plane_ground::apply_perturbation(p, 1.73f, 4, points, labels),
+  EXPECT_THROW(plane_ground::eval::apply_perturbation(p, 1.73f, 4, points, labels),
                std::invalid_argument);
   EXPECT_EQ(points, three_points()) << "nothing changed by a failed call";
   labels.clear();
   std::vector<float> ragged = {1.f, 2.f, 3.f, 4.f, 5.f};  // not a whole number of 4-float points
-  EXPECT_THROW(plane_ground::apply_perturbation(p, 1.73f, 4, ragged, labels),
+  EXPECT_THROW(plane_ground::eval::apply_perturbation(p, 1.73f, 4, ragged, labels),
                std::invalid_argument);
   std::vector<float> flat = {1.f, 2.f, 1.f, 2.f};
-  EXPECT_THROW(plane_ground::apply_perturbation(p, 1.73f, 2, flat, labels), std::invalid_argument);
+  EXPECT_THROW(plane_ground::eval::apply_perturbation(p, 1.73f, 2, flat, labels),
+               std::invalid_argument);
   // An empty cloud is fine.
   std::vector<float> empty;
-  EXPECT_NO_THROW(plane_ground::apply_perturbation(p, 1.73f, 4, empty, labels));
+  EXPECT_NO_THROW(plane_ground::eval::apply_perturbation(p, 1.73f, 4, empty, labels));
   EXPECT_TRUE(empty.empty());
 }
 

@@ -12,7 +12,9 @@
 
 #include <gtest/gtest.h>
 
-#include <plane_ground/perturb.h>
+#include <plane_ground/eval.h>
+#include <plane_ground/eval/perturb.h>
+#include <plane_ground/io.h>
 #include <plane_ground/plane_ground.h>
 
 #include "test_helpers.h"
@@ -24,11 +26,11 @@ namespace {
 
 struct SequenceCase {
   std::string sequence;  // relative to the data folder
-  LabelPreset preset;
+  eval::LabelPreset preset;
 };
 
 // The largest F1 loss (points of percent) a case may cost against the unperturbed scans.
-double allowed_loss(const Perturbation& p) {
+double allowed_loss(const eval::Perturbation& p) {
   const float tilt = std::max({std::fabs(p.roll_deg), std::fabs(p.pitch_deg)});
   if (tilt > 20.f) return 2.0;
   if (tilt > 0.f || p.upside_down) return 1.0;
@@ -40,7 +42,7 @@ double allowed_loss(const Perturbation& p) {
 }
 
 struct CaseResult {
-  MeanMetrics metrics;
+  eval::MeanMetrics metrics;
   std::size_t frames_without_ground = 0;  // scans with labelled ground but none predicted
 };
 
@@ -52,33 +54,34 @@ TEST_P(MountPerturbations, StayNearTheUnperturbedFigures) {
   if (!fs::exists(dir / "velodyne"))
     GTEST_SKIP() << "real scans not found at " << dir
                  << " (set PLANE_GROUND_DATA_DIR to the shared/data folder to run this test)";
-  const float nominal = default_sensor_height(c.preset);
+  const float nominal = eval::default_sensor_height(c.preset);
   struct Frame {
-    KittiScan scan;
+    io::KittiScan scan;
     std::vector<std::uint32_t> labels;
   };
   std::vector<Frame> frames;
   for (const fs::path& scan_path : test::sorted_scans(dir)) {
     const fs::path label_path = dir / "labels" / (scan_path.stem().string() + ".label");
-    frames.push_back({read_kitti_bin(scan_path.string()),
-                      read_labels(label_path.string(), label_format(c.preset))});
+    frames.push_back({io::read_kitti_bin(scan_path.string()),
+                      io::read_labels(label_path.string(), eval::label_format(c.preset))});
   }
   ASSERT_FALSE(frames.empty());
-  const std::vector<Perturbation>& suite = standard_perturbations();
+  const std::vector<eval::Perturbation>& suite = eval::standard_perturbations();
   std::vector<CaseResult> results(suite.size());
   Workspace workspace;
   SegmentationResult result;
   for (std::size_t k = 0; k < suite.size(); ++k) {
-    const Perturbation& p = suite[k];
+    const eval::Perturbation& p = suite[k];
     PlaneFitParams params;
     params.sensor_height_m = p.told_height(nominal);
     for (const Frame& frame : frames) {
-      KittiScan scan = frame.scan;
+      io::KittiScan scan = frame.scan;
       std::vector<std::uint32_t> labels = frame.labels;
-      apply_perturbation(p, nominal, 4, scan.xyzi, labels);
+      eval::apply_perturbation(p, nominal, 4, scan.xyzi, labels);
       segment_ground(scan.view(), {}, params, workspace, result);
-      const Confusion confusion = score_frame(scan.view(), result.ground, labels, c.preset,
-                                              EvaluationRule::kPatchworkPlusPlus, nominal);
+      const eval::Confusion confusion =
+          eval::score_frame(scan.view(), result.ground, labels, c.preset,
+                            eval::EvaluationRule::kPatchworkPlusPlus, nominal);
       results[k].metrics.add(confusion);
       if (confusion.true_positive + confusion.false_positive == 0 && confusion.false_negative > 0)
         ++results[k].frames_without_ground;
@@ -96,11 +99,11 @@ TEST_P(MountPerturbations, StayNearTheUnperturbedFigures) {
 
 INSTANTIATE_TEST_SUITE_P(
     Sequences, MountPerturbations,
-    ::testing::Values(SequenceCase{"semantickitti/00", LabelPreset::kSemanticKitti},
-                      SequenceCase{"semantickitti/spvnas", LabelPreset::kSemanticKitti},
-                      SequenceCase{"semantickitti/07", LabelPreset::kSemanticKitti},
-                      SequenceCase{"nuscenes/1072", LabelPreset::kNuScenes},
-                      SequenceCase{"nuscenes/scene-0001", LabelPreset::kNuScenes}),
+    ::testing::Values(SequenceCase{"semantickitti/00", eval::LabelPreset::kSemanticKitti},
+                      SequenceCase{"semantickitti/spvnas", eval::LabelPreset::kSemanticKitti},
+                      SequenceCase{"semantickitti/07", eval::LabelPreset::kSemanticKitti},
+                      SequenceCase{"nuscenes/1072", eval::LabelPreset::kNuScenes},
+                      SequenceCase{"nuscenes/scene-0001", eval::LabelPreset::kNuScenes}),
     [](const auto& info) {
       std::string name = info.param.sequence;
       for (char& ch : name)

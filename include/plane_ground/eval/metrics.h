@@ -1,4 +1,4 @@
-/// @file metrics.h
+/// @file eval/metrics.h
 /// @brief Ground-segmentation scores under the field's evaluation rules (shared/data/README.md).
 #pragma once
 
@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include <plane_ground/io.h>
+#include <plane_ground/io/scans.h>
 #include <plane_ground/point_view.h>
 
-namespace plane_ground {
+namespace plane_ground::eval {
 
 /// The datasets whose class ids the evaluator knows.
 enum class LabelPreset { kSemanticKitti, kNuScenes, kRellis3d };
@@ -31,7 +31,7 @@ const char* to_string(LabelPreset preset);
 EvaluationRule parse_rule(const std::string& name);
 const char* to_string(EvaluationRule rule);
 /// The label file format of a preset.
-LabelFormat label_format(LabelPreset preset);
+io::LabelFormat label_format(LabelPreset preset);
 /// Default sensor height (metres) of a preset's sensor: 1.73, 1.84, 1.3.
 float default_sensor_height(LabelPreset preset);
 
@@ -111,4 +111,4 @@ struct ErrorBreakdown {
   ErrorBreakdown& operator+=(const ErrorBreakdown& other);
 };
 
-}  // namespace plane_ground
+}  // namespace plane_ground::eval

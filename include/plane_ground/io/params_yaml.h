@@ -1,4 +1,4 @@
-/// @file params_yaml.h
+/// @file io/params_yaml.h
 /// @brief Parameter structs to and from YAML, for the tools' `--config` and `--print-config`.
 ///
 /// The YAML is a mapping whose keys are the struct's field names (nested for `layout`, whose
@@ -16,7 +16,7 @@
 #include <plane_ground/baseline_params.h>
 #include <plane_ground/plane_fit_params.h>
 
-namespace plane_ground {
+namespace plane_ground::io {
 
 /// The full YAML of `params` (every field, its unit and meaning in a comment).
 std::string to_yaml(const PlaneFitParams& params);
@@ -45,4 +45,4 @@ void from_yaml(const std::string& yaml_text, GpfParams& params,
 /// Reads a whole file into a string. @throws std::runtime_error naming the file if unreadable.
 std::string read_text_file(const std::string& path);
 
-}  // namespace plane_ground
+}  // namespace plane_ground::io

@@ -1,11 +1,11 @@
-#include <plane_ground/io.h>
+#include <plane_ground/io/scans.h>
 
 #include <sys/stat.h>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
 
-namespace plane_ground {
+namespace plane_ground::io {
 
 namespace {
 
@@ -58,4 +58,4 @@ std::vector<std::uint32_t> read_labels(const std::string& path, LabelFormat form
   return labels;
 }
 
-}  // namespace plane_ground
+}  // namespace plane_ground::io

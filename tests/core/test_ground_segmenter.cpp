@@ -18,8 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include <plane_ground/eval/metrics.h>
 #include <plane_ground/ground_segmenter.h>
-#include <plane_ground/metrics.h>
 #include <plane_ground/sim/simulator.h>
 
 #include "core/kernels/cpu.h"  // detail::use_avx2_kernels
@@ -83,10 +83,10 @@ sim::Scan simulate_hdl64(const sim::Scene& scene, std::uint64_t seed = kSeed) {
   return sim::simulate(scene, sim::sensor_model("hdl64"), sim::Mount{}, seed);
 }
 
-Confusion score(const sim::Scan& scan, const std::vector<std::uint8_t>& ground,
-                float sensor_height_m = 1.73f) {
-  return score_frame(view_of(scan), ground, scan.labels, LabelPreset::kSemanticKitti,
-                     EvaluationRule::kPatchworkPlusPlus, sensor_height_m);
+eval::Confusion score(const sim::Scan& scan, const std::vector<std::uint8_t>& ground,
+                      float sensor_height_m = 1.73f) {
+  return eval::score_frame(view_of(scan), ground, scan.labels, eval::LabelPreset::kSemanticKitti,
+                           eval::EvaluationRule::kPatchworkPlusPlus, sensor_height_m);
 }
 
 // Fraction of the points that `keep(i)` selects that were called ground; -1 if none selected.
@@ -110,7 +110,7 @@ double range_of(const sim::Scan& scan, std::size_t i) {
   return std::hypot(scan.xyz[3 * i], scan.xyz[3 * i + 1]);
 }
 
-void print_scores(const char* name, const Confusion& c) {
+void print_scores(const char* name, const eval::Confusion& c) {
   std::printf("  %-28s P %.4f R %.4f F1 %.4f\n", name, c.precision(), c.recall(), c.f1());
 }
 
@@ -349,7 +349,7 @@ TEST(GroundSegmenter, FlatGroundWithBoxes) {
   }
   const sim::Scan scan = simulate_hdl64(scene);
   const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
-  const Confusion c = score(scan, result.ground);
+  const eval::Confusion c = score(scan, result.ground);
   const double boxes = fraction_of_label(scan, result.ground, label::kBuilding);
   print_scores("flat + boxes", c);
   std::printf("  box points called ground %.4f\n", boxes);
@@ -368,7 +368,7 @@ TEST(GroundSegmenter, TenDegreeSlope) {
       .box(20.f, -5.f, 4.f, 2.f, 1.5f, 0.f, label::kCar);
   const sim::Scan scan = simulate_hdl64(scene);
   const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
-  const Confusion c = score(scan, result.ground);
+  const eval::Confusion c = score(scan, result.ground);
   const double on_slope = ground_fraction(scan, result.ground, [&](std::size_t i) {
     return scan.labels[i] == label::kRoad && scan.xyz[3 * i] > 12.f;
   });
@@ -399,7 +399,7 @@ TEST(GroundSegmenter, WallBesideTheRoadNeedsNormalScreening) {
   const SegmentationResult without = segment_ground(view_of(scan), off);
   const double wall_on = fraction_of_label(scan, with.ground, label::kBuilding);
   const double wall_off = fraction_of_label(scan, without.ground, label::kBuilding);
-  const Confusion c_on = score(scan, with.ground), c_off = score(scan, without.ground);
+  const eval::Confusion c_on = score(scan, with.ground), c_off = score(scan, without.ground);
   print_scores("wall, normal screening on", c_on);
   print_scores("wall, normal screening off", c_off);
   std::printf("  wall points called ground: on %.4f off %.4f\n", wall_on, wall_off);
@@ -437,7 +437,7 @@ TEST(GroundSegmenter, SidewalkBeyondA15cmCurbIsGround) {
   for (float x : {-15.f, 9.f}) scene.car(x, -3.5f, 0.f);
   const sim::Scan scan = simulate_hdl64(scene);
   const SegmentationResult result = segment_ground(view_of(scan), PlaneFitParams{});
-  const Confusion c = score(scan, result.ground);
+  const eval::Confusion c = score(scan, result.ground);
   const double sidewalk = fraction_of_label(scan, result.ground, label::kSidewalk);
   const double road = fraction_of_label(scan, result.ground, label::kRoad);
   print_scores("15 cm curb", c);
@@ -450,7 +450,7 @@ TEST(GroundSegmenter, SidewalkBeyondA15cmCurbIsGround) {
 TEST(GroundSegmenter, CurbsScenario) {
   const sim::Scan scan = sim::simulate(sim::scenario("curbs"), kSeed);
   const auto ground = segment_ground(view_of(scan), PlaneFitParams{}).ground;
-  const Confusion c = score(scan, ground);
+  const eval::Confusion c = score(scan, ground);
   print_scores("curbs scenario", c);
   std::printf("  sidewalk %.4f terrain %.4f other-ground %.4f\n",
               fraction_of_label(scan, ground, label::kSidewalk),
@@ -561,7 +561,7 @@ TEST(GroundSegmenter, FittingPointScreeningKeepsRoofsAndBoxesOutOfThePlanes) {
   };
   const double obj_on = ground_fraction(scan, with, objects);
   const double obj_off = ground_fraction(scan, without, objects);
-  const Confusion c_on = score(scan, with), c_off = score(scan, without);
+  const eval::Confusion c_on = score(scan, with), c_off = score(scan, without);
   print_scores("objects, screening on", c_on);
   print_scores("objects, screening off", c_off);
   std::printf("  object points called ground: on %.4f off %.4f\n", obj_on, obj_off);
@@ -592,8 +592,8 @@ TEST(GroundSegmenter, SlopeFollowingFollowsBanksAndDitchesButNotWalls) {
     off.enable_slope_following = false;
     const auto with = segment_ground(view_of(scan), on).ground;
     const auto without = segment_ground(view_of(scan), off).ground;
-    const Confusion c_on = score(scan, with, s.mount.height_m);
-    const Confusion c_off = score(scan, without, s.mount.height_m);
+    const eval::Confusion c_on = score(scan, with, s.mount.height_m);
+    const eval::Confusion c_off = score(scan, without, s.mount.height_m);
     const double wall_on = fraction_of_label(scan, with, label::kBuilding);
     const double wall_off = fraction_of_label(scan, without, label::kBuilding);
     std::printf("%s\n", c.name);
@@ -638,7 +638,7 @@ TEST(GroundSegmenter, BuiltInScenariosReachFloors) {
     PlaneFitParams params;
     params.sensor_height_m = s.mount.height_m;
     const auto ground = segment_ground(view_of(scan), params).ground;
-    const Confusion c = score(scan, ground, s.mount.height_m);
+    const eval::Confusion c = score(scan, ground, s.mount.height_m);
     print_scores(name, c);
     EXPECT_GT(c.f1(), 0.85) << name;
   }

@@ -17,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include <plane_ground/eval.h>
+#include <plane_ground/io.h>
 #include <plane_ground/plane_ground.h>
 #include <plane_ground/sim/simulator.h>
 
@@ -223,17 +225,17 @@ pcl::Indices segment(Method method, const SimulatedScenario& s) {
 }
 
 /// The score of one (method, scenario) pair, computed once per process.
-const Confusion& score(Method method, const std::string& name) {
-  static std::map<std::pair<Method, std::string>, Confusion> cache;
+const eval::Confusion& score(Method method, const std::string& name) {
+  static std::map<std::pair<Method, std::string>, eval::Confusion> cache;
   const auto key = std::make_pair(method, name);
   const auto found = cache.find(key);
   if (found != cache.end()) return found->second;
   const SimulatedScenario& s = simulated(name);
   const pcl::Indices ground = segment(method, s);
   const PointView view(&(*s.cloud)[0].x, s.cloud->size(), sizeof(pcl::PointXYZ));
-  const Confusion c = score_frame(view, per_point(ground, s.cloud->size()), s.scan.labels,
-                                  LabelPreset::kSemanticKitti, EvaluationRule::kPatchworkPlusPlus,
-                                  s.scenario.mount.height_m);
+  const eval::Confusion c = eval::score_frame(
+      view, per_point(ground, s.cloud->size()), s.scan.labels, eval::LabelPreset::kSemanticKitti,
+      eval::EvaluationRule::kPatchworkPlusPlus, s.scenario.mount.height_m);
   return cache.emplace(key, c).first->second;
 }
 
@@ -261,7 +263,7 @@ TEST_P(ScenarioSuite, ReachesItsFloors) {
   const Floor* floor = find_floor(c.method, c.scenario);
   ASSERT_NE(floor, nullptr) << "no floor for " << to_string(c.method) << " on " << c.scenario
                             << ": add a row to kFloors";
-  const Confusion& m = score(c.method, c.scenario);
+  const eval::Confusion& m = score(c.method, c.scenario);
   ASSERT_GT(m.true_positive + m.false_negative, 0u) << "the scenario has no ground to find";
   const double precision = 100.0 * m.precision(), recall = 100.0 * m.recall(), f1 = 100.0 * m.f1();
   RecordProperty("precision", std::to_string(precision));
@@ -300,7 +302,7 @@ TEST(ScenarioSummary, PlaneFitIsBestOrNearBestOnEveryScenario) {
   for (const std::string& name : sim::scenario_names()) {
     std::printf("%-20s", name.c_str());
     for (const Method m : kMethods) {
-      const Confusion& c = score(m, name);
+      const eval::Confusion& c = score(m, name);
       std::printf(" | %6.2f %6.2f %6.2f", 100.0 * c.precision(), 100.0 * c.recall(),
                   100.0 * c.f1());
     }

@@ -2,7 +2,7 @@
 // binary, binary_compressed; many field layouts) reads back exactly as pcl::PCDReader returns it,
 // and every malformed header, body or LZF block is a std::runtime_error naming the file and the
 // problem. The older bad-file cases (and fuzz_pcd's findings in PCL's parser) are in
-// tests/test_bad_files.cpp.
+// tests/io/test_bad_files.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,7 +24,7 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
-#include <plane_ground/cloud_io.h>
+#include <plane_ground/io/clouds.h>
 
 #include "io/pcd_reader.h"
 #include "scratch_dir_test.h"
@@ -32,8 +32,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using plane_ground::pcd::lzf_decompress;
-using plane_ground::pcd::read_pcd;
+using plane_ground::io::pcd::lzf_decompress;
+using plane_ground::io::pcd::read_pcd;
 
 class PcdReader : public plane_ground::test::ScratchDirTest {
  protected:
@@ -281,7 +281,7 @@ TEST_F(PcdReader, EmptyCloudsReadAsPclReadsThem) {
   for (const char* name : {"empty_a.pcd", "empty_b.pcd", "empty_c.pcd"}) {
     expect_same_as_pcl(path(name));
     // read_cloud() itself refuses a cloud without points.
-    expect_error([&] { plane_ground::read_cloud(path(name)); }, path(name), "holds no points");
+    expect_error([&] { plane_ground::io::read_cloud(path(name)); }, path(name), "holds no points");
   }
 }
 
@@ -290,7 +290,7 @@ TEST_F(PcdReader, ViewpointIsReturnedAsPclReturnsIt) {
   write("view.pcd",
         "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
         "VIEWPOINT 0.5 -1 1.73 0.5 0.5 0.5 0.5\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  plane_ground::pcd::Viewpoint viewpoint;
+  plane_ground::io::pcd::Viewpoint viewpoint;
   read_pcd(path("view.pcd"), viewpoint);
   EXPECT_EQ(viewpoint.origin, Eigen::Vector4f(0.5f, -1.f, 1.73f, 0.f));
   EXPECT_EQ(viewpoint.orientation.coeffs(), Eigen::Vector4f(0.5f, 0.5f, 0.5f, 0.5f));  // x y z w
@@ -495,7 +495,7 @@ TEST_F(PcdReader, BadHeaderLinesAreErrors) {
     expect_error([&] { read_pcd(path(c.name)); }, path(c.name), "not a valid PCD file");
     expect_error([&] { read_pcd(path(c.name)); }, path(c.name), c.problem);
     // Through read_cloud() too: the same message.
-    expect_error([&] { plane_ground::read_cloud(path(c.name)); }, path(c.name), c.problem);
+    expect_error([&] { plane_ground::io::read_cloud(path(c.name)); }, path(c.name), c.problem);
   }
 }
 
@@ -623,7 +623,7 @@ TEST_F(PcdReader, FuzzInputThatCrashedPclReadHeader) {
       "\x20\x20\x33\x0a",
       119);
   write("bad_free.pcd", bytes);
-  expect_error([&] { plane_ground::read_cloud(path("bad_free.pcd")); }, path("bad_free.pcd"),
+  expect_error([&] { plane_ground::io::read_cloud(path("bad_free.pcd")); }, path("bad_free.pcd"),
                "not a valid PCD file (line 2: 'FIELDS#' is not a PCD header key)");
 }
 

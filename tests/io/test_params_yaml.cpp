@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include <plane_ground/params_yaml.h>
+#include <plane_ground/io/params_yaml.h>
 
 namespace {
 
@@ -30,12 +30,12 @@ bool same_layout(const AreaLayout& a, const AreaLayout& b) {
 // text: every field made the trip (the text shows each with 9 significant digits at most, exact).
 template <typename Params>
 void expect_round_trip(const Params& original) {
-  const std::string yaml = plane_ground::to_yaml(original);
+  const std::string yaml = plane_ground::io::to_yaml(original);
   Params read_back{};
   // Start from different values so that a field the reader skips cannot pass by luck.
   read_back.sensor_height_m = original.sensor_height_m + 1.f;
-  plane_ground::from_yaml(yaml, read_back, "round-trip");
-  EXPECT_EQ(plane_ground::to_yaml(read_back), yaml);
+  plane_ground::io::from_yaml(yaml, read_back, "round-trip");
+  EXPECT_EQ(plane_ground::io::to_yaml(read_back), yaml);
 }
 
 // The number of "key: value" lines the writer emits must match the fields of the struct. A field
@@ -63,7 +63,7 @@ TEST(ParamsYaml, PlaneFitRoundTripsDefaultsAndChangedValues) {
   p.layout.zones = {{10.f, 3, 8}, {33.3f, 2, 24}};
   expect_round_trip(p);
   PlaneFitParams q;
-  plane_ground::from_yaml(plane_ground::to_yaml(p), q);
+  plane_ground::io::from_yaml(plane_ground::io::to_yaml(p), q);
   EXPECT_EQ(q.sensor_height_m, 1.84f);
   EXPECT_EQ(q.distance_threshold_m, 0.1234567f);
   EXPECT_FALSE(q.enable_normal_screening);
@@ -85,12 +85,12 @@ TEST(ParamsYaml, MountFieldsRoundTrip) {
   p.mount_height_tolerance_m = 0.45f;
   p.mount_level_tilt_deg = 1.5f;
   expect_round_trip(p);
-  const std::string yaml = plane_ground::to_yaml(p);
+  const std::string yaml = plane_ground::io::to_yaml(p);
   EXPECT_NE(yaml.find("\nsensor_pose:  # "), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("\n  pitch_deg: -3.25  # deg"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("\nmount_estimation: fixed  # "), std::string::npos) << yaml;
   PlaneFitParams q;
-  plane_ground::from_yaml(yaml, q);
+  plane_ground::io::from_yaml(yaml, q);
   EXPECT_EQ(q.sensor_height_m, -0.25f);
   EXPECT_EQ(q.sensor_pose.x_m, 0.94f);
   EXPECT_EQ(q.sensor_pose.y_m, -0.1f);
@@ -104,7 +104,7 @@ TEST(ParamsYaml, MountFieldsRoundTrip) {
 
   // A partial pose keeps the other fields; a height of 0 is a valid value.
   PlaneFitParams r = p;
-  plane_ground::from_yaml(
+  plane_ground::io::from_yaml(
       "sensor_height_m: 0\nsensor_pose:\n  z_m: 2.0\nmount_estimation: estimate\n", r);
   EXPECT_EQ(r.sensor_height_m, 0.f);
   EXPECT_EQ(r.sensor_pose.z_m, 2.f);
@@ -118,7 +118,7 @@ TEST(ParamsYaml, BaselinesRoundTrip) {
   r.max_angle_deg = 7.5f;
   expect_round_trip(r);
   RansacParams r2;
-  plane_ground::from_yaml(plane_ground::to_yaml(r), r2);
+  plane_ground::io::from_yaml(plane_ground::io::to_yaml(r), r2);
   EXPECT_EQ(r2.max_iterations, 77);
   EXPECT_EQ(r2.max_angle_deg, 7.5f);
 
@@ -128,7 +128,7 @@ TEST(ParamsYaml, BaselinesRoundTrip) {
   g.layout.zones = {{50.f, 5, 12}};
   expect_round_trip(g);
   GpfParams g2;
-  plane_ground::from_yaml(plane_ground::to_yaml(g), g2);
+  plane_ground::io::from_yaml(plane_ground::io::to_yaml(g), g2);
   EXPECT_TRUE(g2.regionwise);
   EXPECT_EQ(g2.segments_along_x, 3u);
   EXPECT_TRUE(same_layout(g2.layout, g.layout));
@@ -147,20 +147,20 @@ TEST(ParamsYaml, EveryFieldIsWrittenWithAComment) {
   // Field counts of the structs (layout counts as layout + min_range_m + zones, sensor_pose as
   // sensor_pose + its six fields): when a struct gains a field, add it to src/io/params_yaml.cpp
   // and here.
-  EXPECT_EQ(field_lines(plane_ground::to_yaml(PlaneFitParams{})), 3u + 7u + 30u);
-  EXPECT_EQ(field_lines(plane_ground::to_yaml(RansacParams{})), 5u);
-  EXPECT_EQ(field_lines(plane_ground::to_yaml(GpfParams{})), 3u + 8u);
+  EXPECT_EQ(field_lines(plane_ground::io::to_yaml(PlaneFitParams{})), 3u + 7u + 30u);
+  EXPECT_EQ(field_lines(plane_ground::io::to_yaml(RansacParams{})), 5u);
+  EXPECT_EQ(field_lines(plane_ground::io::to_yaml(GpfParams{})), 3u + 8u);
 }
 
 TEST(ParamsYaml, PartialFileKeepsOtherFields) {
   PlaneFitParams p;
   p.max_height_step_m = 0.7f;
-  plane_ground::from_yaml("distance_threshold_m: 0.25\nlayout:\n  min_range_m: 2.0\n", p);
+  plane_ground::io::from_yaml("distance_threshold_m: 0.25\nlayout:\n  min_range_m: 2.0\n", p);
   EXPECT_EQ(p.distance_threshold_m, 0.25f);
   EXPECT_EQ(p.layout.min_range_m, 2.0f);
   EXPECT_EQ(p.max_height_step_m, 0.7f);
   EXPECT_EQ(p.layout.zones.size(), AreaLayout{}.zones.size());
-  plane_ground::from_yaml("", p);  // an empty file changes nothing
+  plane_ground::io::from_yaml("", p);  // an empty file changes nothing
   EXPECT_EQ(p.distance_threshold_m, 0.25f);
 }
 
@@ -168,7 +168,7 @@ std::string error_of(const std::string& yaml) {
   PlaneFitParams p;
   const PlaneFitParams before = p;
   try {
-    plane_ground::from_yaml(yaml, p, "cfg.yaml");
+    plane_ground::io::from_yaml(yaml, p, "cfg.yaml");
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(p.sensor_height_m, before.sensor_height_m) << "params changed by a failed read";
     EXPECT_EQ(p.distance_threshold_m, before.distance_threshold_m);
@@ -240,14 +240,14 @@ TEST(ParamsYaml, MalformedYamlIsAnErrorNamingTheSource) {
 TEST(ParamsYaml, BaselineErrorsNameTheirKeys) {
   GpfParams g;
   try {
-    plane_ground::from_yaml("iterations: 0\n", g, "g.yaml");
+    plane_ground::io::from_yaml("iterations: 0\n", g, "g.yaml");
     ADD_FAILURE() << "iterations 0 accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("iterations"), std::string::npos) << e.what();
   }
   RansacParams r;
   try {
-    plane_ground::from_yaml("max_iteration: 5\n", r, "r.yaml");
+    plane_ground::io::from_yaml("max_iteration: 5\n", r, "r.yaml");
     ADD_FAILURE() << "unknown key accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'max_iteration'"), std::string::npos) << e.what();
@@ -256,7 +256,7 @@ TEST(ParamsYaml, BaselineErrorsNameTheirKeys) {
 
 TEST(ParamsYaml, MissingFileIsAnErrorNamingIt) {
   try {
-    plane_ground::read_text_file("/nonexistent/params.yaml");
+    plane_ground::io::read_text_file("/nonexistent/params.yaml");
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/params.yaml"), std::string::npos);

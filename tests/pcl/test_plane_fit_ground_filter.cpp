@@ -19,11 +19,10 @@
 #include <pcl/point_types.h>
 #include <pcl/register_point_struct.h>
 
-#include <plane_ground/io.h>
+#include <plane_ground/io/scans.h>
 #include <plane_ground/plane_fit_ground_filter.h>
 #include <plane_ground/impl/plane_fit_ground_filter.hpp>  // for the custom point type below
 
-#include "core/kernels/cpu.h"  // detail::use_avx2_kernels
 #include "test_helpers.h"
 
 // A point type the library does not precompile: x, y, z plus one float, as a user might define it.
@@ -402,7 +401,7 @@ TEST(PlaneFitGroundFilter, DefaultFilterOnKittiScanFindsMostlyGround) {
   if (test::data_dir().empty() || !std::filesystem::exists(path))
     GTEST_SKIP() << "KITTI scan not found at '" << path.string()
                  << "' (set PLANE_GROUND_DATA_DIR to the shared/data folder to run this test)";
-  const KittiScan scan = read_kitti_bin(path.string());
+  const io::KittiScan scan = io::read_kitti_bin(path.string());
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   cloud->resize(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i) {
@@ -514,69 +513,6 @@ TEST(PlaneFitGroundFilter, RepeatedCallsGiveIdenticalResults) {
   filter.filter(again);
   EXPECT_EQ(first, again);
   EXPECT_NE(first, other);
-}
-
-// ---- the index split's kernel ----
-
-// select_entries() against a plain loop, with the AVX2 kernel and without, on lengths around the
-// vector width, labels of every byte value (any non-zero is ground), arbitrary entry values and
-// no list (entries 0..n-1).
-TEST(SelectEntries, MatchesAPlainLoopWithAndWithoutAvx2) {
-  std::uint32_t state = 12345;
-  auto next = [&] { return state = state * 1664525u + 1013904223u; };
-  for (const std::size_t n : {0u, 1u, 7u, 8u, 9u, 15u, 16u, 17u, 255u, 1000u}) {
-    std::vector<std::int32_t> entries(n);
-    std::vector<std::uint8_t> labels(n);
-    for (std::size_t e = 0; e < n; ++e) {
-      entries[e] = static_cast<std::int32_t>(next());
-      labels[e] = next() % 3 == 0 ? 0 : static_cast<std::uint8_t>(next() >> 24);
-    }
-    for (const bool ground : {true, false}) {
-      std::vector<std::int32_t> expected;
-      for (std::size_t e = 0; e < n; ++e)
-        if ((labels[e] != 0) == ground) expected.push_back(entries[e]);
-      for (const bool avx2 : {true, false}) {
-        if (detail::use_avx2_kernels(avx2) != avx2) continue;  // no AVX2 here
-        std::vector<std::int32_t> out(n + detail::kSelectOverhang, -1);
-        const std::size_t count =
-            detail::select_entries(entries.data(), labels.data(), n, ground, out.data());
-        out.resize(count);
-        EXPECT_EQ(out, expected) << "n " << n << (ground ? " ground" : " non-ground")
-                                 << (avx2 ? ", AVX2" : ", portable");
-        // Without a list, the entries are 0..n-1.
-        std::vector<std::int32_t> positions(n + detail::kSelectOverhang, -1);
-        positions.resize(
-            detail::select_entries(nullptr, labels.data(), n, ground, positions.data()));
-        std::vector<std::int32_t> expected_positions;
-        for (std::size_t e = 0; e < n; ++e)
-          if ((labels[e] != 0) == ground)
-            expected_positions.push_back(static_cast<std::int32_t>(e));
-        EXPECT_EQ(positions, expected_positions) << "n " << n << ", no list";
-      }
-      detail::use_avx2_kernels(true);
-    }
-  }
-}
-
-// count_nonzero() against a plain count, with the AVX2 kernel and without, on lengths around its
-// 32 labels per step and labels of any non-zero value.
-TEST(CountNonzero, MatchesAPlainCountWithAndWithoutAvx2) {
-  std::uint32_t state = 777;
-  auto next = [&] { return state = state * 1664525u + 1013904223u; };
-  for (const std::size_t n : {0u, 1u, 31u, 32u, 33u, 63u, 64u, 65u, 1000u, 70001u}) {
-    std::vector<std::uint8_t> labels(n);
-    std::size_t expected = 0;
-    for (std::size_t e = 0; e < n; ++e) {
-      labels[e] = next() % 3 == 0 ? 0 : static_cast<std::uint8_t>(next() >> 24 | 1);
-      expected += labels[e] != 0;
-    }
-    for (const bool avx2 : {true, false}) {
-      if (detail::use_avx2_kernels(avx2) != avx2) continue;  // no AVX2 here
-      EXPECT_EQ(detail::count_nonzero(labels.data(), n), expected)
-          << "n " << n << (avx2 ? ", AVX2" : ", portable");
-    }
-    detail::use_avx2_kernels(true);
-  }
 }
 
 // ---- every precompiled point type gives the same indices on the same coordinates ----

@@ -1,4 +1,4 @@
-/// @file bev.h
+/// @file eval/bev.h
 /// @brief Bird's-eye view of a segmented scan as a PNG: ground and non-ground in two colours, the
 /// area grid's rings and sector lines faintly, a metre scale bar. For eyeballing a result, not for
 /// measuring it.
@@ -12,7 +12,7 @@
 #include <plane_ground/area_grid.h>
 #include <plane_ground/point_view.h>
 
-namespace plane_ground {
+namespace plane_ground::eval {
 
 /// What the picture shows and at what scale. The sensor sits at the image centre, its +x axis
 /// (forward) points up in the image and +y (left) to the left.
@@ -56,4 +56,4 @@ RgbImage render_bev(const PointView& points, const std::vector<std::uint8_t>& gr
 /// Writes an 8-bit RGB PNG (libpng). @throws std::runtime_error naming the file on failure.
 void write_png(const std::string& path, const RgbImage& image);
 
-}  // namespace plane_ground
+}  // namespace plane_ground::eval

@@ -1,7 +1,7 @@
 // Bad files never crash the readers (docs/ARCHITECTURE.md "Bad input", issue 7): every reader
 // throws std::runtime_error naming the file and the problem, and write_pcd_binary() leaves no
 // partial output behind. The tools' side (exit codes, one line naming the file) is
-// test_bad_files_cli.cmake.
+// tests/tools/test_bad_files_cli.cmake.
 //
 // | file                                         | outcome                                       |
 // |----------------------------------------------|-----------------------------------------------|
@@ -17,15 +17,15 @@
 // | PCD with POINTS other than WIDTH x HEIGHT    | "is not WIDTH x HEIGHT"                       |
 // | PCD with DATA of an unknown kind             | "not a valid PCD file"                        |
 // | PCD header lines that disagree, repeat, or   | "not a valid PCD file" and what is wrong      |
-// | hold bad numbers (fuzz_pcd's findings)       | (every check: tests/test_pcd_reader.cpp)      |
-// | binary_compressed PCD, corrupt LZF stream    | "not a valid PCD file"                        |
-// | binary_compressed PCD, sizes larger than the | "compressed block" (checked before anything   |
-// | file or the cloud                            | is allocated)                                 |
-// | PLY without an x property                    | "has no 'x' field"                            |
-// | a directory                                  | "is a directory"                              |
-// | a missing file, a path under a regular file  | "no such file" / "cannot open"                |
-// | write into a missing folder, under a file,   | std::runtime_error naming the target; no      |
-// | or over a directory                          | target and no temporary file left              |
+// | hold bad numbers (fuzz_pcd's findings)       | (every check: tests/io/test_pcd_reader.cpp) | |
+// binary_compressed PCD, corrupt LZF stream    | "not a valid PCD file"                        | |
+// binary_compressed PCD, sizes larger than the | "compressed block" (checked before anything   | |
+// file or the cloud                            | is allocated)                                 | |
+// PLY without an x property                    | "has no 'x' field"                            | |
+// a directory                                  | "is a directory"                              | |
+// a missing file, a path under a regular file  | "no such file" / "cannot open"                | |
+// write into a missing folder, under a file,   | std::runtime_error naming the target; no      | |
+// or over a directory                          | target and no temporary file left              |
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,8 +41,8 @@
 
 #include <pcl/console/print.h>
 
-#include <plane_ground/cloud_io.h>
-#include <plane_ground/io.h>
+#include <plane_ground/io/clouds.h>
+#include <plane_ground/io/scans.h>
 
 #include "scratch_dir_test.h"
 
@@ -82,17 +82,19 @@ std::string u32(std::uint32_t v) {
 }
 
 TEST_F(BadFiles, KittiBinSizes) {
-  EXPECT_EQ(plane_ground::read_kitti_bin(write("zero.bin", "")).size(), 0u);
-  expect_error([&] { plane_ground::read_cloud(path("zero.bin")); }, "zero.bin", "file is empty");
-  expect_error([&] { plane_ground::read_kitti_bin(write("odd.bin", std::string(17, 'a'))); },
+  EXPECT_EQ(plane_ground::io::read_kitti_bin(write("zero.bin", "")).size(), 0u);
+  expect_error([&] { plane_ground::io::read_cloud(path("zero.bin")); }, "zero.bin",
+               "file is empty");
+  expect_error([&] { plane_ground::io::read_kitti_bin(write("odd.bin", std::string(17, 'a'))); },
                "odd.bin", "size 17 bytes is not a multiple of 16");
   std::string three = floats({1, 2, 3, 0, 4, 5, 6, 0, 7, 8, 9, 0});
   three.pop_back();  // the last point's intensity cut short
-  expect_error([&] { plane_ground::read_kitti_bin(write("cut.bin", three)); }, "cut.bin",
+  expect_error([&] { plane_ground::io::read_kitti_bin(write("cut.bin", three)); }, "cut.bin",
                "size 47 bytes is not a multiple of 16");
-  expect_error([&] { plane_ground::read_cloud(path("cut.bin")); }, "cut.bin", "multiple of 16");
+  expect_error([&] { plane_ground::io::read_cloud(path("cut.bin")); }, "cut.bin", "multiple of 16");
   // A whole number of points reads back exactly.
-  const auto scan = plane_ground::read_kitti_bin(write("ok.bin", floats({1, 2, 3, 4, 5, 6, 7, 8})));
+  const auto scan =
+      plane_ground::io::read_kitti_bin(write("ok.bin", floats({1, 2, 3, 4, 5, 6, 7, 8})));
   ASSERT_EQ(scan.size(), 2u);
   EXPECT_EQ(scan.xyzi[6], 7.f);
 }
@@ -100,14 +102,16 @@ TEST_F(BadFiles, KittiBinSizes) {
 TEST_F(BadFiles, LabelSizes) {
   expect_error(
       [&] {
-        plane_ground::read_labels(write("six.label", "abcdef"), plane_ground::LabelFormat::kUint32);
+        plane_ground::io::read_labels(write("six.label", "abcdef"),
+                                      plane_ground::io::LabelFormat::kUint32);
       },
       "six.label", "size 6 bytes is not a multiple of 4");
   // uint8 labels have no size rule; the instance half of uint32 labels is stripped.
-  EXPECT_EQ(plane_ground::read_labels(path("six.label"), plane_ground::LabelFormat::kUint8).size(),
+  EXPECT_EQ(plane_ground::io::read_labels(path("six.label"), plane_ground::io::LabelFormat::kUint8)
+                .size(),
             6u);
-  const auto labels = plane_ground::read_labels(write("one.label", u32(0x00050028u)),
-                                                plane_ground::LabelFormat::kUint32);
+  const auto labels = plane_ground::io::read_labels(write("one.label", u32(0x00050028u)),
+                                                    plane_ground::io::LabelFormat::kUint32);
   ASSERT_EQ(labels.size(), 1u);
   EXPECT_EQ(labels[0], 40u);
 }
@@ -115,33 +119,33 @@ TEST_F(BadFiles, LabelSizes) {
 TEST_F(BadFiles, PcdWithALyingHeader) {
   // Binary: POINTS 100 but 2 points of data.
   write("short_binary.pcd", pcd_header("binary", 100) + floats({1, 2, 3, 4, 5, 6}));
-  expect_error([&] { plane_ground::read_cloud(path("short_binary.pcd")); }, "short_binary.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("short_binary.pcd")); }, "short_binary.pcd",
                "truncated");
   // Ascii: POINTS 10 but 2 lines.
   write("short_ascii.pcd", pcd_header("ascii", 10) + "1 2 3\n4 5 6\n");
-  expect_error([&] { plane_ground::read_cloud(path("short_ascii.pcd")); }, "short_ascii.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("short_ascii.pcd")); }, "short_ascii.pcd",
                "not a valid PCD file");
   // Ascii with a billion POINTS in a few bytes: rejected before PCL allocates 12 GB for them.
   write("billion.pcd", pcd_header("ascii", 1000000000) + "1 2 3\n");
-  expect_error([&] { plane_ground::read_cloud(path("billion.pcd")); }, "billion.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("billion.pcd")); }, "billion.pcd",
                "cannot fit in a file of");
   // WIDTH x HEIGHT x point_step overflows 64 bits: rejected, not a wrapped product.
   std::string overflow = pcd_header("binary", 1);
   overflow.replace(overflow.find("WIDTH 1\nHEIGHT 1"), 16, "WIDTH 4294967295\nHEIGHT 4294967295");
   overflow.replace(overflow.find("POINTS 1\n"), 9, "POINTS 18446744065119617025\n");
   write("overflow.pcd", overflow + floats({1, 2, 3}));
-  expect_error([&] { plane_ground::read_cloud(path("overflow.pcd")); }, "overflow.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("overflow.pcd")); }, "overflow.pcd",
                "cannot fit in a file of");
   // The same WIDTH and HEIGHT with a POINTS that is not their product.
   overflow.replace(overflow.find("POINTS 18446744065119617025\n"), 28, "POINTS 1\n");
   write("mismatch.pcd", overflow + floats({1, 2, 3}));
-  expect_error([&] { plane_ground::read_cloud(path("mismatch.pcd")); }, "mismatch.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("mismatch.pcd")); }, "mismatch.pcd",
                "is not WIDTH x HEIGHT");
   write("weird.pcd", pcd_header("weird", 2) + "1 2 3\n4 5 6\n");
-  expect_error([&] { plane_ground::read_cloud(path("weird.pcd")); }, "weird.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("weird.pcd")); }, "weird.pcd",
                "not a valid PCD file");
   write("no_fields.pcd", "just some text\nthat is not a PCD header\n");
-  expect_error([&] { plane_ground::read_cloud(path("no_fields.pcd")); }, "no_fields.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("no_fields.pcd")); }, "no_fields.pcd",
                "not a valid PCD file");
 }
 
@@ -149,15 +153,15 @@ TEST_F(BadFiles, PcdWithCorruptLzf) {
   // 4 points x 12 bytes = 48 bytes uncompressed; the stream is garbage of the right sizes.
   std::string body = u32(20) + u32(48) + std::string(20, '\xff');
   write("corrupt_lzf.pcd", pcd_header("binary_compressed", 4) + body);
-  expect_error([&] { plane_ground::read_cloud(path("corrupt_lzf.pcd")); }, "corrupt_lzf.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("corrupt_lzf.pcd")); }, "corrupt_lzf.pcd",
                "not a valid PCD file");
   // A compressed size beyond the end of the file: PCL would map past it.
   write("long_lzf.pcd", pcd_header("binary_compressed", 4) + u32(1u << 30) + u32(48) + "abc");
-  expect_error([&] { plane_ground::read_cloud(path("long_lzf.pcd")); }, "long_lzf.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("long_lzf.pcd")); }, "long_lzf.pcd",
                "compressed block");
   // An uncompressed size far beyond what the header's points need: PCL would allocate it.
   write("huge_lzf.pcd", pcd_header("binary_compressed", 4) + u32(3) + u32(0xFFFFFFF0u) + "abc");
-  expect_error([&] { plane_ground::read_cloud(path("huge_lzf.pcd")); }, "huge_lzf.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("huge_lzf.pcd")); }, "huge_lzf.pcd",
                "compressed block");
 }
 
@@ -165,53 +169,56 @@ TEST_F(BadFiles, PlyWithoutX) {
   write("no_x.ply",
         "ply\nformat ascii 1.0\nelement vertex 2\nproperty float y\nproperty float z\n"
         "end_header\n1 2\n3 4\n");
-  expect_error([&] { plane_ground::read_cloud(path("no_x.ply")); }, "no_x.ply", "has no 'x' field");
+  expect_error([&] { plane_ground::io::read_cloud(path("no_x.ply")); }, "no_x.ply",
+               "has no 'x' field");
 }
 
 TEST_F(BadFiles, DirectoriesAndUnreadablePaths) {
   fs::create_directories(dir_ / "folder.pcd");
   fs::create_directories(dir_ / "folder.bin");
-  expect_error([&] { plane_ground::read_cloud(path("folder.pcd")); }, "folder.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("folder.pcd")); }, "folder.pcd",
                "is a directory");
-  expect_error([&] { plane_ground::read_kitti_bin(path("folder.bin")); }, "folder.bin",
+  expect_error([&] { plane_ground::io::read_kitti_bin(path("folder.bin")); }, "folder.bin",
                "is a directory");
   expect_error(
-      [&] { plane_ground::read_labels(path("folder.bin"), plane_ground::LabelFormat::kUint8); },
+      [&] {
+        plane_ground::io::read_labels(path("folder.bin"), plane_ground::io::LabelFormat::kUint8);
+      },
       "folder.bin", "is a directory");
-  expect_error([&] { plane_ground::read_cloud(path("missing.pcd")); }, "missing.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("missing.pcd")); }, "missing.pcd",
                "no such file");
-  expect_error([&] { plane_ground::read_kitti_bin(path("missing.bin")); }, "missing.bin",
+  expect_error([&] { plane_ground::io::read_kitti_bin(path("missing.bin")); }, "missing.bin",
                "cannot open");
   write("plain.bin", floats({1, 2, 3, 4}));
-  expect_error([&] { plane_ground::read_cloud(path("plain.bin/under.pcd")); },
+  expect_error([&] { plane_ground::io::read_cloud(path("plain.bin/under.pcd")); },
                "plain.bin/under.pcd", "no such file");
-  expect_error([&] { plane_ground::read_kitti_bin(path("plain.bin/under.bin")); },
+  expect_error([&] { plane_ground::io::read_kitti_bin(path("plain.bin/under.bin")); },
                "plain.bin/under.bin", "cannot open");
-  expect_error([&] { plane_ground::read_cloud(path("unknown.xyz")); }, "unknown.xyz",
+  expect_error([&] { plane_ground::io::read_cloud(path("unknown.xyz")); }, "unknown.xyz",
                "unknown file type");
 }
 
 TEST_F(BadFiles, FailedWritesLeaveNothingBehind) {
-  const plane_ground::LoadedCloud cloud =
-      plane_ground::read_cloud(write("ok.bin", floats({1, 2, 3, 4, 5, 6, 7, 8})));
+  const plane_ground::io::LoadedCloud cloud =
+      plane_ground::io::read_cloud(write("ok.bin", floats({1, 2, 3, 4, 5, 6, 7, 8})));
   const std::vector<std::string> before = listing();
   // Into a folder that does not exist, under a regular file, and over a directory (the rename of
   // the finished temporary fails last: the temporary must go too).
-  expect_error([&] { plane_ground::write_pcd_binary(path("nowhere/out.pcd"), cloud.fields); },
+  expect_error([&] { plane_ground::io::write_pcd_binary(path("nowhere/out.pcd"), cloud.fields); },
                "nowhere/out.pcd", "cannot write");
-  expect_error([&] { plane_ground::write_pcd_binary(path("ok.bin/out.pcd"), cloud.fields); },
+  expect_error([&] { plane_ground::io::write_pcd_binary(path("ok.bin/out.pcd"), cloud.fields); },
                "ok.bin/out.pcd", "cannot write");
   fs::create_directories(dir_ / "taken.pcd");
-  expect_error([&] { plane_ground::write_pcd_binary(path("taken.pcd"), cloud.fields); },
+  expect_error([&] { plane_ground::io::write_pcd_binary(path("taken.pcd"), cloud.fields); },
                "taken.pcd", "cannot move the written file into place");
   std::vector<std::string> after = listing();
   after.erase(std::remove(after.begin(), after.end(), "taken.pcd"), after.end());
   EXPECT_EQ(after, before);  // no out.pcd, no .out.pcd.tmp*, no .taken.pcd.tmp*
   EXPECT_FALSE(fs::exists(dir_ / "nowhere"));
   // And a write that succeeds leaves exactly its target.
-  plane_ground::write_pcd_binary(path("good.pcd"), cloud.fields);
+  plane_ground::io::write_pcd_binary(path("good.pcd"), cloud.fields);
   EXPECT_EQ(listing().size(), before.size() + 2);  // good.pcd and the taken.pcd folder
-  EXPECT_EQ(plane_ground::read_cloud(path("good.pcd")).xyz.size(), 2u);
+  EXPECT_EQ(plane_ground::io::read_cloud(path("good.pcd")).xyz.size(), 2u);
 }
 
 // fuzz_pcd's first finding: PCL's readHeader() let std::out_of_range escape on this header (a
@@ -225,7 +232,7 @@ TEST_F(BadFiles, PcdHeaderThatMadePclThrow) {
       "A\x00\x00@@\x9a\x99\xd9\xbf\x00\x00\x00\xc1\x00\x00\x00@\x00\x00\x00SIZE\xbf",
       199);
   write("pcl_throws.pcd", bytes);
-  expect_error([&] { plane_ground::read_cloud(path("pcl_throws.pcd")); }, "pcl_throws.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("pcl_throws.pcd")); }, "pcl_throws.pcd",
                "not a valid PCD file");
 }
 
@@ -246,13 +253,13 @@ TEST_F(BadFiles, PcdWhoseFieldLinesDisagree) {
       "\x00\x00\xbf",
       233);
   write("fields_disagree.pcd", bytes);
-  expect_error([&] { plane_ground::read_cloud(path("fields_disagree.pcd")); },
+  expect_error([&] { plane_ground::io::read_cloud(path("fields_disagree.pcd")); },
                "fields_disagree.pcd", "not a valid PCD file");
   // A SIZE line shorter than FIELDS, written plainly.
   write("short_size.pcd",
         "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
         "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  expect_error([&] { plane_ground::read_cloud(path("short_size.pcd")); }, "short_size.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("short_size.pcd")); }, "short_size.pcd",
                "FIELDS, SIZE, TYPE and COUNT");
 }
 
@@ -272,7 +279,7 @@ TEST_F(BadFiles, PcdWithAnAbsurdFieldSize) {
       "\x00\x00\x00\x00\x00\x00\xf0\xbf\x85\xeb\x51\xb8\x1e\x85\xfb\xbf\x00\x00\x80\x3f",
       250);
   write("absurd_size.pcd", bytes);
-  expect_error([&] { plane_ground::read_cloud(path("absurd_size.pcd")); }, "absurd_size.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("absurd_size.pcd")); }, "absurd_size.pcd",
                "SIZE of field 3");
 }
 
@@ -288,7 +295,7 @@ TEST_F(BadFiles, PcdWithBadFieldSizesAndNoData) {
       "\x0a",
       139);
   write("no_data.pcd", bytes);
-  expect_error([&] { plane_ground::read_cloud(path("no_data.pcd")); }, "no_data.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("no_data.pcd")); }, "no_data.pcd",
                "not a valid PCD file");
 }
 
@@ -298,12 +305,12 @@ TEST_F(BadFiles, PcdWithARepeatedFieldLine) {
   write("two_counts.pcd",
         "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 111111111 1 1\n"
         "COUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  expect_error([&] { plane_ground::read_cloud(path("two_counts.pcd")); }, "two_counts.pcd",
+  expect_error([&] { plane_ground::io::read_cloud(path("two_counts.pcd")); }, "two_counts.pcd",
                "COUNT of field 0 ('111111111') is not in [1, 1000000]");
   write("two_good_counts.pcd",
         "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
         "COUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  expect_error([&] { plane_ground::read_cloud(path("two_good_counts.pcd")); },
+  expect_error([&] { plane_ground::io::read_cloud(path("two_good_counts.pcd")); },
                "two_good_counts.pcd", "two COUNT lines");
 }
 

@@ -9,20 +9,20 @@
 
 #include <gtest/gtest.h>
 
-#include <plane_ground/bev.h>
+#include <plane_ground/eval/bev.h>
 
 namespace {
 
-using plane_ground::BevOptions;
 using plane_ground::PointView;
-namespace colour = plane_ground::bev_colour;
+using plane_ground::eval::BevOptions;
+namespace colour = plane_ground::eval::bev_colour;
 
 bool is(const std::uint8_t* pixel, const std::uint8_t* expected) {
   return std::memcmp(pixel, expected, 3) == 0;
 }
 
 TEST(Bev, PointsLandInTheirColourWithForwardUp) {
-  BevOptions options;
+  plane_ground::eval::BevOptions options;
   options.range_m = 10.f;
   options.metres_per_pixel = 0.1f;  // 200 x 200, sensor at pixel (100, 100)
   // Points at pixel centres, so the test does not hinge on rounding at a pixel's edge.
@@ -39,22 +39,23 @@ TEST(Bev, PointsLandInTheirColourWithForwardUp) {
                                   0.f,
                                   0.f};
   const std::vector<std::uint8_t> ground = {1, 0, 1, 1};
-  const auto image = plane_ground::render_bev(PointView::packed(xyz.data(), 4), ground, options);
+  const auto image =
+      plane_ground::eval::render_bev(PointView::packed(xyz.data(), 4), ground, options);
   ASSERT_EQ(image.width, 200);
   ASSERT_EQ(image.height, 200);
   EXPECT_TRUE(is(image.at(99, 49), colour::kGround));
   EXPECT_TRUE(is(image.at(49, 99), colour::kNonGround));
   EXPECT_TRUE(is(image.at(150, 100), colour::kBackground));  // nothing to the right
-  EXPECT_THROW(plane_ground::render_bev(PointView::packed(xyz.data(), 4), {1}, options),
+  EXPECT_THROW(plane_ground::eval::render_bev(PointView::packed(xyz.data(), 4), {1}, options),
                std::invalid_argument);
 }
 
 TEST(Bev, GridAndScaleBarAreDrawn) {
-  BevOptions options;
+  plane_ground::eval::BevOptions options;
   options.range_m = 20.f;
   options.metres_per_pixel = 0.1f;
   options.layout = plane_ground::AreaLayout{};
-  const auto image = plane_ground::render_bev(PointView(), {}, options);
+  const auto image = plane_ground::eval::render_bev(PointView(), {}, options);
   // The first ring's inner circle (2.7 m) crosses the forward axis 27 pixels above the centre.
   EXPECT_TRUE(is(image.at(200, 200 - 27), colour::kGrid) ||
               is(image.at(200, 200 - 28), colour::kGrid));
@@ -67,10 +68,11 @@ TEST(Bev, GridAndScaleBarAreDrawn) {
 
 TEST(Bev, WritesAPng) {
   const auto path = std::filesystem::temp_directory_path() / "plane_ground_test_bev.png";
-  BevOptions options;
+  plane_ground::eval::BevOptions options;
   options.range_m = 4.f;
   options.metres_per_pixel = 0.25f;  // 32 x 32
-  plane_ground::write_png(path.string(), plane_ground::render_bev(PointView(), {}, options));
+  plane_ground::eval::write_png(path.string(),
+                                plane_ground::eval::render_bev(PointView(), {}, options));
   std::ifstream in(path, std::ios::binary);
   char header[24] = {};
   in.read(header, sizeof(header));
@@ -78,9 +80,10 @@ TEST(Bev, WritesAPng) {
   EXPECT_EQ(static_cast<unsigned char>(header[19]), 32u);  // IHDR width, big-endian
   EXPECT_EQ(static_cast<unsigned char>(header[23]), 32u);  // IHDR height
   std::filesystem::remove(path);
-  EXPECT_THROW(plane_ground::write_png("/nonexistent/dir/x.png",
-                                       plane_ground::render_bev(PointView(), {}, options)),
-               std::runtime_error);
+  EXPECT_THROW(
+      plane_ground::eval::write_png("/nonexistent/dir/x.png",
+                                    plane_ground::eval::render_bev(PointView(), {}, options)),
+      std::runtime_error);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-/// @file cloud_io.h
+/// @file io/clouds.h
 /// @brief Point-cloud files for the tools: `.pcd` (ascii, binary, binary_compressed), `.ply` and
 /// KITTI `.bin` in; labelled binary `.pcd` out, keeping every field of the input.
 ///
@@ -19,7 +19,7 @@
 #include <pcl/point_types.h>
 #include <pcl/types.h>
 
-namespace plane_ground {
+namespace plane_ground::io {
 
 /// A cloud as read from a file: x, y, z for the filters, and the file's own fields untouched, so a
 /// labelled copy can carry them all.
@@ -82,4 +82,4 @@ void write_labeled_pcd(const std::string& path, const pcl::PCLPointCloud2& cloud
 /// @throws std::invalid_argument if an index is out of range.
 pcl::PCLPointCloud2 select_points(const pcl::PCLPointCloud2& cloud, const pcl::Indices& indices);
 
-}  // namespace plane_ground
+}  // namespace plane_ground::io

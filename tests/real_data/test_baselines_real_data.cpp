@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <plane_ground/eval.h>
+#include <plane_ground/io.h>
 #include <plane_ground/plane_ground.h>
 
 #include "test_helpers.h"
@@ -26,11 +28,11 @@ struct Floors {
 
 struct SequenceCase {
   std::string sequence;  // relative to the data folder
-  LabelPreset preset;
+  eval::LabelPreset preset;
   Floors ransac, gpf, rgpf;
 };
 
-pcl::PointCloud<pcl::PointXYZI>::Ptr to_cloud(const KittiScan& scan) {
+pcl::PointCloud<pcl::PointXYZI>::Ptr to_cloud(const io::KittiScan& scan) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   cloud->resize(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i) {
@@ -45,26 +47,26 @@ pcl::PointCloud<pcl::PointXYZI>::Ptr to_cloud(const KittiScan& scan) {
 
 // Runs `filter` (any of the baselines) on every scan of a sequence.
 template <typename Filter>
-MeanMetrics run_sequence(const fs::path& dir, LabelPreset preset, float sensor_height_m,
-                         Filter& filter) {
+eval::MeanMetrics run_sequence(const fs::path& dir, eval::LabelPreset preset, float sensor_height_m,
+                               Filter& filter) {
   const std::vector<fs::path> scans = test::sorted_scans(dir);
-  MeanMetrics metrics;
+  eval::MeanMetrics metrics;
   for (const fs::path& scan_path : scans) {
-    const KittiScan scan = read_kitti_bin(scan_path.string());
+    const io::KittiScan scan = io::read_kitti_bin(scan_path.string());
     const fs::path label_path = dir / "labels" / (scan_path.stem().string() + ".label");
-    const auto labels = read_labels(label_path.string(), label_format(preset));
+    const auto labels = io::read_labels(label_path.string(), eval::label_format(preset));
     filter.setInputCloud(to_cloud(scan));
     pcl::Indices ground_indices;
     filter.filter(ground_indices);
     std::vector<std::uint8_t> ground(scan.size(), 0);
     for (const pcl::index_t i : ground_indices) ground[static_cast<std::size_t>(i)] = 1;
-    metrics.add(score_frame(scan.view(), ground, labels, preset, EvaluationRule::kPatchworkPlusPlus,
-                            sensor_height_m));
+    metrics.add(eval::score_frame(scan.view(), ground, labels, preset,
+                                  eval::EvaluationRule::kPatchworkPlusPlus, sensor_height_m));
   }
   return metrics;
 }
 
-void report_and_check(const char* method, const std::string& sequence, const MeanMetrics& m,
+void report_and_check(const char* method, const std::string& sequence, const eval::MeanMetrics& m,
                       const Floors& floors) {
   // docs/ARCHITECTURE.md Table 1 column order: precision, F1, recall, accuracy.
   std::printf("| %-6s | %-20s | %6.2f | %6.2f | %6.2f | %6.2f |\n", method, sequence.c_str(),
@@ -83,7 +85,7 @@ TEST_P(BaselinesRealData, MeetFloorsUnderPatchworkPlusPlusRule) {
   if (!fs::exists(dir / "velodyne"))
     GTEST_SKIP() << "real scans not found at " << dir
                  << " (set PLANE_GROUND_DATA_DIR to the shared/data folder to run this test)";
-  const float height = default_sensor_height(c.preset);
+  const float height = eval::default_sensor_height(c.preset);
 
   std::printf("| method | sequence             |  P (%%) | F1 (%%) |  R (%%) | Acc (%%) |\n");
   RansacParams ransac_params;
@@ -106,17 +108,17 @@ INSTANTIATE_TEST_SUITE_P(
     // Floors (precision, F1, recall in percent) about half a point under what each baseline reaches
     // here (the figures are in the commit that set them).
     ::testing::Values(SequenceCase{"semantickitti/00",
-                                   LabelPreset::kSemanticKitti,
+                                   eval::LabelPreset::kSemanticKitti,
                                    {98.6, 97.2, 95.8},
                                    {97.7, 98.0, 98.2},
                                    {85.6, 91.7, 98.8}},
                       SequenceCase{"semantickitti/spvnas",
-                                   LabelPreset::kSemanticKitti,
+                                   eval::LabelPreset::kSemanticKitti,
                                    {97.9, 93.2, 89.0},
                                    {98.6, 64.0, 47.3},
                                    {96.1, 95.0, 93.8}},
                       SequenceCase{"nuscenes/1072",
-                                   LabelPreset::kNuScenes,
+                                   eval::LabelPreset::kNuScenes,
                                    {92.9, 92.7, 92.6},
                                    {91.2, 94.1, 97.1},
                                    {78.2, 87.1, 98.3}}),

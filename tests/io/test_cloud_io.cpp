@@ -16,7 +16,7 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
-#include <plane_ground/cloud_io.h>
+#include <plane_ground/io/clouds.h>
 
 namespace fs = std::filesystem;
 
@@ -77,7 +77,7 @@ class CloudIo : public ::testing::Test {
 
   static std::string error_of(const std::string& file) {
     try {
-      plane_ground::read_cloud(file);
+      plane_ground::io::read_cloud(file);
     } catch (const std::runtime_error& e) {
       EXPECT_NE(std::string(e.what()).find(file), std::string::npos)
           << "message does not name the file: " << e.what();
@@ -99,7 +99,7 @@ TEST_F(CloudIo, EveryPcdEncodingReadsBack) {
     ASSERT_EQ(writer.writeBinaryCompressed(path("c.pcd"), cloud), 0);
     for (const char* name : {"a.pcd", "b.pcd", "c.pcd"}) {
       SCOPED_TRACE(std::string(name) + (organized ? " organized" : ""));
-      const plane_ground::LoadedCloud loaded = plane_ground::read_cloud(path(name));
+      const plane_ground::io::LoadedCloud loaded = plane_ground::io::read_cloud(path(name));
       expect_same_xyz(cloud, loaded.xyz, name[0] == 'a' ? 1e-5f : 0.f);
       // The other fields are kept: intensity is there and holds what was written.
       pcl::PointCloud<pcl::PointXYZI> back;
@@ -114,9 +114,9 @@ TEST_F(CloudIo, EveryPcdEncodingReadsBack) {
 TEST_F(CloudIo, PlyAndKittiBinReadBack) {
   const auto cloud = sample(false);
   ASSERT_EQ(pcl::io::savePLYFileBinary(path("p.ply"), cloud), 0);
-  expect_same_xyz(cloud, plane_ground::read_cloud(path("p.ply")).xyz, 0.f);
+  expect_same_xyz(cloud, plane_ground::io::read_cloud(path("p.ply")).xyz, 0.f);
   ASSERT_EQ(pcl::io::savePLYFileASCII(path("q.PLY"), cloud), 0);
-  expect_same_xyz(cloud, plane_ground::read_cloud(path("q.PLY")).xyz, 1e-4f);
+  expect_same_xyz(cloud, plane_ground::io::read_cloud(path("q.PLY")).xyz, 1e-4f);
 
   {
     std::ofstream out(path("k.bin"), std::ios::binary);
@@ -125,7 +125,7 @@ TEST_F(CloudIo, PlyAndKittiBinReadBack) {
       out.write(reinterpret_cast<const char*>(v), sizeof(v));
     }
   }
-  const plane_ground::LoadedCloud bin = plane_ground::read_cloud(path("k.bin"));
+  const plane_ground::io::LoadedCloud bin = plane_ground::io::read_cloud(path("k.bin"));
   expect_same_xyz(cloud, bin.xyz, 0.f);
   // Exactly the file's fields, packed as in the file: no padding fields in a labelled copy.
   ASSERT_EQ(bin.fields.fields.size(), 4u);
@@ -142,7 +142,7 @@ TEST_F(CloudIo, DoubleCoordinatesAreRead) {
       << "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\n"
          "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
          "1.5 2.5 -1.75\n-3 4 0.125\n";
-  const auto loaded = plane_ground::read_cloud(path("d.pcd"));
+  const auto loaded = plane_ground::io::read_cloud(path("d.pcd"));
   ASSERT_EQ(loaded.xyz.size(), 2u);
   EXPECT_EQ(loaded.xyz[0].x, 1.5f);
   EXPECT_EQ(loaded.xyz[0].z, -1.75f);
@@ -158,7 +158,7 @@ TEST_F(CloudIo, ViewpointBecomesTheSensorPose) {
                                   "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0.5 -0.25 1.73 "
                                << std::to_string(qw) << " 0 " << std::to_string(qy)
                                << " 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n";
-  const plane_ground::LoadedCloud loaded = plane_ground::read_cloud(path("v.pcd"));
+  const plane_ground::io::LoadedCloud loaded = plane_ground::io::read_cloud(path("v.pcd"));
   EXPECT_EQ(loaded.xyz.sensor_origin_, Eigen::Vector4f(0.5f, -0.25f, 1.73f, 0.f));
   EXPECT_NEAR(loaded.xyz.sensor_orientation_.w(), qw, 1e-6f);
   EXPECT_NEAR(loaded.xyz.sensor_orientation_.x(), 0.f, 1e-6f);
@@ -170,7 +170,7 @@ TEST_F(CloudIo, ViewpointBecomesTheSensorPose) {
   // rotation); one of norm 0 is an error.
   std::ofstream(path("scaled.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n"
                                        "VIEWPOINT 0 0 0 2 0 0 2\nDATA ascii\n1 2 3\n";
-  const auto scaled = plane_ground::read_cloud(path("scaled.pcd")).xyz.sensor_orientation_;
+  const auto scaled = plane_ground::io::read_cloud(path("scaled.pcd")).xyz.sensor_orientation_;
   EXPECT_NEAR(scaled.w(), std::sqrt(0.5f), 1e-6f);
   EXPECT_NEAR(scaled.z(), std::sqrt(0.5f), 1e-6f);
   std::ofstream(path("zero_q.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n"
@@ -179,9 +179,9 @@ TEST_F(CloudIo, ViewpointBecomesTheSensorPose) {
 
   // Written back (binary) with the pose, it reads back the same; PCL's reader agrees.
   const std::string out = path("out.pcd");
-  plane_ground::write_pcd_binary(out, loaded.fields, loaded.xyz.sensor_origin_,
-                                 loaded.xyz.sensor_orientation_);
-  const plane_ground::LoadedCloud again = plane_ground::read_cloud(out);
+  plane_ground::io::write_pcd_binary(out, loaded.fields, loaded.xyz.sensor_origin_,
+                                     loaded.xyz.sensor_orientation_);
+  const plane_ground::io::LoadedCloud again = plane_ground::io::read_cloud(out);
   EXPECT_EQ(again.xyz.sensor_origin_, loaded.xyz.sensor_origin_);
   EXPECT_TRUE(again.xyz.sensor_orientation_.coeffs().isApprox(
       loaded.xyz.sensor_orientation_.coeffs(), 1e-6f));
@@ -194,7 +194,7 @@ TEST_F(CloudIo, ViewpointBecomesTheSensorPose) {
   // No VIEWPOINT, and KITTI .bin: PCL's defaults (which the filter reads as "no pose given").
   std::ofstream(path("plain.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n"
                                       "DATA ascii\n1 2 3\n";
-  const auto plain = plane_ground::read_cloud(path("plain.pcd")).xyz;
+  const auto plain = plane_ground::io::read_cloud(path("plain.pcd")).xyz;
   EXPECT_EQ(plain.sensor_origin_, Eigen::Vector4f::Zero());
   EXPECT_TRUE(plain.sensor_orientation_.coeffs().isApprox(Eigen::Quaternionf::Identity().coeffs()));
   {
@@ -202,7 +202,8 @@ TEST_F(CloudIo, ViewpointBecomesTheSensorPose) {
     const float v[4] = {1.f, 2.f, 3.f, 0.f};
     bin.write(reinterpret_cast<const char*>(v), sizeof(v));
   }
-  EXPECT_EQ(plane_ground::read_cloud(path("k.bin")).xyz.sensor_origin_, Eigen::Vector4f::Zero());
+  EXPECT_EQ(plane_ground::io::read_cloud(path("k.bin")).xyz.sensor_origin_,
+            Eigen::Vector4f::Zero());
 }
 
 TEST_F(CloudIo, BadFilesAreErrorsNamingTheFile) {
@@ -260,9 +261,9 @@ TEST_F(CloudIo, LabelledPcdKeepsInputFieldsAndAddsLabel) {
   std::vector<std::uint32_t> labels(cloud.size(), 0u);
   labels[1] = labels[4] = labels[11] = 1u;
   for (const auto type :
-       {plane_ground::LabelFieldType::kUint8, plane_ground::LabelFieldType::kUint32}) {
+       {plane_ground::io::LabelFieldType::kUint8, plane_ground::io::LabelFieldType::kUint32}) {
     const std::string out = path("labelled.pcd");
-    plane_ground::write_labeled_pcd(out, fields, labels, type);
+    plane_ground::io::write_labeled_pcd(out, fields, labels, type);
     // Nothing but the output is left in the folder (the temporary file was renamed).
     std::size_t files = 0;
     for (const auto& entry : fs::directory_iterator(dir_)) files += entry.is_regular_file();
@@ -273,7 +274,7 @@ TEST_F(CloudIo, LabelledPcdKeepsInputFieldsAndAddsLabel) {
     EXPECT_EQ(back.width, 4u);
     EXPECT_EQ(back.height, 3u);
     ASSERT_EQ(back.fields.back().name, "label");
-    EXPECT_EQ(back.fields.back().datatype, type == plane_ground::LabelFieldType::kUint8
+    EXPECT_EQ(back.fields.back().datatype, type == plane_ground::io::LabelFieldType::kUint8
                                                ? pcl::PCLPointField::UINT8
                                                : pcl::PCLPointField::UINT32);
     pcl::PointCloud<pcl::PointXYZI> xyzi;
@@ -292,7 +293,7 @@ TEST_F(CloudIo, LabelledPcdKeepsInputFieldsAndAddsLabel) {
       EXPECT_EQ(v, labels[i]) << i;
     }
     // The writer's own reader gets it back too.
-    EXPECT_EQ(plane_ground::read_cloud(out).xyz.size(), cloud.size());
+    EXPECT_EQ(plane_ground::io::read_cloud(out).xyz.size(), cloud.size());
   }
 }
 
@@ -302,7 +303,7 @@ TEST_F(CloudIo, ExistingLabelFieldIsKeptUnderAnotherName) {
   cloud[0].label = 40;
   pcl::PCLPointCloud2 fields;
   pcl::toPCLPointCloud2(cloud, fields);
-  const pcl::PCLPointCloud2 out = plane_ground::with_label_field(fields, {1u});
+  const pcl::PCLPointCloud2 out = plane_ground::io::with_label_field(fields, {1u});
   int input_label = -1, label = -1;
   for (std::size_t i = 0; i < out.fields.size(); ++i) {
     if (out.fields[i].name == "input_label") input_label = static_cast<int>(i);
@@ -314,21 +315,21 @@ TEST_F(CloudIo, ExistingLabelFieldIsKeptUnderAnotherName) {
   std::memcpy(&original, out.data.data() + out.fields[input_label].offset, 4);
   EXPECT_EQ(original, 40u);
   EXPECT_EQ(out.data[out.fields[label].offset], 1u);
-  EXPECT_THROW(plane_ground::with_label_field(fields, {1u, 0u}), std::invalid_argument);
+  EXPECT_THROW(plane_ground::io::with_label_field(fields, {1u, 0u}), std::invalid_argument);
 }
 
 TEST_F(CloudIo, SelectPointsKeepsAllFields) {
   const auto cloud = sample(false);
   pcl::PCLPointCloud2 fields;
   pcl::toPCLPointCloud2(cloud, fields);
-  const pcl::PCLPointCloud2 picked = plane_ground::select_points(fields, {10, 2});
+  const pcl::PCLPointCloud2 picked = plane_ground::io::select_points(fields, {10, 2});
   pcl::PointCloud<pcl::PointXYZI> back;
   pcl::fromPCLPointCloud2(picked, back);
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].intensity, 10.f);
   EXPECT_EQ(back[1].x, cloud[2].x);
-  EXPECT_THROW(plane_ground::select_points(fields, {12}), std::invalid_argument);
-  EXPECT_THROW(plane_ground::select_points(fields, {-1}), std::invalid_argument);
+  EXPECT_THROW(plane_ground::io::select_points(fields, {12}), std::invalid_argument);
+  EXPECT_THROW(plane_ground::io::select_points(fields, {-1}), std::invalid_argument);
 }
 
 TEST_F(CloudIo, WriteFailureNamesTheFileAndLeavesNothing) {
@@ -337,7 +338,7 @@ TEST_F(CloudIo, WriteFailureNamesTheFileAndLeavesNothing) {
   pcl::toPCLPointCloud2(cloud, fields);
   const std::string out = path("no_such_dir/out.pcd");
   try {
-    plane_ground::write_pcd_binary(out, fields);
+    plane_ground::io::write_pcd_binary(out, fields);
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(out), std::string::npos) << e.what();

@@ -1,4 +1,4 @@
-/// @file perturb.h
+/// @file eval/perturb.h
 /// @brief The mount perturbations a ground segmenter must survive: a wrong sensor height, a cloud
 /// in a vehicle frame, a raised origin, pitch, roll, yaw, an upside-down sensor, dropped points.
 /// Applied to real labelled scans on the fly by the tests, plane_ground_eval --perturb and
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace plane_ground {
+namespace plane_ground::eval {
 
 /// One perturbation of a scan and of what a method is told about it. Applied in this order:
 /// points dropped, rotated about the sensor by Rz(yaw) Ry(pitch) Rx(roll), turned upside down,
@@ -51,4 +51,4 @@ bool keeps_point(std::uint64_t index, float drop_fraction);
 void apply_perturbation(const Perturbation& p, float nominal_height_m, std::size_t stride,
                         std::vector<float>& points, std::vector<std::uint32_t>& labels);
 
-}  // namespace plane_ground
+}  // namespace plane_ground::eval

@@ -1,4 +1,4 @@
-#include <plane_ground/cloud_io.h>
+#include <plane_ground/io/clouds.h>
 
 #include <algorithm>
 #include <cctype>
@@ -15,11 +15,11 @@
 
 #include <unistd.h>
 
-#include <plane_ground/io.h>
+#include <plane_ground/io/scans.h>
 
 #include "pcd_reader.h"
 
-namespace plane_ground {
+namespace plane_ground::io {
 
 namespace fs = std::filesystem;
 
@@ -292,4 +292,4 @@ pcl::PCLPointCloud2 select_points(const pcl::PCLPointCloud2& cloud, const pcl::I
   return out;
 }
 
-}  // namespace plane_ground
+}  // namespace plane_ground::io

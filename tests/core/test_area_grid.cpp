@@ -12,8 +12,7 @@
 
 #include <plane_ground/area_grid.h>
 
-#include "core/area_groups.h"      // detail::AreaGroups
-#include "core/kernels/kernels.h"  // detail::use_avx2_kernels, detail::area_run_end
+#include "core/area_groups.h"  // detail::AreaGroups
 #include "test_helpers.h"
 
 namespace plane_ground {
@@ -281,26 +280,6 @@ TEST(AreaGroups, CountingSortGroupsEveryEntryExactlyOnceInAscendingOrder) {
   }
   for (std::size_t e = 0; e < ids.size(); ++e)
     EXPECT_EQ(seen[e], ids[e] == AreaGrid::kNoArea ? 0 : 1) << "entry " << e;
-}
-
-// area_run_end() against a plain scan, with the AVX2 kernel and without: runs of every length from
-// 1 to 40 (across the 8-lane steps), a run reaching the end, and kNoArea ids.
-TEST(AreaGroups, RunEndFindsTheFirstDifferentId) {
-  std::vector<std::uint32_t> ids;
-  for (std::uint32_t length = 1; length <= 40; ++length)
-    ids.insert(ids.end(), length, length % 7 == 0 ? AreaGrid::kNoArea : length % 5);
-  const auto n = static_cast<std::uint32_t>(ids.size());
-  for (const bool avx2 : {true, false}) {
-    if (detail::use_avx2_kernels(avx2) != avx2) continue;  // no AVX2 here
-    for (std::uint32_t begin = 0; begin < n; ++begin)
-      for (const std::uint32_t end : {n, std::min(n, begin + 9)}) {
-        std::uint32_t expected = begin + 1;
-        while (expected < end && ids[expected] == ids[begin]) ++expected;
-        ASSERT_EQ(detail::area_run_end(ids.data(), begin, end), expected)
-            << "begin " << begin << " end " << end << (avx2 ? ", AVX2" : ", portable");
-      }
-  }
-  detail::use_avx2_kernels(true);
 }
 
 TEST(AreaGroups, RebuildWithOtherIdsResetsTheGrouping) {

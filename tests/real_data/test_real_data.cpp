@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <plane_ground/eval.h>
+#include <plane_ground/io.h>
 #include <plane_ground/plane_ground.h>
 
 #include "test_helpers.h"
@@ -20,24 +22,25 @@ namespace {
 
 struct SequenceCase {
   std::string sequence;  // relative to the data folder
-  LabelPreset preset;
+  eval::LabelPreset preset;
   double min_precision, min_recall, min_f1;
 };
 
-MeanMetrics run_sequence(const fs::path& dir, LabelPreset preset) {
+eval::MeanMetrics run_sequence(const fs::path& dir, eval::LabelPreset preset) {
   PlaneFitParams params;
-  params.sensor_height_m = default_sensor_height(preset);
+  params.sensor_height_m = eval::default_sensor_height(preset);
   Workspace workspace;
   SegmentationResult result;
-  MeanMetrics metrics;
+  eval::MeanMetrics metrics;
   const std::vector<fs::path> scans = test::sorted_scans(dir);
   for (const fs::path& scan_path : scans) {
-    const KittiScan scan = read_kitti_bin(scan_path.string());
+    const io::KittiScan scan = io::read_kitti_bin(scan_path.string());
     const fs::path label_path = dir / "labels" / (scan_path.stem().string() + ".label");
-    const auto labels = read_labels(label_path.string(), label_format(preset));
+    const auto labels = io::read_labels(label_path.string(), eval::label_format(preset));
     segment_ground(scan.view(), {}, params, workspace, result);
-    metrics.add(score_frame(scan.view(), result.ground, labels, preset,
-                            EvaluationRule::kPatchworkPlusPlus, params.sensor_height_m));
+    metrics.add(eval::score_frame(scan.view(), result.ground, labels, preset,
+                                  eval::EvaluationRule::kPatchworkPlusPlus,
+                                  params.sensor_height_m));
   }
   return metrics;
 }
@@ -50,7 +53,7 @@ TEST_P(RealData, MeetsFloorsUnderPatchworkPlusPlusRule) {
   if (!fs::exists(dir / "velodyne"))
     GTEST_SKIP() << "real scans not found at " << dir
                  << " (set PLANE_GROUND_DATA_DIR to the shared/data folder to run this test)";
-  const MeanMetrics m = run_sequence(dir, c.preset);
+  const eval::MeanMetrics m = run_sequence(dir, c.preset);
   std::printf("%-22s frames %zu  P %.2f  R %.2f  F1 %.2f  accuracy %.2f\n", c.sequence.c_str(),
               m.frames, 100 * m.precision(), 100 * m.recall(), 100 * m.f1(), 100 * m.accuracy());
   ASSERT_GT(m.frames, 0u);
@@ -67,11 +70,11 @@ INSTANTIATE_TEST_SUITE_P(
     // nuscenes/scene-0001). Patchwork++ / PatchWork / linefit reach F1 99.01, 98.42, 95.92, 95.66
     // and 96.12 at best on the same scans: the F1 floors are above those (issue #15).
     ::testing::Values(
-        SequenceCase{"semantickitti/00", LabelPreset::kSemanticKitti, 98.9, 99.5, 99.25},
-        SequenceCase{"semantickitti/spvnas", LabelPreset::kSemanticKitti, 98.9, 97.7, 98.45},
-        SequenceCase{"nuscenes/1072", LabelPreset::kNuScenes, 97.1, 97.2, 97.2},
-        SequenceCase{"semantickitti/07", LabelPreset::kSemanticKitti, 92.5, 98.7, 95.7},
-        SequenceCase{"nuscenes/scene-0001", LabelPreset::kNuScenes, 98.3, 96.4, 97.3}),
+        SequenceCase{"semantickitti/00", eval::LabelPreset::kSemanticKitti, 98.9, 99.5, 99.25},
+        SequenceCase{"semantickitti/spvnas", eval::LabelPreset::kSemanticKitti, 98.9, 97.7, 98.45},
+        SequenceCase{"nuscenes/1072", eval::LabelPreset::kNuScenes, 97.1, 97.2, 97.2},
+        SequenceCase{"semantickitti/07", eval::LabelPreset::kSemanticKitti, 92.5, 98.7, 95.7},
+        SequenceCase{"nuscenes/scene-0001", eval::LabelPreset::kNuScenes, 98.3, 96.4, 97.3}),
     [](const auto& info) {
       std::string name = info.param.sequence;
       for (char& ch : name)
