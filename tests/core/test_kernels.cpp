@@ -262,8 +262,8 @@ TEST(Kernels, AreaRunEndFindsTheFirstDifferentId) {
 // vector width, labels of every byte value (any non-zero is ground), arbitrary entry values and
 // no list (entries 0..n-1).
 TEST(Kernels, SelectEntriesMatchesAPlainLoopWithAndWithoutAvx2) {
-  std::uint32_t state = 12345;
-  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  Random random{12345u};
+  auto next = [&] { return random.next(); };
   for (const std::size_t n : {0u, 1u, 7u, 8u, 9u, 15u, 16u, 17u, 255u, 1000u}) {
     std::vector<std::int32_t> entries(n);
     std::vector<std::uint8_t> labels(n);
@@ -301,8 +301,8 @@ TEST(Kernels, SelectEntriesMatchesAPlainLoopWithAndWithoutAvx2) {
 // count_nonzero() against a plain count, with the AVX2 kernel and without, on lengths around its
 // 32 labels per step and labels of any non-zero value.
 TEST(Kernels, CountNonzeroMatchesAPlainCountWithAndWithoutAvx2) {
-  std::uint32_t state = 777;
-  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  Random random{777u};
+  auto next = [&] { return random.next(); };
   for (const std::size_t n : {0u, 1u, 31u, 32u, 33u, 63u, 64u, 65u, 1000u, 70001u}) {
     std::vector<std::uint8_t> labels(n);
     std::size_t expected = 0;
