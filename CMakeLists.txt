@@ -16,6 +16,20 @@ option(PLANE_GROUND_BUILD_EXAMPLES "Build the small example programs (examples/)
        ${PLANE_GROUND_TOP_LEVEL})
 option(PLANE_GROUND_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PLANE_GROUND_TOP_LEVEL})
 option(PLANE_GROUND_BUILD_FUZZERS "Build libFuzzer harnesses (needs clang)" OFF)
+# The Python package (pyproject.toml, python/): plane_ground::core and the module alone, so that
+# `pip install .` needs a compiler, CMake and Eigen, and no PCL, yaml-cpp or libpng.
+if(DEFINED SKBUILD)
+  set(_plane_ground_python_default ON)
+else()
+  set(_plane_ground_python_default OFF)
+endif()
+option(PLANE_GROUND_BUILD_PYTHON "Build the Python module (plane_ground::core only; no PCL)"
+       ${_plane_ground_python_default})
+if(PLANE_GROUND_BUILD_PYTHON)
+  foreach(part TESTS TOOLS EXAMPLES BENCHMARKS FUZZERS)
+    set(PLANE_GROUND_BUILD_${part} OFF)
+  endforeach()
+endif()
 set(PLANE_GROUND_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread")
 
 if(PLANE_GROUND_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -32,9 +46,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Each layer's PCL modules (docs/ARCHITECTURE.md, "Layers"): the filters need common and filters,
 # RANSAC also sample_consensus and segmentation; only the readers and writers need io (and VTK).
-find_package(PCL 1.10 REQUIRED COMPONENTS common filters sample_consensus segmentation io)
-find_package(yaml-cpp REQUIRED)  # parameter files (plane_ground::io only)
-find_package(PNG REQUIRED)  # bird's-eye images (plane_ground::eval only)
+if(NOT PLANE_GROUND_BUILD_PYTHON)
+  find_package(PCL 1.10 REQUIRED COMPONENTS common filters sample_consensus segmentation io)
+  find_package(yaml-cpp REQUIRED)  # parameter files (plane_ground::io only)
+  find_package(PNG REQUIRED)  # bird's-eye images (plane_ground::eval only)
+endif()
 
 if(PLANE_GROUND_SANITIZE)
   add_compile_options(-fsanitize=${PLANE_GROUND_SANITIZE} -fno-sanitize-recover=all
@@ -101,6 +117,12 @@ target_link_libraries(plane_ground_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(${PLANE_GROUND_CORE_STEPS}
     PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+endif()
+
+if(PLANE_GROUND_BUILD_PYTHON)
+  # The module binds the core; the other layers (and their dependencies) stay out.
+  add_subdirectory(python)
+  return()
 endif()
 
 plane_ground_layer(pcl plane_ground_pcl

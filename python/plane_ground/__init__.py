@@ -1,0 +1,271 @@
+"""plane_ground: ground segmentation of LiDAR scans by plane fitting per area.
+
+NumPy in, NumPy out::
+
+    import plane_ground as pg
+    points = pg.read_kitti_bin("000000.bin")          # (N, 4) float32: x, y, z, intensity
+    result = pg.segment(points, sensor_height_m=1.73)  # one-off; GroundSegmenter for many scans
+    ground = points[result.ground_indices]
+
+Points are rows of x, y, z in metres (the sensor frame, z up, unless ``sensor_pose`` says
+otherwise): a float32 or float64 array of shape (N, >= 3), any row stride, or a structured array
+with fields ``x``, ``y``, ``z`` (what pypcd4 and rosbags give). A float32 array whose x, y, z are
+consecutive in a row is read where it lies, without a copy; anything else is copied once, as
+float32, before the segmentation. The C++ core runs without the GIL.
+"""
+
+from __future__ import annotations
+
+import numpy as _np
+
+from ._plane_ground import (  # noqa: F401  (re-exported)
+    AreaLayout,
+    AreaStatus,
+    GpfParams,
+    MountEstimation,
+    PlaneFitParams,
+    ScanDiagnosis,
+    SensorPose,
+    StepTimes,
+    Zone,
+    read_kitti_bin,
+    read_labels,
+)
+from . import _plane_ground as _core
+from ._params import from_dict, from_yaml, to_dict, to_yaml  # noqa: F401  (also methods of params)
+
+__all__ = [
+    "AreaLayout",
+    "AreaStatus",
+    "GpfParams",
+    "GpfSegmenter",
+    "GroundSegmenter",
+    "MountEstimation",
+    "PatchworkppAdapter",
+    "PlaneFitParams",
+    "Result",
+    "ScanDiagnosis",
+    "SensorPose",
+    "StepTimes",
+    "Zone",
+    "as_points",
+    "from_dict",
+    "from_yaml",
+    "read_kitti_bin",
+    "read_labels",
+    "score",
+    "segment",
+    "segment_many",
+    "to_dict",
+    "to_yaml",
+]
+
+
+def as_points(points) -> _np.ndarray:
+    """The (N, 3) float32 view of x, y, z that the core reads: the input itself (a view, no copy)
+    when it already holds float32 x, y, z side by side in each row, else a float32 copy.
+
+    Raises TypeError for a dtype that is not a float (or a structured array without x, y, z
+    fields), ValueError for a shape other than (N, >= 3)."""
+    array = _np.asarray(points)
+    if array.dtype.names is not None:
+        return _structured_points(array)
+    if array.dtype.kind != "f":
+        raise TypeError(f"points: expected float32 or float64 values, got {array.dtype}")
+    if array.ndim != 2 or array.shape[1] < 3:
+        raise ValueError(f"points: expected shape (N, >= 3), got {array.shape}")
+    xyz = array[:, :3]
+    if xyz.dtype == _np.float32 and _reads_in_place(xyz):
+        return xyz
+    return _np.ascontiguousarray(xyz, dtype=_np.float32)
+
+
+def _reads_in_place(xyz: _np.ndarray) -> bool:
+    # x, y, z consecutive within a row, rows forwards in memory (any distance apart).
+    return xyz.shape[0] <= 1 or (xyz.strides[1] == 4 and xyz.strides[0] > 0)
+
+
+def _structured_points(array: _np.ndarray) -> _np.ndarray:
+    names = array.dtype.names
+    missing = [axis for axis in ("x", "y", "z") if axis not in names]
+    if missing:
+        raise TypeError(f"points: a structured array needs fields x, y, z; missing {missing}")
+    array = array.reshape(-1)
+    fields = [array.dtype.fields[axis] for axis in ("x", "y", "z")]
+    x_offset = fields[0][1]
+    side_by_side = all(f[0] == _np.dtype(_np.float32) for f in fields) and [f[1] for f in fields] == [
+        x_offset,
+        x_offset + 4,
+        x_offset + 8,
+    ]
+    # The core takes row strides in whole floats (as NumPy hands them over).
+    if side_by_side and array.shape[0] > 0 and array.strides[0] > 0 and array.strides[0] % 4 == 0:
+        # A view of the records' x, y, z: the x column's view, widened to three floats.
+        return _np.lib.stride_tricks.as_strided(
+            array["x"], shape=(array.shape[0], 3), strides=(array.strides[0], 4), writeable=False
+        )
+    return _np.stack([array[axis] for axis in ("x", "y", "z")], axis=1).astype(_np.float32)
+
+
+class Result:
+    """One scan's segmentation.
+
+    Attributes:
+        labels: per point, 1 ground and 0 not (uint8, N). Non-finite points are never ground.
+        ground_indices, nonground_indices: row numbers of each side (int64).
+        normals (K x 3), offsets (K, m), centroids (K x 3, m), status (K, AreaStatus values),
+        fit_point_counts, area_point_counts: every area's plane, n . p + d = 0.
+        diagnosis: ScanDiagnosis (the mount found, warnings); step_ms: StepTimes (ms).
+        core_ms: wall time of the C++ call alone (ms; GroundSegmenter only, else None).
+    """
+
+    __slots__ = ("labels", "normals", "offsets", "centroids", "status", "fit_point_counts",
+                 "area_point_counts", "diagnosis", "step_ms", "beam_spacing_deg", "core_ms", "_ground",
+                 "_nonground")
+
+    def __init__(self, core_result):
+        for name in ("labels", "normals", "offsets", "centroids", "status", "fit_point_counts",
+                     "area_point_counts", "diagnosis", "step_ms", "beam_spacing_deg"):
+            setattr(self, name, core_result[name])
+        self.core_ms = core_result.get("core_ms")
+        self._ground = None
+        self._nonground = None
+
+    @property
+    def ground_indices(self) -> _np.ndarray:
+        if self._ground is None:
+            self._ground = _np.flatnonzero(self.labels)
+        return self._ground
+
+    @property
+    def nonground_indices(self) -> _np.ndarray:
+        if self._nonground is None:
+            self._nonground = _np.flatnonzero(self.labels == 0)
+        return self._nonground
+
+    def __repr__(self) -> str:
+        n = self.labels.shape[0]
+        return (f"Result({n} points, {int(self.labels.sum())} ground, {self.normals.shape[0]} "
+                f"areas, warnings={list(self.diagnosis.warning_names)})")
+
+
+def _params_from(params, overrides, kind):
+    if params is None:
+        params = kind()
+    elif not isinstance(params, kind):
+        raise TypeError(f"params: expected {kind.__name__}, got {type(params).__name__}")
+    for name, value in overrides.items():
+        if not hasattr(params, name) or name.startswith("_"):
+            raise TypeError(f"{kind.__name__} has no parameter '{name}'")
+        setattr(params, name, value)
+    params.validate()
+    return params
+
+
+class GroundSegmenter:
+    """The method with its own reusable buffers: keep one per stream of scans (a scan of the same
+    size then allocates nothing). One object must not be used from two threads at once; separate
+    objects may (each call releases the GIL)."""
+
+    def __init__(self, params: PlaneFitParams | None = None, **overrides):
+        self._core = _core._GroundSegmenter(_params_from(params, overrides, PlaneFitParams))
+
+    @property
+    def params(self) -> PlaneFitParams:
+        return self._core.params
+
+    @params.setter
+    def params(self, params: PlaneFitParams) -> None:
+        self._core.params = params
+
+    def segment(self, points) -> Result:
+        """Segments one scan (see the module's help for the accepted arrays)."""
+        return Result(self._core.segment(as_points(points)))
+
+    def __getstate__(self):
+        return {"params": self.params}
+
+    def __setstate__(self, state):
+        self.__init__(state["params"])
+
+
+class GpfSegmenter:
+    """The GPF baseline (Zermas et al. 2017), or R-GPF with ``regionwise=True``."""
+
+    def __init__(self, params: GpfParams | None = None, **overrides):
+        self._core = _core._GpfSegmenter(_params_from(params, overrides, GpfParams))
+
+    @property
+    def params(self) -> GpfParams:
+        return self._core.params
+
+    def segment(self, points) -> Result:
+        return Result(self._core.segment(as_points(points)))
+
+
+def segment(points, params: PlaneFitParams | None = None, **overrides) -> Result:
+    """Segments one scan with ``params`` (default: PlaneFitParams()), any field overridden by
+    keyword: ``segment(points, sensor_height_m=1.84)``. For many scans keep a GroundSegmenter."""
+    return GroundSegmenter(params, **overrides).segment(points)
+
+
+def segment_many(scans, params: PlaneFitParams | None = None, threads: int = 0,
+                 **overrides) -> list[Result]:
+    """Segments a list of scans side by side in C++ on up to ``threads`` threads (0: every core),
+    one scan per thread; the labels are those of one scan at a time."""
+    chosen = _params_from(params, overrides, PlaneFitParams)
+    views = [as_points(scan) for scan in scans]
+    return [Result(r) for r in _core._segment_many(chosen, views, int(threads))]
+
+
+def score(points, predicted, labels, preset: str = "semantickitti", rule: str = "patchwork++",
+          sensor_height_m: float | None = None) -> dict:
+    """Precision, recall, F1 and accuracy (fractions) of one frame's predicted ground against its
+    semantic labels, with the C++ metrics. ``preset``: semantickitti, nuscenes or rellis3d;
+    ``rule``: patchwork++ (vegetation, unlabeled and outliers left out) or patchwork.
+    ``sensor_height_m`` (m) matters only to the patchwork rule; default: the preset's sensor."""
+    heights = {"semantickitti": 1.73, "nuscenes": 1.84, "rellis3d": 1.3}
+    if sensor_height_m is None:
+        sensor_height_m = heights.get(preset, 1.73)
+    predicted = _np.ascontiguousarray(predicted, dtype=_np.uint8)
+    labels = _np.ascontiguousarray(labels, dtype=_np.uint32)
+    return _core._score(as_points(points), predicted.reshape(-1), labels.reshape(-1), preset, rule,
+                        float(sensor_height_m))
+
+
+class PatchworkppAdapter:
+    """pypatchworkpp's call shape over GroundSegmenter, for code moving from Patchwork++::
+
+        segmenter = PatchworkppAdapter(plane_ground.PlaneFitParams())
+        segmenter.estimateGround(points)        # (N, >= 3) array
+        ground = segmenter.getGround()          # (G, 3) float32
+        obstacles = segmenter.getNonground()
+
+    Only the calls above; Patchwork++'s own parameters do not carry over (set the PlaneFitParams
+    fields instead)."""
+
+    def __init__(self, params: PlaneFitParams | None = None, **overrides):
+        self._segmenter = GroundSegmenter(params, **overrides)
+        self._points = _np.zeros((0, 3), _np.float32)
+        self._result = None
+
+    def estimateGround(self, points) -> None:  # noqa: N802  (pypatchworkpp's name)
+        self._points = as_points(points)
+        self._result = self._segmenter.segment(self._points)
+
+    def _need_result(self) -> Result:
+        if self._result is None:
+            raise RuntimeError("call estimateGround(points) first")
+        return self._result
+
+    def getGround(self) -> _np.ndarray:  # noqa: N802
+        return _np.array(self._points[self._need_result().ground_indices])
+
+    def getNonground(self) -> _np.ndarray:  # noqa: N802
+        return _np.array(self._points[self._need_result().nonground_indices])
+
+    def getGroundIndices(self) -> _np.ndarray:  # noqa: N802
+        return self._need_result().ground_indices.astype(_np.int32)
+
+    def getNongroundIndices(self) -> _np.ndarray:  # noqa: N802
+        return self._need_result().nonground_indices.astype(_np.int32)

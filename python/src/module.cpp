@@ -1,0 +1,409 @@
+// plane_ground._plane_ground: the nanobind module under the Python package (python/plane_ground).
+// It binds plane_ground::core (the method and the GPF baselines' core, on a view of the caller's
+// points) and the PCL-free scan readers and metrics; python/plane_ground/__init__.py adds the NumPy
+// conveniences (dtype, strides, structured arrays) on top. Every call that segments releases the
+// GIL, and a float32 array of x, y, z columns is read where it lies: no copy.
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <omp.h>
+
+#include <plane_ground/eval/metrics.h>
+#include <plane_ground/gpf_segmenter.h>
+#include <plane_ground/ground_segmenter.h>
+#include <plane_ground/io/scans.h>
+
+#include "core/core_support.h"  // detail::resolve_thread_count
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace plane_ground::python {
+namespace {
+
+// Rows of x, y, z (float32, the first three columns, consecutive), any row stride: what a
+// PointView reads without a copy. The Python layer hands every other layout over as a copy.
+using PointArray = nb::ndarray<const float, nb::ndim<2>, nb::device::cpu>;
+
+PointView view_of(const PointArray& points) {
+  if (points.shape(1) < 3)
+    throw std::invalid_argument("points: need at least 3 columns (x, y, z), got " +
+                                std::to_string(points.shape(1)));
+  if (points.shape(0) > 0 && points.stride(1) != 1)
+    throw std::invalid_argument("points: x, y, z must be consecutive float32 values in a row");
+  if (points.shape(0) > 1 && points.stride(0) <= 0)
+    throw std::invalid_argument("points: rows must run forwards in memory");
+  const auto stride_bytes =
+      static_cast<std::size_t>(points.shape(0) > 1 ? points.stride(0) : 3) * sizeof(float);
+  return PointView(points.data(), points.shape(0), stride_bytes);
+}
+
+// A NumPy array that owns a copy of `values` (shape `shape`).
+template <typename T>
+nb::ndarray<nb::numpy, T> numpy_copy(const T* values, std::size_t count,
+                                     std::initializer_list<std::size_t> shape) {
+  auto* owned = new T[count > 0 ? count : 1];
+  if (count > 0) std::memcpy(owned, values, count * sizeof(T));
+  nb::capsule free_when_done(owned, [](void* p) noexcept { delete[] static_cast<T*>(p); });
+  return nb::ndarray<nb::numpy, T>(owned, shape, free_when_done);
+}
+
+// One scan's result as NumPy arrays (copies: the segmenter reuses its buffers) and the diagnosis,
+// by name: python/plane_ground/__init__.py's Result reads them.
+nb::dict to_python(const SegmentationResult& r) {
+  nb::dict out;
+  out["labels"] = numpy_copy(r.ground.data(), r.ground.size(), {r.ground.size()});
+  const std::size_t k = r.planes.size();
+  std::vector<float> normals(3 * k), offsets(k), centroids(3 * k);
+  std::vector<std::uint8_t> status(k);
+  std::vector<std::uint32_t> fit(k), area(k);
+  for (std::size_t a = 0; a < k; ++a) {
+    const Plane& p = r.planes[a];
+    for (int c = 0; c < 3; ++c)
+      normals[3 * a + c] = p.normal[c], centroids[3 * a + c] = p.centroid[c];
+    offsets[a] = p.d;
+    status[a] = static_cast<std::uint8_t>(p.status);
+    fit[a] = p.fit_point_count, area[a] = p.area_point_count;
+  }
+  out["normals"] = numpy_copy(normals.data(), normals.size(), {k, 3});
+  out["offsets"] = numpy_copy(offsets.data(), k, {k});
+  out["centroids"] = numpy_copy(centroids.data(), centroids.size(), {k, 3});
+  out["status"] = numpy_copy(status.data(), k, {k});
+  out["fit_point_counts"] = numpy_copy(fit.data(), k, {k});
+  out["area_point_counts"] = numpy_copy(area.data(), k, {k});
+  out["diagnosis"] = r.diagnosis;
+  out["step_ms"] = r.step_ms;
+  out["beam_spacing_deg"] = r.beam_spacing_deg;
+  return out;
+}
+
+// The method with its buffers: kept across calls, a scan of the same size allocates nothing.
+class PySegmenter {
+ public:
+  explicit PySegmenter(const PlaneFitParams& params) : segmenter_(params) {}
+  const PlaneFitParams& params() const { return segmenter_.params(); }
+  void set_params(const PlaneFitParams& params) { segmenter_.setParams(params); }
+
+  nb::dict segment(const PointArray& points) {
+    const PointView view = view_of(points);
+    double core_ms;
+    {
+      nb::gil_scoped_release release;
+      const auto start = std::chrono::steady_clock::now();
+      segmenter_.segment(view, IndexSpan{});
+      core_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
+    }
+    nb::dict out = to_python(segmenter_.result());
+    out["core_ms"] = core_ms;
+    return out;
+  }
+
+ private:
+  GroundSegmenter segmenter_;
+};
+
+// GPF / R-GPF on the same terms.
+class PyGpfSegmenter {
+ public:
+  explicit PyGpfSegmenter(const GpfParams& params) : params_(params) { params_.validate(); }
+  const GpfParams& params() const { return params_; }
+  void set_params(const GpfParams& params) {
+    params.validate();
+    params_ = params;
+  }
+  nb::dict segment(const PointArray& points) {
+    const PointView view = view_of(points);
+    {
+      nb::gil_scoped_release release;
+      segment_ground_gpf(view, IndexSpan{}, params_, workspace_, result_);
+    }
+    return to_python(result_);
+  }
+
+ private:
+  GpfParams params_;
+  GpfWorkspace workspace_;
+  SegmentationResult result_;
+};
+
+// Scans segmented side by side on up to `threads` threads (0: every core), each scan on one
+// thread with its own buffers: the labels are those of one scan at a time.
+std::vector<nb::dict> segment_many(const PlaneFitParams& params,
+                                   const std::vector<PointArray>& scans, int threads) {
+  params.validate();
+  std::vector<PointView> views;
+  views.reserve(scans.size());
+  for (const PointArray& scan : scans) views.push_back(view_of(scan));
+  PlaneFitParams per_scan = params;
+  per_scan.num_threads = 1;
+  const int workers =
+      std::max(1, std::min<int>(detail::resolve_thread_count(threads),
+                                static_cast<int>(std::max<std::size_t>(1, scans.size()))));
+  std::vector<SegmentationResult> results(scans.size());
+  std::vector<std::string> errors(scans.size());
+  {
+    nb::gil_scoped_release release;
+    std::vector<Workspace> workspaces(static_cast<std::size_t>(workers));
+#pragma omp parallel for num_threads(workers) schedule(dynamic, 1)
+    for (std::int64_t s = 0; s < static_cast<std::int64_t>(scans.size()); ++s) {
+      try {
+        segment_ground(views[s], IndexSpan{}, per_scan, workspaces[omp_get_thread_num()],
+                       results[s]);
+      } catch (const std::exception& e) {
+        errors[s] = e.what();
+      }
+    }
+  }
+  for (std::size_t s = 0; s < errors.size(); ++s)
+    if (!errors[s].empty())
+      throw std::runtime_error("scan " + std::to_string(s) + ": " + errors[s]);
+  std::vector<nb::dict> out;
+  out.reserve(results.size());
+  for (const SegmentationResult& r : results) out.push_back(to_python(r));
+  return out;
+}
+
+// Precision, recall, F1 and accuracy of one frame under a rule (the C++ metrics).
+nb::dict score(const PointArray& points,
+               nb::ndarray<const std::uint8_t, nb::ndim<1>, nb::c_contig> predicted,
+               nb::ndarray<const std::uint32_t, nb::ndim<1>, nb::c_contig> labels,
+               const std::string& preset, const std::string& rule, float sensor_height_m) {
+  const PointView view = view_of(points);
+  if (predicted.shape(0) != view.size() || labels.shape(0) != view.size())
+    throw std::invalid_argument(
+        "score: points, predictions and labels differ in length (" + std::to_string(view.size()) +
+        ", " + std::to_string(predicted.shape(0)) + ", " + std::to_string(labels.shape(0)) + ")");
+  const std::vector<std::uint8_t> pred(predicted.data(), predicted.data() + predicted.shape(0));
+  const std::vector<std::uint32_t> truth(labels.data(), labels.data() + labels.shape(0));
+  const eval::Confusion c = eval::score_frame(view, pred, truth, eval::parse_label_preset(preset),
+                                              eval::parse_rule(rule), sensor_height_m);
+  nb::dict out;
+  out["precision"] = c.precision(), out["recall"] = c.recall(), out["f1"] = c.f1();
+  out["accuracy"] = c.accuracy();
+  out["true_positive"] = c.true_positive, out["false_positive"] = c.false_positive;
+  out["true_negative"] = c.true_negative, out["false_negative"] = c.false_negative;
+  return out;
+}
+
+}  // namespace
+}  // namespace plane_ground::python
+
+NB_MODULE(_plane_ground, m) {
+  using namespace plane_ground;
+  using namespace plane_ground::python;
+  m.doc() = "plane_ground's C++ core (plane_ground::core). Use the package plane_ground.";
+
+  nb::enum_<MountEstimation>(m, "MountEstimation",
+                             "How the mount (ground height and tilt) is found")
+      .value("ESTIMATE", MountEstimation::kEstimate,
+             "estimated from every scan; overrides the configuration where the scan contradicts it")
+      .value("FIXED", MountEstimation::kFixed, "sensor_height_m and sensor_pose taken as true");
+  nb::enum_<AreaStatus>(m, "AreaStatus", "What happened to an area")
+      .value("EMPTY", AreaStatus::kEmpty)
+      .value("FITTED", AreaStatus::kFitted)
+      .value("BORROWED", AreaStatus::kBorrowed)
+      .value("REJECTED_NORMAL", AreaStatus::kRejectedNormal)
+      .value("REJECTED_HEIGHT", AreaStatus::kRejectedHeight);
+
+  nb::class_<Zone>(m, "Zone", "One zone of the area layout: rings x sectors out to outer_radius_m")
+      .def(nb::init<>())
+      .def(
+          "__init__",
+          [](Zone* z, float outer_radius_m, std::uint32_t rings, std::uint32_t sectors) {
+            new (z) Zone{outer_radius_m, rings, sectors};
+          },
+          "outer_radius_m"_a, "rings"_a, "sectors"_a)
+      .def_rw("outer_radius_m", &Zone::outer_radius_m, "outer edge of the zone (m)")
+      .def_rw("rings", &Zone::rings, "rings in the zone (>= 1)")
+      .def_rw("sectors", &Zone::sectors, "sectors per ring (>= 1)");
+  nb::class_<AreaLayout>(m, "AreaLayout", "Concentric zones of rings and sectors")
+      .def(nb::init<>())
+      .def_rw("min_range_m", &AreaLayout::min_range_m, "inner edge of the first zone (m)")
+      .def_rw("zones", &AreaLayout::zones, "the zones, innermost first")
+      .def("max_range_m", &AreaLayout::max_range_m, "outer radius of the last zone (m)")
+      .def("validate", [](const AreaLayout& l) { l.validate(); });
+  nb::class_<SensorPose>(m, "SensorPose", "The sensor's pose in the cloud's frame")
+      .def(nb::init<>())
+      .def_rw("x_m", &SensorPose::x_m, "sensor origin x in the cloud's frame (m)")
+      .def_rw("y_m", &SensorPose::y_m, "sensor origin y in the cloud's frame (m)")
+      .def_rw("z_m", &SensorPose::z_m, "sensor origin z in the cloud's frame (m)")
+      .def_rw("roll_deg", &SensorPose::roll_deg, "rotation about the cloud's x axis (degrees)")
+      .def_rw("pitch_deg", &SensorPose::pitch_deg, "rotation about the cloud's y axis (degrees)")
+      .def_rw("yaw_deg", &SensorPose::yaw_deg, "rotation about the cloud's z axis (degrees)");
+
+  nb::class_<PlaneFitParams> params(m, "PlaneFitParams",
+                                    "Every parameter of the method, under its C++ name. Lengths in "
+                                    "metres, angles in degrees, in the sensor frame (z up).");
+  params.def(nb::init<>())
+      .def("validate", &PlaneFitParams::validate,
+           "Raises ValueError naming the first field out of range")
+      .def("effective_layout", &PlaneFitParams::effective_layout)
+      .def_rw("sensor_height_m", &PlaneFitParams::sensor_height_m,
+              "sensor origin's height above the ground under it (m); the prior of the first ring")
+      .def_rw("sensor_pose", &PlaneFitParams::sensor_pose, "the sensor's pose in the cloud's frame")
+      .def_rw("mount_estimation", &PlaneFitParams::mount_estimation, "ESTIMATE or FIXED")
+      .def_rw("mount_height_tolerance_m", &PlaneFitParams::mount_height_tolerance_m,
+              "the estimate replaces sensor_height_m when further than this from it (m)")
+      .def_rw("mount_level_tilt_deg", &PlaneFitParams::mount_level_tilt_deg,
+              "the scan is levelled when its ground tilts more than this (degrees)")
+      .def_rw("layout", &PlaneFitParams::layout, "the area layout")
+      .def_rw("enable_area_division", &PlaneFitParams::enable_area_division,
+              "step 1: areas (False: one plane for the scan)")
+      .def_rw("enable_fitting_point_screening", &PlaneFitParams::enable_fitting_point_screening,
+              "step 2: screen fitting points by height and the ground already found")
+      .def_rw("enable_normal_screening", &PlaneFitParams::enable_normal_screening,
+              "step 4: reject planes by normal and height step")
+      .def_rw("lowest_point_count", &PlaneFitParams::lowest_point_count,
+              "points averaged for an area's lowest-point height")
+      .def_rw("seed_height_margin_m", &PlaneFitParams::seed_height_margin_m,
+              "seeds lie under the lowest-point height plus this (m)")
+      .def_rw("prediction_margin_m", &PlaneFitParams::prediction_margin_m,
+              "candidates lie at most this above the neighbour's plane (m)")
+      .def_rw("reflection_depth_m", &PlaneFitParams::reflection_depth_m,
+              "candidates lie at most this below the neighbour's plane (m)")
+      .def_rw("min_fit_points", &PlaneFitParams::min_fit_points,
+              "fewer fitting points: the area borrows its neighbour's plane")
+      .def_rw("min_fit_spread_m", &PlaneFitParams::min_fit_spread_m,
+              "a fit narrower than this keeps the neighbour's normal (m)")
+      .def_rw("fit_iterations", &PlaneFitParams::fit_iterations, "plane fits per area (>= 1)")
+      .def_rw("max_normal_angle_deg", &PlaneFitParams::max_normal_angle_deg,
+              "steepest plane accepted, from the reference normal (degrees)")
+      .def_rw("estimate_reference_normal", &PlaneFitParams::estimate_reference_normal,
+              "reference normal from the first ring's ground (False: +z)")
+      .def_rw("max_height_step_m", &PlaneFitParams::max_height_step_m,
+              "highest step up from the neighbour's prediction (m)")
+      .def_rw("distance_threshold_m", &PlaneFitParams::distance_threshold_m,
+              "ground: at most this above the plane (m)")
+      .def_rw("max_depth_below_m", &PlaneFitParams::max_depth_below_m,
+              "ground: at most this below the plane (m)")
+      .def_rw("enable_column_check", &PlaneFitParams::enable_column_check,
+              "step 5: not ground at the foot of a vertical structure")
+      .def_rw("column_azimuth_deg", &PlaneFitParams::column_azimuth_deg,
+              "column width in azimuth (degrees)")
+      .def_rw("column_radial_m", &PlaneFitParams::column_radial_m, "column depth in range (m)")
+      .def_rw("column_gap_m", &PlaneFitParams::column_gap_m,
+              "smallest gap to the next return above for ground (m)")
+      .def_rw("column_gap_beams", &PlaneFitParams::column_gap_beams,
+              "the gap grows as range x this many beam spacings")
+      .def_rw("beam_spacing_deg", &PlaneFitParams::beam_spacing_deg,
+              "vertical beam spacing (degrees; 0: estimated per scan)")
+      .def_rw("column_cap_m", &PlaneFitParams::column_cap_m,
+              "returns higher than this above the plane are not looked at (m)")
+      .def_rw("enable_slope_following", &PlaneFitParams::enable_slope_following,
+              "follow ground rising or falling away from its area's plane")
+      .def_rw("max_slope_deg", &PlaneFitParams::max_slope_deg, "steepest slope followed (degrees)")
+      .def_rw("classify_out_of_range", &PlaneFitParams::classify_out_of_range,
+              "classify points outside the layout's range against the nearest ring")
+      .def_rw("num_threads", &PlaneFitParams::num_threads, "OpenMP threads (0: every core)");
+
+  nb::class_<GpfParams>(m, "GpfParams", "GPF (Zermas et al. 2017) and R-GPF (regionwise=True)")
+      .def(nb::init<>())
+      .def("validate", &GpfParams::validate)
+      .def_rw("sensor_height_m", &GpfParams::sensor_height_m, "sensor height (m): reflections")
+      .def_rw("lowest_point_count", &GpfParams::lowest_point_count,
+              "points averaged for the lowest-point representative")
+      .def_rw("seed_height_margin_m", &GpfParams::seed_height_margin_m,
+              "seeds lie under the representative plus this (m)")
+      .def_rw("distance_threshold_m", &GpfParams::distance_threshold_m,
+              "ground: within this of the plane (m)")
+      .def_rw("iterations", &GpfParams::iterations, "plane fits per region (>= 1)")
+      .def_rw("segments_along_x", &GpfParams::segments_along_x, "GPF's segments along x")
+      .def_rw("regionwise", &GpfParams::regionwise, "True: R-GPF, GPF per area of layout")
+      .def_rw("layout", &GpfParams::layout, "R-GPF's areas")
+      .def_rw("num_threads", &GpfParams::num_threads, "OpenMP threads (0: every core)");
+
+  nb::class_<ScanDiagnosis>(m, "ScanDiagnosis", "What a segmentation found about its scan")
+      .def_ro("fitted_areas", &ScanDiagnosis::fitted_areas)
+      .def_ro("borrowed_areas", &ScanDiagnosis::borrowed_areas)
+      .def_ro("rejected_areas", &ScanDiagnosis::rejected_areas)
+      .def_ro("empty_areas", &ScanDiagnosis::empty_areas)
+      .def_ro("estimate_found", &ScanDiagnosis::estimate_found,
+              "the mount estimate found a ground plane")
+      .def_ro("configured_height_m", &ScanDiagnosis::configured_height_m, "sensor_height_m (m)")
+      .def_ro("estimated_height_m", &ScanDiagnosis::estimated_height_m,
+              "the ground's height under the sensor, from the scan (m; NaN: none found)")
+      .def_ro("used_height_m", &ScanDiagnosis::used_height_m, "the height used (m)")
+      .def_ro("height_overridden", &ScanDiagnosis::height_overridden)
+      .def_ro("estimated_tilt_deg", &ScanDiagnosis::estimated_tilt_deg,
+              "ground normal vs the sensor's z axis (degrees; NaN: none found)")
+      .def_prop_ro(
+          "estimated_up",
+          [](const ScanDiagnosis& d) {
+            return std::vector<float>{d.estimated_up.x(), d.estimated_up.y(), d.estimated_up.z()};
+          },
+          "the ground's unit normal in the sensor frame")
+      .def_ro("levelled", &ScanDiagnosis::levelled)
+      .def_ro("upside_down", &ScanDiagnosis::upside_down)
+      .def_ro("beam_spacing_deg", &ScanDiagnosis::beam_spacing_deg, "beam spacing used (degrees)")
+      .def_ro("finite_count", &ScanDiagnosis::finite_count)
+      .def_ro("ground_count", &ScanDiagnosis::ground_count)
+      .def_ro("ground_fraction", &ScanDiagnosis::ground_fraction)
+      .def_ro("warnings", &ScanDiagnosis::warnings, "bit set of warnings (see warning_names)")
+      .def_prop_ro("warning_names",
+                   [](const ScanDiagnosis& d) {
+                     std::vector<std::string> names;
+                     const char* kNames[] = {"no_ground", "height_far_from_configured",
+                                             "most_areas_borrowed", "tilt_beyond_screening",
+                                             "no_ground_plane_found"};
+                     for (std::size_t k = 0; k < kScanWarningKinds; ++k)
+                       if (d.warnings & (1u << k)) names.emplace_back(kNames[k]);
+                     return names;
+                   })
+      .def("ok", &ScanDiagnosis::ok, "no warning");
+
+  nb::class_<SegmentationResult::StepTimes>(m, "StepTimes", "Wall time of each step (ms)")
+      .def_ro("mount_ms", &SegmentationResult::StepTimes::mount_ms)
+      .def_ro("sample_ms", &SegmentationResult::StepTimes::sample_ms)
+      .def_ro("areas_ms", &SegmentationResult::StepTimes::areas_ms)
+      .def_ro("sort_ms", &SegmentationResult::StepTimes::sort_ms)
+      .def_ro("beam_ms", &SegmentationResult::StepTimes::beam_ms)
+      .def_ro("prior_ms", &SegmentationResult::StepTimes::prior_ms)
+      .def_ro("fits_ms", &SegmentationResult::StepTimes::fits_ms)
+      .def_prop_ro("total_ms", [](const SegmentationResult::StepTimes& t) {
+        return t.mount_ms + t.sample_ms + t.areas_ms + t.sort_ms + t.beam_ms + t.prior_ms +
+               t.fits_ms;
+      });
+
+  nb::class_<PySegmenter>(m, "_GroundSegmenter")
+      .def(nb::init<const PlaneFitParams&>(), "params"_a)
+      .def_prop_rw("params", &PySegmenter::params, &PySegmenter::set_params)
+      .def("segment", &PySegmenter::segment, "points"_a,
+           "float32 rows of x, y, z (m), consecutive within a row; any row stride");
+  nb::class_<PyGpfSegmenter>(m, "_GpfSegmenter")
+      .def(nb::init<const GpfParams&>(), "params"_a)
+      .def_prop_rw("params", &PyGpfSegmenter::params, &PyGpfSegmenter::set_params)
+      .def("segment", &PyGpfSegmenter::segment, "points"_a);
+  m.def("_segment_many", &segment_many, "params"_a, "scans"_a, "threads"_a);
+  m.def("_score", &score, "points"_a, "predicted"_a, "labels"_a, "preset"_a, "rule"_a,
+        "sensor_height_m"_a);
+  m.def(
+      "read_kitti_bin",
+      [](const std::string& path) {
+        const io::KittiScan scan = io::read_kitti_bin(path);
+        return numpy_copy(scan.xyzi.data(), scan.xyzi.size(), {scan.size(), 4});
+      },
+      "path"_a, "A KITTI .bin scan: float32 x, y, z (m), intensity per row (N x 4)");
+  m.def(
+      "read_labels",
+      [](const std::string& path, const std::string& format) {
+        if (format != "uint32" && format != "uint8")
+          throw std::invalid_argument("read_labels: format must be 'uint32' or 'uint8', not '" +
+                                      format + "'");
+        const std::vector<std::uint32_t> labels = io::read_labels(
+            path, format == "uint8" ? io::LabelFormat::kUint8 : io::LabelFormat::kUint32);
+        return numpy_copy(labels.data(), labels.size(), {labels.size()});
+      },
+      "path"_a, "format"_a = "uint32",
+      "A label file's semantic class per point (uint32 with instance bits stripped, or uint8)");
+}
