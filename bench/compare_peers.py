@@ -118,7 +118,7 @@ README_TOLERANCE = 0.005
 # shows the threshold at this height too, so that the difference is explained, not just flagged.
 PATCHWORK_DEFAULT_HEIGHT_M = 1.723
 
-PEERS = ("patchworkpp", "patchwork", "linefit")
+PEERS = ("patchworkpp", "patchwork", "linefit", "planefit_py")
 LABEL = {
     "planefit": "planefit",
     "planefit_t2": "planefit 2t",
@@ -131,8 +131,13 @@ LABEL = {
     "patchwork": "PatchWork",
     "linefit": "linefit",
     "height": "height thr.",
+    "planefit_py": "planefit py",
 }
-PIP_PACKAGE = {"patchworkpp": "pypatchworkpp", "patchwork": "pypatchworkpp", "linefit": "linefit"}
+PIP_PACKAGE = {"patchworkpp": "pypatchworkpp", "patchwork": "pypatchworkpp", "linefit": "linefit",
+               "planefit_py": "plane_ground"}
+# planefit through its own Python package (pip install of this repository), timed in the worker
+# beside pypatchworkpp: Python against Python, in one process.
+REPOSITORY = Path(__file__).resolve().parents[1]
 
 # Single thread where the peer allows it; set before the worker imports numpy.
 SINGLE_THREAD_ENV = {
@@ -414,7 +419,7 @@ def run_worker(args):
     try:
         from importlib.metadata import version
 
-        for package in ("numpy", "pypatchworkpp", "linefit"):
+        for package in ("numpy", "pypatchworkpp", "linefit", "plane_ground"):
             try:
                 out["versions"][package] = version(package)
             except Exception:  # not installed: reported by the caller
@@ -452,6 +457,14 @@ def run_worker(args):
             segmenters["linefit"] = linefit_bind.ground_seg()
         except ImportError as e:
             out["errors"]["linefit"] = f"cannot import linefit: {e}"
+
+    if "planefit_py" in wanted:
+        try:
+            import plane_ground
+
+            segmenters["planefit_py"] = plane_ground.GroundSegmenter(sensor_height_m=height)
+        except ImportError as e:
+            out["errors"]["planefit_py"] = f"cannot import plane_ground: {e}"
 
     frames = read_frames(np, seq_dir, preset)
     threshold = np.float32(-(height - HEIGHT_THRESHOLD_MARGIN_M))
@@ -494,6 +507,13 @@ def run_worker(args):
                     result = seg.run(xyz_d)
                     elapsed = clock() - start
                     predicted[:] = np.asarray(result, dtype=bool)
+                elif name == "planefit_py":
+                    # The (N, 4) float32 scan as read, x, y, z read in place.
+                    seg = segmenters[name]
+                    start = clock()
+                    result = seg.segment(xyzi)
+                    elapsed = clock() - start
+                    predicted[:] = result.labels.astype(bool)
                 else:  # height threshold
                     z = xyzi[:, 2]
                     start = clock()
@@ -641,6 +661,14 @@ def ensure_venv(venv, requirements):
                 "python3-venv, as scripts/install_deps.sh does)"
             )
     missing = {}
+    # This repository's Python package, for planefit timed the way the peers are.
+    r = subprocess.run([str(python), "-m", "pip", "install", "--disable-pip-version-check", "-q",
+                        str(REPOSITORY)], capture_output=True, text=True)
+    if r.returncode != 0:
+        tail = (r.stderr or r.stdout).strip().splitlines()[-3:]
+        missing["plane_ground"] = " / ".join(tail) or f"pip exit status {r.returncode}"
+        print(f"warning: pip install {REPOSITORY} failed: {missing['plane_ground']}",
+              file=sys.stderr)
     for req in pinned_requirements(requirements):
         r = subprocess.run(
             [str(python), "-m", "pip", "install", "--disable-pip-version-check", "-q", req],
@@ -776,8 +804,11 @@ def print_report(report):
             for t in report["threads"][1:]
             if f"speed_ratio_patchworkpp_over_planefit_t{t}" in seq
         )
+        python_ratio = seq.get("speed_ratio_patchworkpp_over_planefit_python")
+        python_text = (f"; in one Python process, Patchwork++ / planefit py = {python_ratio:.2f}x"
+                       if python_ratio else "")
         print(
-            f"{'':<22} Patchwork++ ms / planefit ms = {ratio_text}{own_text}{extra}; "
+            f"{'':<22} Patchwork++ ms / planefit ms = {ratio_text}{own_text}{extra}{python_text}; "
             f"{pts:,.0f} points/scan, sensor height {seq['sensor_height_m']} m"
         )
         print()
@@ -1016,6 +1047,10 @@ def drive(args):
             if pft and pp and "error" not in pft and "error" not in pp and pft["ms_per_frame"] > 0:
                 seq[f"speed_ratio_patchworkpp_over_planefit_t{t}"] = (
                     pp["ms_per_frame"] / pft["ms_per_frame"])
+        py = seq["methods"].get("planefit_py")
+        if py and pp and "error" not in py and "error" not in pp and py["ms_per_frame"] > 0:
+            seq["speed_ratio_patchworkpp_over_planefit_python"] = (
+                pp["ms_per_frame"] / py["ms_per_frame"])
         if pf and pp and "error" not in pf and "error" not in pp and pf["ms_per_frame"] > 0:
             seq["speed_ratio_patchworkpp_over_planefit"] = pp["ms_per_frame"] / pf["ms_per_frame"]
             if "self_reported_ms_per_frame" in pp:

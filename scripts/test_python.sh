@@ -11,7 +11,7 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 "$venv/bin/python" -m pip install -q --upgrade pip
 "$venv/bin/python" -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" "numpy>=1.21" \
-  "pyyaml>=5.4" "pytest>=7"
+  "pyyaml>=5.4" "pytest>=7" "rosbags>=0.10" "dask[distributed]"
 # Without build isolation: the build uses the environment's scikit-build-core and nanobind above.
 "$venv/bin/python" -m pip install -q --no-build-isolation .
 PLANE_GROUND_BUILD_DIR="$PWD/build" "$venv/bin/python" -m pytest -q python/tests
