@@ -6,11 +6,12 @@ execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                 OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
 find_package(nanobind CONFIG REQUIRED)
 
-# The scan and label readers and the metrics are PCL-free sources of the io and eval layers: the
-# module compiles them in rather than linking those layers (which need PCL).
+# The scan, label and .pcd readers and the metrics are PCL-free sources of the io and eval layers:
+# the module compiles them in rather than linking those layers (which need PCL).
 nanobind_add_module(_plane_ground NB_STATIC
   src/module.cpp
   ${PROJECT_SOURCE_DIR}/src/io/scans.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/pcd_reader.cpp
   ${PROJECT_SOURCE_DIR}/src/eval/metrics.cpp)
 target_link_libraries(_plane_ground PRIVATE plane_ground_core)
 target_include_directories(_plane_ground PRIVATE ${PROJECT_SOURCE_DIR}/src)

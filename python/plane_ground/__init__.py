@@ -53,6 +53,7 @@ __all__ = [
     "from_yaml",
     "read_kitti_bin",
     "read_labels",
+    "read_pcd",
     "score",
     "segment",
     "segment_many",
@@ -105,6 +106,31 @@ def _structured_points(array: _np.ndarray) -> _np.ndarray:
             array["x"], shape=(array.shape[0], 3), strides=(array.strides[0], 4), writeable=False
         )
     return _np.stack([array[axis] for axis in ("x", "y", "z")], axis=1).astype(_np.float32)
+
+
+_PCD_TYPES = {1: "i1", 2: "u1", 3: "<i2", 4: "<u2", 5: "<i4", 6: "<u4", 7: "<f4", 8: "<f8",
+              9: "<i8", 10: "<u8"}
+
+
+def read_pcd(path: str, with_viewpoint: bool = False):
+    """A .pcd file (ascii, binary or binary_compressed) through the library's own checked reader:
+    a structured array of its points (every field by name, padding left out; height x width
+    points, row by row). With ``with_viewpoint``, also the file's VIEWPOINT as ``(origin (x, y, z)
+    in metres, orientation (w, x, y, z))``. Raises RuntimeError naming the file and the problem."""
+    cloud = _core._read_pcd(str(path))
+    names, formats, offsets = [], [], []
+    for name, offset, datatype, count in cloud["fields"]:
+        if name == "_":
+            continue
+        names.append(name)
+        formats.append((_PCD_TYPES[datatype], (count,)) if count > 1 else _PCD_TYPES[datatype])
+        offsets.append(offset)
+    dtype = _np.dtype({"names": names, "formats": formats, "offsets": offsets,
+                       "itemsize": max(cloud["point_step"], 1)})
+    points = cloud["data"].view(dtype) if cloud["point_step"] else _np.zeros(0, dtype)
+    if with_viewpoint:
+        return points, (cloud["origin"], cloud["orientation"])
+    return points
 
 
 class Result:

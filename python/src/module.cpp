@@ -24,6 +24,7 @@
 #include <plane_ground/io/scans.h>
 
 #include "core/core_support.h"  // detail::resolve_thread_count
+#include "io/pcd_format.h"      // the library's own .pcd reader, PCL-free
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -394,6 +395,26 @@ NB_MODULE(_plane_ground, m) {
         return numpy_copy(scan.xyzi.data(), scan.xyzi.size(), {scan.size(), 4});
       },
       "path"_a, "A KITTI .bin scan: float32 x, y, z (m), intensity per row (N x 4)");
+  m.def(
+      "_read_pcd",
+      [](const std::string& path) {
+        io::pcd::Viewpoint viewpoint;
+        const io::pcd::Cloud cloud = io::pcd::read_pcd_file(path, viewpoint);
+        nb::list fields;
+        for (const io::pcd::Field& f : cloud.fields)
+          fields.append(nb::make_tuple(f.name, f.offset, f.datatype, f.count));
+        nb::dict out;
+        out["data"] = numpy_copy(cloud.data.data(), cloud.data.size(), {cloud.data.size()});
+        out["fields"] = fields;
+        out["width"] = cloud.width, out["height"] = cloud.height;
+        out["point_step"] = cloud.point_step, out["is_dense"] = cloud.is_dense;
+        const Eigen::Quaternionf& q = viewpoint.orientation;
+        out["origin"] =
+            nb::make_tuple(viewpoint.origin.x(), viewpoint.origin.y(), viewpoint.origin.z());
+        out["orientation"] = nb::make_tuple(q.w(), q.x(), q.y(), q.z());
+        return out;
+      },
+      "path"_a);
   m.def(
       "read_labels",
       [](const std::string& path, const std::string& format) {

@@ -189,3 +189,48 @@ def test_the_module_links_no_pcl():
         pytest.skip("ldd is Linux's")
     linked = subprocess.run(["ldd", lib], check=True, capture_output=True, text=True).stdout
     assert "pcl" not in linked.lower() and "vtk" not in linked.lower() and "yaml" not in linked
+
+
+def write_pcd(path, points, encoding="binary", viewpoint="0 0 0 1 0 0 0"):
+    """A .pcd of x, y, z float32 and a uint8 ring, with a padding field between them."""
+    n = points.shape[0]
+    header = ("VERSION 0.7\nFIELDS x y z _ ring\nSIZE 4 4 4 1 1\nTYPE F F F U U\nCOUNT 1 1 1 3 1\n"
+              f"WIDTH {n}\nHEIGHT 1\nVIEWPOINT {viewpoint}\nPOINTS {n}\nDATA {encoding}\n")
+    record = np.zeros(n, dtype=[("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("_", "u1", (3,)),
+                                ("ring", "u1")])
+    for k, axis in enumerate("xyz"):
+        record[axis] = points[:, k]
+    record["ring"] = np.arange(n) % 64
+    with open(path, "wb") as file:
+        file.write(header.encode("ascii"))
+        if encoding == "binary":
+            file.write(record.tobytes())
+        else:
+            for row in record:
+                xyz = " ".join(repr(float(row[axis])) for axis in "xyz")
+                file.write(f"{xyz} 0 0 0 {row['ring']}\n".encode("ascii"))
+
+
+def test_read_pcd_with_the_library_reader(street, tmp_path):
+    for encoding in ("binary", "ascii"):
+        path = tmp_path / f"{encoding}.pcd"
+        write_pcd(path, street[:500], encoding, viewpoint="1 2 3 1 0 0 0")
+        points, (origin, orientation) = pg.read_pcd(str(path), with_viewpoint=True)
+        assert points.dtype.names == ("x", "y", "z", "ring") and points.shape == (500,)
+        np.testing.assert_array_equal(np.stack([points[a] for a in "xyz"], axis=1), street[:500])
+        np.testing.assert_array_equal(points["ring"], np.arange(500) % 64)
+        assert origin == (1.0, 2.0, 3.0) and orientation == (1.0, 0.0, 0.0, 0.0)
+        np.testing.assert_array_equal(pg.segment(points).labels, pg.segment(street[:500]).labels)
+    truncated = tmp_path / "truncated.pcd"
+    truncated.write_bytes((tmp_path / "binary.pcd").read_bytes()[:-100])
+    with pytest.raises(RuntimeError, match="truncated.pcd: truncated"):
+        pg.read_pcd(str(truncated))
+
+
+def test_read_pcd_of_a_dev_scan_matches_its_bin(scans):
+    pcd = scans[0][0].parents[3] / "pcd" / "kitti00_000000.pcd"
+    if not pcd.exists():
+        pytest.skip(f"SKIPPED: {pcd} not found")
+    points = pg.read_pcd(str(pcd))
+    kitti = pg.read_kitti_bin(str(scans[0][0]))
+    np.testing.assert_array_equal(np.stack([points[a] for a in "xyz"], axis=1), kitti[:, :3])

@@ -1,9 +1,9 @@
-// The library's own .pcd reader (src/io/pcd_reader.h says why and how it differs from PCL's).
+// The library's own .pcd reader (src/io/pcd_format.h says why and how it differs from PCL's).
 //
 // Order of work: the header (at most kMaxHeaderBytes) is parsed and checked completely; then the
 // number of points is bounded by what the rest of the file can hold, in 64-bit arithmetic with
 // overflow checks; only then is anything allocated from header numbers.
-#include "pcd_reader.h"
+#include "pcd_format.h"
 
 #include <algorithm>
 #include <charconv>
@@ -16,8 +16,6 @@
 #include <string_view>
 #include <system_error>
 #include <vector>
-
-#include <pcl/PCLPointField.h>
 
 namespace plane_ground::io::pcd {
 
@@ -34,7 +32,7 @@ constexpr std::uint64_t kLzfMaxExpansion = 88;
 enum class Encoding { kAscii, kBinary, kCompressed };
 
 struct Header {
-  std::vector<pcl::PCLPointField> fields;  // as PCL's reader sets them
+  std::vector<Field> fields;  // as PCL's reader sets them
   std::vector<std::uint32_t> element_sizes;
   std::vector<char> type_letters;  // I, U or F
   std::uint32_t width = 0;
@@ -49,7 +47,7 @@ struct Header {
   Viewpoint viewpoint;          // VIEWPOINT, the orientation normalized (PCL's defaults if none)
 };
 
-bool is_padding(const pcl::PCLPointField& f) {
+bool is_padding(const Field& f) {
   return f.name == "_";
 }
 
@@ -101,7 +99,7 @@ bool mul_overflows(std::uint64_t a, std::uint64_t b, std::uint64_t& product) {
 }
 
 std::uint8_t datatype_of(char type, std::uint64_t size) {
-  using F = pcl::PCLPointField;
+  using F = Field;
   switch (type) {
     case 'I':
       return size == 1 ? F::INT8 : size == 2 ? F::INT16 : size == 4 ? F::INT32 : F::INT64;
@@ -253,7 +251,7 @@ Header parse_header(const std::string& path, std::string_view text, std::uint64_
     if (types[i] == 'F' && sizes[i] != 4 && sizes[i] != 8)
       invalid(path, "field " + shown(names[i]) + " has TYPE F and SIZE " +
                         std::to_string(sizes[i]) + " (F takes 4 or 8)");
-    pcl::PCLPointField field;
+    Field field;
     field.name = std::string(names[i]);
     field.offset = static_cast<std::uint32_t>(offset);
     field.datatype = datatype_of(types[i], sizes[i]);
@@ -308,7 +306,7 @@ bool parse_value(std::string_view token, std::uint8_t datatype, std::uint8_t* ds
   // from_chars would give.
   const bool nan_token = token.size() == 3 && (token[0] | 0x20) == 'n' &&
                          (token[1] | 0x20) == 'a' && (token[2] | 0x20) == 'n';
-  using F = pcl::PCLPointField;
+  using F = Field;
   switch (datatype) {
     case F::INT8:
       return as(std::int8_t{0});
@@ -333,8 +331,7 @@ bool parse_value(std::string_view token, std::uint8_t datatype, std::uint8_t* ds
   }
 }
 
-void read_ascii(const std::string& path, const Header& h, std::string_view body,
-                pcl::PCLPointCloud2& cloud) {
+void read_ascii(const std::string& path, const Header& h, std::string_view body, Cloud& cloud) {
   std::vector<std::string_view> tokens;
   tokens.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(h.values, 4096)) + 1);
   std::size_t pos = 0, line_number = h.lines;
@@ -358,7 +355,7 @@ void read_ascii(const std::string& path, const Header& h, std::string_view body,
     std::uint8_t* dst = cloud.data.data() + point * h.point_step;
     std::size_t t = 0;
     for (std::size_t f = 0; f < h.fields.size(); ++f) {
-      const pcl::PCLPointField& field = h.fields[f];
+      const Field& field = h.fields[f];
       if (is_padding(field)) {  // padding values are skipped and stay zero, as in PCL's reader
         t += field.count;
         continue;
@@ -375,16 +372,16 @@ void read_ascii(const std::string& path, const Header& h, std::string_view body,
 }
 
 // PCL's is_dense: no NaN or infinite value in any floating-point field.
-bool all_finite(const pcl::PCLPointCloud2& cloud, const Header& h) {
+bool all_finite(const Cloud& cloud, const Header& h) {
   for (std::uint64_t i = 0; i < h.points; ++i) {
     const std::uint8_t* point = cloud.data.data() + i * h.point_step;
-    for (const pcl::PCLPointField& f : h.fields) {
+    for (const Field& f : h.fields) {
       for (std::uint32_t c = 0; c < f.count; ++c) {
-        if (f.datatype == pcl::PCLPointField::FLOAT32) {
+        if (f.datatype == Field::FLOAT32) {
           float v;
           std::memcpy(&v, point + f.offset + std::size_t{c} * sizeof(float), sizeof(float));
           if (!std::isfinite(v)) return false;
-        } else if (f.datatype == pcl::PCLPointField::FLOAT64) {
+        } else if (f.datatype == Field::FLOAT64) {
           double v;
           std::memcpy(&v, point + f.offset + std::size_t{c} * sizeof(double), sizeof(double));
           if (!std::isfinite(v)) return false;
@@ -455,12 +452,7 @@ std::string lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uin
   return {};
 }
 
-pcl::PCLPointCloud2 read_pcd(const std::string& path) {
-  Viewpoint ignored;
-  return read_pcd(path, ignored);
-}
-
-pcl::PCLPointCloud2 read_pcd(const std::string& path, Viewpoint& viewpoint) {
+Cloud read_pcd_file(const std::string& path, Viewpoint& viewpoint) {
   std::error_code ec;
   const std::uint64_t file_size = fs::file_size(path, ec);
   if (ec) throw std::runtime_error(path + ": cannot read its size (" + ec.message() + ")");
@@ -495,7 +487,7 @@ pcl::PCLPointCloud2 read_pcd(const std::string& path, Viewpoint& viewpoint) {
       break;
   }
 
-  pcl::PCLPointCloud2 cloud;
+  Cloud cloud;
   cloud.width = h.width;
   cloud.height = h.height;
   cloud.fields = h.fields;
@@ -543,7 +535,7 @@ pcl::PCLPointCloud2 read_pcd(const std::string& path, Viewpoint& viewpoint) {
     cloud.data.assign(static_cast<std::size_t>(out_bytes), 0);
     std::size_t plane = 0;
     for (std::size_t f = 0; f < h.fields.size(); ++f) {
-      const pcl::PCLPointField& field = h.fields[f];
+      const Field& field = h.fields[f];
       if (is_padding(field)) continue;
       const std::size_t size = std::size_t{h.element_sizes[f]} * field.count;
       for (std::uint64_t i = 0; i < h.points; ++i)

@@ -1,52 +1,57 @@
-// Internal: the library's own .pcd reader (read_cloud() uses it; not installed). PCL 1.13's
-// PCDReader trusts its header and corrupts memory on a lying one (fuzz_pcd); this reader checks
-// every header number, bounds every allocation by the size of the file, and returns the
-// pcl::PCLPointCloud2 PCL's reader returns for the same well-formed file.
+// Internal: the library's own .pcd reader (pcd_format.h) as PCL's types, for read_cloud() and the
+// tests that compare it with PCL's reader. Not installed.
 #pragma once
 
-#include <cstddef>
-#include <cstdint>
 #include <string>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
+#include <utility>
 
 #include <pcl/PCLPointCloud2.h>
 
+#include "pcd_format.h"
+
 namespace plane_ground::io::pcd {
 
-/// A file's VIEWPOINT (the sensor's pose in the cloud's frame), as PCL's reader returns it and as a
-/// pcl::PointCloud carries it: origin (tx, ty, tz, 0) and orientation (qw, qx, qy, qz), here
-/// normalized. PCL's defaults (0, the identity) when the file has no VIEWPOINT line.
-struct Viewpoint {
-  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
-  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
-};
+constexpr bool same_type(int ours, int pcls) {
+  return ours == pcls;
+}
+static_assert(same_type(Field::INT8, pcl::PCLPointField::INT8) &&
+                  same_type(Field::UINT8, pcl::PCLPointField::UINT8) &&
+                  same_type(Field::INT16, pcl::PCLPointField::INT16) &&
+                  same_type(Field::UINT16, pcl::PCLPointField::UINT16) &&
+                  same_type(Field::INT32, pcl::PCLPointField::INT32) &&
+                  same_type(Field::UINT32, pcl::PCLPointField::UINT32) &&
+                  same_type(Field::FLOAT32, pcl::PCLPointField::FLOAT32) &&
+                  same_type(Field::FLOAT64, pcl::PCLPointField::FLOAT64) &&
+                  same_type(Field::INT64, pcl::PCLPointField::INT64) &&
+                  same_type(Field::UINT64, pcl::PCLPointField::UINT64),
+              "pcd::Field's datatypes are PCL's");
 
-/// Reads a .pcd file: DATA ascii, binary or binary_compressed (PCD v0.7 header; VERSION and
-/// VIEWPOINT optional, COUNT defaults to 1, a missing WIDTH is POINTS with HEIGHT 1).
-///
-/// The result is what pcl::PCDReader::read() returns for the file: fields (padding fields named
-/// "_" included, as PCL keeps them), offsets, point_step, row_step, width, height, data. Where it
-/// differs: is_dense is false for any non-finite float value (PCL's ascii path counts only "nan");
-/// ascii 64-bit integers above 2^53 are exact (PCL's ascii path parses all but a file's first value
-/// with atof()); a binary_compressed file with "_" fields (which PCL's writer never produces)
-/// decodes with zeroed padding, point_step apart (PCL's reader misplaces such points and writes
-/// past its buffer).
-/// Stricter than PCL: any malformed number, a repeated or unknown header line, an ascii line with
-/// the wrong number of values, fewer points than promised or a corrupt LZF block is an error,
-/// where PCL guesses, skips or reads out of bounds.
-/// A VIEWPOINT's orientation is normalized (PCL keeps it as written); one of norm 0 is an error.
+/// read_pcd_file() as the pcl::PCLPointCloud2 pcl::PCDReader::read() returns for the same
+/// well-formed file, and the file's VIEWPOINT into `viewpoint`.
 /// @throws std::runtime_error whose one-line message starts with `path`
-pcl::PCLPointCloud2 read_pcd(const std::string& path);
+inline pcl::PCLPointCloud2 read_pcd(const std::string& path, Viewpoint& viewpoint) {
+  Cloud read = read_pcd_file(path, viewpoint);
+  pcl::PCLPointCloud2 cloud;
+  for (const Field& f : read.fields) {
+    pcl::PCLPointField field;
+    field.name = f.name;
+    field.offset = f.offset;
+    field.datatype = f.datatype;
+    field.count = f.count;
+    cloud.fields.push_back(field);
+  }
+  cloud.width = read.width, cloud.height = read.height;
+  cloud.point_step = read.point_step, cloud.row_step = read.row_step;
+  cloud.data = std::move(read.data);
+  cloud.is_bigendian = read.is_bigendian;
+  cloud.is_dense = read.is_dense;
+  return cloud;
+}
 
-/// The same, and the file's VIEWPOINT into `viewpoint`.
-pcl::PCLPointCloud2 read_pcd(const std::string& path, Viewpoint& viewpoint);
-
-/// LZF decompression (the format of liblzf and pcl::lzfDecompress) of `in` into exactly
-/// `out_size` bytes at `out`, every read and write bounds-checked.
-/// @return an empty string on success, else what is wrong with the stream (one line)
-std::string lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* out,
-                           std::size_t out_size);
+/// The same, the VIEWPOINT left out.
+inline pcl::PCLPointCloud2 read_pcd(const std::string& path) {
+  Viewpoint ignored;
+  return read_pcd(path, ignored);
+}
 
 }  // namespace plane_ground::io::pcd
