@@ -14,4 +14,16 @@ fi
   "pyyaml>=5.4" "pytest>=7" "rosbags>=0.10" "dask[distributed]"
 # Without build isolation: the build uses the environment's scikit-build-core and nanobind above.
 "$venv/bin/python" -m pip install -q --no-build-isolation .
+# `pip wheel .` too: the wheel holds the module and its type stubs.
+rm -rf build/python-wheel
+"$venv/bin/python" -m pip wheel -q --no-build-isolation --no-deps . -w build/python-wheel
+"$venv/bin/python" - <<'PY'
+import glob, sys, zipfile
+names = zipfile.ZipFile(glob.glob("build/python-wheel/plane_ground-*.whl")[0]).namelist()
+for wanted in ("plane_ground/_plane_ground.pyi", "plane_ground/py.typed", "plane_ground/bag.py"):
+    if wanted not in names:
+        sys.exit(f"the wheel lacks {wanted}")
+if not any(n.startswith("plane_ground/_plane_ground.") and n.endswith(".so") for n in names):
+    sys.exit("the wheel lacks the compiled module")
+PY
 PLANE_GROUND_BUILD_DIR="$PWD/build" "$venv/bin/python" -m pytest -q python/tests
