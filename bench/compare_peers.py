@@ -994,7 +994,9 @@ def drive(args):
                         rounds.setdefault((name, method), []).append({"error": err})
     report["load_end"] = load_average()
 
-    order = ["planefit"] + [f"planefit_t{t}" for t in thread_counts[1:]] + ["ransac", "gpf", "rgpf", "patchworkpp", "patchwork", "linefit", "height"]
+    order = (["planefit"] + [f"planefit_t{t}" for t in thread_counts[1:]]
+             + ["planefit_py", "ransac", "gpf", "rgpf", "patchworkpp", "patchwork", "linefit",
+                "height"])
     for name, seq_dir, preset in sequences:
         seq = {"name": name, "sensor_height_m": PRESETS[preset][0], "methods": {}}
         if name in alt_f1:

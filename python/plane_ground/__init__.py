@@ -145,17 +145,32 @@ class Result:
         core_ms: wall time of the C++ call alone (ms; GroundSegmenter only, else None).
     """
 
-    __slots__ = ("labels", "normals", "offsets", "centroids", "status", "fit_point_counts",
-                 "area_point_counts", "diagnosis", "step_ms", "beam_spacing_deg", "core_ms", "_ground",
-                 "_nonground")
+    __slots__ = ("labels", "diagnosis", "step_ms", "beam_spacing_deg", "core_ms", "_planes",
+                 "_arrays", "_ground", "_nonground")
 
-    def __init__(self, core_result):
-        for name in ("labels", "normals", "offsets", "centroids", "status", "fit_point_counts",
-                     "area_point_counts", "diagnosis", "step_ms", "beam_spacing_deg"):
-            setattr(self, name, core_result[name])
+    def __init__(self, core_result, labels=None):
+        self.labels = core_result["labels"] if labels is None else labels
+        self.diagnosis = core_result["diagnosis"]
+        self.step_ms = core_result["step_ms"]
+        self.beam_spacing_deg = core_result["beam_spacing_deg"]
         self.core_ms = core_result.get("core_ms")
+        self._planes = core_result["planes"]
+        self._arrays = {}
         self._ground = None
         self._nonground = None
+
+    def _plane_array(self, name):
+        # Made on first use, then kept: a NumPy array costs microseconds to make.
+        if name not in self._arrays:
+            self._arrays[name] = getattr(self._planes, name)
+        return self._arrays[name]
+
+    normals = property(lambda self: self._plane_array("normals"))
+    offsets = property(lambda self: self._plane_array("offsets"))
+    centroids = property(lambda self: self._plane_array("centroids"))
+    status = property(lambda self: self._plane_array("status"))
+    fit_point_counts = property(lambda self: self._plane_array("fit_point_counts"))
+    area_point_counts = property(lambda self: self._plane_array("area_point_counts"))
 
     @property
     def ground_indices(self) -> _np.ndarray:
@@ -206,7 +221,9 @@ class GroundSegmenter:
 
     def segment(self, points) -> Result:
         """Segments one scan (see the module's help for the accepted arrays)."""
-        return Result(self._core.segment(as_points(points)))
+        view = as_points(points)
+        labels = _np.empty(view.shape[0], _np.uint8)
+        return Result(self._core.segment(view, labels), labels)
 
     def __getstate__(self):
         return {"params": self.params}
@@ -226,7 +243,9 @@ class GpfSegmenter:
         return self._core.params
 
     def segment(self, points) -> Result:
-        return Result(self._core.segment(as_points(points)))
+        view = as_points(points)
+        labels = _np.empty(view.shape[0], _np.uint8)
+        return Result(self._core.segment(view, labels), labels)
 
 
 def segment(points, params: PlaneFitParams | None = None, **overrides) -> Result:

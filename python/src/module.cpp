@@ -59,29 +59,46 @@ nb::ndarray<nb::numpy, T> numpy_copy(const T* values, std::size_t count,
   return nb::ndarray<nb::numpy, T>(owned, shape, free_when_done);
 }
 
-// One scan's result as NumPy arrays (copies: the segmenter reuses its buffers) and the diagnosis,
-// by name: python/plane_ground/__init__.py's Result reads them.
+// A scan's planes, kept as C++ values until asked for: each array is made on first use (making a
+// NumPy array costs microseconds of Python's time, several of them more than the rest of the
+// binding's work on a scan).
+struct PyPlanes {
+  std::vector<Plane> planes;
+
+  template <typename T, typename Get>
+  nb::ndarray<nb::numpy, T> column(std::size_t width, Get get) const {
+    std::vector<T> values(planes.size() * width);
+    for (std::size_t a = 0; a < planes.size(); ++a) get(planes[a], values.data() + a * width);
+    if (width == 1) return numpy_copy(values.data(), values.size(), {planes.size()});
+    return numpy_copy(values.data(), values.size(), {planes.size(), width});
+  }
+};
+
+// A read-only property of _Planes: one value (width 1) or row (width 3) per area, as a NumPy
+// array made when asked for.
+template <typename T, typename Get>
+void plane_column(nb::class_<PyPlanes>& planes, const char* name, std::size_t width, Get get) {
+  planes.def_prop_ro(
+      name, [width, get](const PyPlanes& p) { return p.column<T>(width, get); },
+      nb::rv_policy::move);
+}
+
+// The labels, into a NumPy array of the scan's length that the caller made (np.empty: making one
+// here, through nanobind, costs more than the copy).
+using LabelArray = nb::ndarray<std::uint8_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+
+void copy_labels(const SegmentationResult& r, LabelArray& labels) {
+  if (labels.shape(0) != r.ground.size())
+    throw std::invalid_argument("labels: room for " + std::to_string(labels.shape(0)) +
+                                " labels, the scan has " + std::to_string(r.ground.size()));
+  if (!r.ground.empty()) std::memcpy(labels.data(), r.ground.data(), r.ground.size());
+}
+
+// One scan's result but the labels: the planes (PyPlanes) and the diagnosis, by name:
+// python/plane_ground/__init__.py's Result reads them.
 nb::dict to_python(const SegmentationResult& r) {
   nb::dict out;
-  out["labels"] = numpy_copy(r.ground.data(), r.ground.size(), {r.ground.size()});
-  const std::size_t k = r.planes.size();
-  std::vector<float> normals(3 * k), offsets(k), centroids(3 * k);
-  std::vector<std::uint8_t> status(k);
-  std::vector<std::uint32_t> fit(k), area(k);
-  for (std::size_t a = 0; a < k; ++a) {
-    const Plane& p = r.planes[a];
-    for (int c = 0; c < 3; ++c)
-      normals[3 * a + c] = p.normal[c], centroids[3 * a + c] = p.centroid[c];
-    offsets[a] = p.d;
-    status[a] = static_cast<std::uint8_t>(p.status);
-    fit[a] = p.fit_point_count, area[a] = p.area_point_count;
-  }
-  out["normals"] = numpy_copy(normals.data(), normals.size(), {k, 3});
-  out["offsets"] = numpy_copy(offsets.data(), k, {k});
-  out["centroids"] = numpy_copy(centroids.data(), centroids.size(), {k, 3});
-  out["status"] = numpy_copy(status.data(), k, {k});
-  out["fit_point_counts"] = numpy_copy(fit.data(), k, {k});
-  out["area_point_counts"] = numpy_copy(area.data(), k, {k});
+  out["planes"] = PyPlanes{r.planes};
   out["diagnosis"] = r.diagnosis;
   out["step_ms"] = r.step_ms;
   out["beam_spacing_deg"] = r.beam_spacing_deg;
@@ -95,7 +112,7 @@ class PySegmenter {
   const PlaneFitParams& params() const { return segmenter_.params(); }
   void set_params(const PlaneFitParams& params) { segmenter_.setParams(params); }
 
-  nb::dict segment(const PointArray& points) {
+  nb::dict segment(const PointArray& points, LabelArray labels) {
     const PointView view = view_of(points);
     double core_ms;
     {
@@ -105,6 +122,7 @@ class PySegmenter {
       core_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                     .count();
     }
+    copy_labels(segmenter_.result(), labels);
     nb::dict out = to_python(segmenter_.result());
     out["core_ms"] = core_ms;
     return out;
@@ -123,12 +141,13 @@ class PyGpfSegmenter {
     params.validate();
     params_ = params;
   }
-  nb::dict segment(const PointArray& points) {
+  nb::dict segment(const PointArray& points, LabelArray labels) {
     const PointView view = view_of(points);
     {
       nb::gil_scoped_release release;
       segment_ground_gpf(view, IndexSpan{}, params_, workspace_, result_);
     }
+    copy_labels(result_, labels);
     return to_python(result_);
   }
 
@@ -171,7 +190,11 @@ std::vector<nb::dict> segment_many(const PlaneFitParams& params,
       throw std::runtime_error("scan " + std::to_string(s) + ": " + errors[s]);
   std::vector<nb::dict> out;
   out.reserve(results.size());
-  for (const SegmentationResult& r : results) out.push_back(to_python(r));
+  for (const SegmentationResult& r : results) {
+    nb::dict one = to_python(r);
+    one["labels"] = numpy_copy(r.ground.data(), r.ground.size(), {r.ground.size()});
+    out.push_back(one);
+  }
   return out;
 }
 
@@ -376,15 +399,36 @@ NB_MODULE(_plane_ground, m) {
                t.fits_ms;
       });
 
+  nb::class_<PyPlanes> planes(m, "_Planes");
+  plane_column<float>(planes, "normals", 3, [](const Plane& q, float* v) {
+    v[0] = q.normal.x(), v[1] = q.normal.y(), v[2] = q.normal.z();
+  });
+  plane_column<float>(planes, "offsets", 1, [](const Plane& q, float* v) { *v = q.d; });
+  plane_column<float>(planes, "centroids", 3, [](const Plane& q, float* v) {
+    v[0] = q.centroid.x(), v[1] = q.centroid.y(), v[2] = q.centroid.z();
+  });
+  plane_column<std::uint8_t>(planes, "status", 1, [](const Plane& q, std::uint8_t* v) {
+    *v = static_cast<std::uint8_t>(q.status);
+  });
+  plane_column<std::uint32_t>(planes, "fit_point_counts", 1,
+                              [](const Plane& q, std::uint32_t* v) { *v = q.fit_point_count; });
+  plane_column<std::uint32_t>(planes, "area_point_counts", 1,
+                              [](const Plane& q, std::uint32_t* v) { *v = q.area_point_count; });
+
   nb::class_<PySegmenter>(m, "_GroundSegmenter")
       .def(nb::init<const PlaneFitParams&>(), "params"_a)
       .def_prop_rw("params", &PySegmenter::params, &PySegmenter::set_params)
-      .def("segment", &PySegmenter::segment, "points"_a,
-           "float32 rows of x, y, z (m), consecutive within a row; any row stride");
+      .def("segment", &PySegmenter::segment, "points"_a, "labels"_a,
+           "float32 rows of x, y, z (m), consecutive within a row, any row stride; the labels "
+           "(uint8, one per row) written into `labels`");
   nb::class_<PyGpfSegmenter>(m, "_GpfSegmenter")
       .def(nb::init<const GpfParams&>(), "params"_a)
       .def_prop_rw("params", &PyGpfSegmenter::params, &PyGpfSegmenter::set_params)
-      .def("segment", &PyGpfSegmenter::segment, "points"_a);
+      .def("segment", &PyGpfSegmenter::segment, "points"_a, "labels"_a);
+  m.def(
+      "_address_of",
+      [](const PointArray& points) { return reinterpret_cast<std::uintptr_t>(points.data()); },
+      "points"_a, "Where the core would read `points` (for the zero-copy test)");
   m.def("_segment_many", &segment_many, "params"_a, "scans"_a, "threads"_a);
   m.def("_score", &score, "points"_a, "predicted"_a, "labels"_a, "preset"_a, "rule"_a,
         "sensor_height_m"_a);

@@ -104,7 +104,8 @@ def test_segmentation_releases_the_gil(street):
     # for the whole of the C++ work if the call holds the GIL, and run on through it if it lets go.
     big = np.concatenate([street] * 30)
     core, points = pg.GroundSegmenter()._core, pg.as_points(big)
-    core.segment(points)
+    labels = np.empty(points.shape[0], np.uint8)
+    core.segment(points, labels)
     stamps, stop = [], threading.Event()
 
     def stamp():
@@ -120,7 +121,7 @@ def test_segmentation_releases_the_gil(street):
         time.sleep(0.01)
         for _ in range(3):
             start = time.perf_counter()
-            core.segment(points)
+            core.segment(points, labels)
             calls.append((start, time.perf_counter()))
     finally:
         stop.set()

@@ -33,6 +33,10 @@ def test_float32_rows_are_read_in_place(street):
     assert np.shares_memory(view, xyzi) and view.shape == (street.shape[0], 3)
     every_other = np.concatenate([xyzi, xyzi])[::2]
     assert np.shares_memory(pg.as_points(every_other), every_other)
+    # The core reads those very bytes: the address it is handed is the array's.
+    for array in (xyzi, every_other):
+        view = pg.as_points(array)
+        assert pg._plane_ground._address_of(view) == array.__array_interface__["data"][0]
     # A copy where the layout needs one: float64, or x, y, z not side by side.
     assert not np.shares_memory(pg.as_points(street.astype(np.float64)), street)
     fortran = np.asfortranarray(street)

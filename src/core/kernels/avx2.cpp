@@ -178,8 +178,8 @@ __attribute__((target("avx2,popcnt"))) std::size_t count_nonzero_avx2(const std:
 
 // Eight entries at a time, as two halves of four: each half's mask of labels picks the byte
 // shuffle that moves its selected entries to the front, and its 4 lanes are stored at the next
-// free slot. In 128-bit halves rather than one 256-bit permutation: on Zen 1 this runs in 0.036
-// ms instead of 0.063 for a KITTI scan's 124k labels.
+// free slot. In 128-bit halves rather than one 256-bit permutation, which was slower on Zen 1
+// (docs/ARCHITECTURE.md, "Measured choices").
 __attribute__((target("avx2,popcnt"))) std::size_t select_entries_avx2(const std::int32_t* entries,
                                                                        const std::uint8_t* labels,
                                                                        std::size_t n, bool ground,
