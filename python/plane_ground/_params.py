@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import copyreg
 
-from ._plane_ground import (AreaLayout, GpfParams, MountEstimation, PlaneFitParams, SensorPose,
-                            Zone)
+from ._plane_ground import (AreaLayout, GpfParams, MountEstimation, PlaneFitParams, RansacParams,
+                            SensorPose, Zone)
 
-_STRUCTS = (PlaneFitParams, GpfParams, SensorPose, AreaLayout, Zone)
+_STRUCTS = (PlaneFitParams, GpfParams, RansacParams, SensorPose, AreaLayout, Zone)
 _MOUNT_NAMES = {MountEstimation.ESTIMATE: "estimate", MountEstimation.FIXED: "fixed"}
 
 
@@ -123,7 +123,7 @@ def _install():
         kind.__eq__ = lambda a, b: type(a) is type(b) and to_dict(a) == to_dict(b)
         kind.to_dict = to_dict
         copyreg.pickle(kind, lambda p: (_rebuild, (type(p), to_dict(p))))
-    for kind in (PlaneFitParams, GpfParams):
+    for kind in (PlaneFitParams, GpfParams, RansacParams):
         kind.to_yaml = to_yaml
         kind.save = save
         kind.from_yaml = classmethod(lambda cls, text: from_yaml(text, cls))

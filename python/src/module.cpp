@@ -331,6 +331,20 @@ NB_MODULE(_plane_ground, m) {
               "classify points outside the layout's range against the nearest ring")
       .def_rw("num_threads", &PlaneFitParams::num_threads, "OpenMP threads (0: every core)");
 
+  nb::class_<RansacParams>(m, "RansacParams",
+                           "The RANSAC baseline's parameters (its filter needs PCL: C++ only; here "
+                           "for YAML files shared with the tools)")
+      .def(nb::init<>())
+      .def("validate", &RansacParams::validate)
+      .def_rw("sensor_height_m", &RansacParams::sensor_height_m,
+              "expected ground z = -this (m): candidates and the plane's check")
+      .def_rw("distance_threshold_m", &RansacParams::distance_threshold_m,
+              "inlier and ground distance (m)")
+      .def_rw("max_angle_deg", &RansacParams::max_angle_deg,
+              "largest tilt of the plane from the up axis (degrees)")
+      .def_rw("max_iterations", &RansacParams::max_iterations, "RANSAC iterations")
+      .def_rw("num_threads", &RansacParams::num_threads, "threads of the classification pass");
+
   nb::class_<GpfParams>(m, "GpfParams", "GPF (Zermas et al. 2017) and R-GPF (regionwise=True)")
       .def(nb::init<>())
       .def("validate", &GpfParams::validate)

@@ -52,6 +52,21 @@ def test_validate_repr_yaml_and_pickle(tmp_path):
         params.validate()
     gpf = pg.GpfParams.from_yaml("regionwise: true\niterations: 2")
     assert gpf.regionwise and pickle.loads(pickle.dumps(gpf)) == gpf
+    ransac = pg.RansacParams.from_yaml("max_iterations: 50")
+    assert ransac.max_iterations == 50 and repr(ransac) == "RansacParams(max_iterations=50)"
+    with pytest.raises(ValueError, match="max_iterations"):
+        pg.RansacParams.from_yaml("max_iterations: 0")
+    # The tools' --config files of each baseline read back as the same parameters.
+    tool = BUILD / "bin" / "plane_ground_segment"
+    if tool.exists():
+        for method, kind in (("ransac", pg.RansacParams), ("gpf", pg.GpfParams),
+                             ("rgpf", pg.GpfParams)):
+            text = subprocess.run([str(tool), "--print-config", "--method", method], check=True,
+                                  capture_output=True, text=True).stdout
+            assert kind.from_yaml(text).to_dict() == kind.from_yaml(
+                kind.from_yaml(text).to_yaml()).to_dict()
+            assert pg._params.fields(kind) == [line.split(":")[0] for line in text.splitlines()
+                                               if line and not line.startswith(("#", " "))]
 
 
 def test_result_holds_labels_indices_planes_and_diagnosis(street):
