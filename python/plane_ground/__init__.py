@@ -56,6 +56,7 @@ __all__ = [
     "read_kitti_bin",
     "read_labels",
     "read_pcd",
+    "record_dtype",
     "score",
     "segment",
     "segment_many",
@@ -110,8 +111,29 @@ def _structured_points(array: _np.ndarray) -> _np.ndarray:
     return _np.stack([array[axis] for axis in ("x", "y", "z")], axis=1).astype(_np.float32)
 
 
-_PCD_TYPES = {1: "i1", 2: "u1", 3: "<i2", 4: "<u2", 5: "<i4", 6: "<u4", 7: "<f4", 8: "<f8",
-              9: "<i8", 10: "<u8"}
+# Point field datatypes, numbered as PCL's PCLPointField and ROS's sensor_msgs/PointField number
+# them (ROS stops at 8).
+_FIELD_TYPES = {1: "i1", 2: "u1", 3: "i2", 4: "u2", 5: "i4", 6: "u4", 7: "f4", 8: "f8", 9: "i8",
+                10: "u8"}
+
+
+def record_dtype(fields, point_step: int, big_endian: bool = False) -> _np.dtype:
+    """The structured dtype of packed points with `fields` ((name, offset, datatype, count) each,
+    as a .pcd file or a PointCloud2 lists them; "_" padding left out) and `point_step` bytes a
+    point. Raises ValueError for a datatype outside 1-10."""
+    endian = ">" if big_endian else "<"
+    names, formats, offsets = [], [], []
+    for name, offset, datatype, count in fields:
+        if datatype not in _FIELD_TYPES:
+            raise ValueError(f"field '{name}' has datatype {datatype}, not 1-10")
+        if name == "_":
+            continue
+        kind = endian + _FIELD_TYPES[datatype]
+        names.append(name)
+        formats.append((kind, (count,)) if count > 1 else kind)
+        offsets.append(offset)
+    return _np.dtype({"names": names, "formats": formats, "offsets": offsets,
+                      "itemsize": max(point_step, 1)})
 
 
 def read_pcd(path: str, with_viewpoint: bool = False):
@@ -120,15 +142,7 @@ def read_pcd(path: str, with_viewpoint: bool = False):
     points, row by row). With ``with_viewpoint``, also the file's VIEWPOINT as ``(origin (x, y, z)
     in metres, orientation (w, x, y, z))``. Raises RuntimeError naming the file and the problem."""
     cloud = _core._read_pcd(str(path))
-    names, formats, offsets = [], [], []
-    for name, offset, datatype, count in cloud["fields"]:
-        if name == "_":
-            continue
-        names.append(name)
-        formats.append((_PCD_TYPES[datatype], (count,)) if count > 1 else _PCD_TYPES[datatype])
-        offsets.append(offset)
-    dtype = _np.dtype({"names": names, "formats": formats, "offsets": offsets,
-                       "itemsize": max(cloud["point_step"], 1)})
+    dtype = record_dtype(cloud["fields"], cloud["point_step"])
     points = cloud["data"].view(dtype) if cloud["point_step"] else _np.zeros(0, dtype)
     if with_viewpoint:
         return points, (cloud["origin"], cloud["orientation"])
@@ -271,9 +285,8 @@ def score(points, predicted, labels, preset: str = "semantickitti", rule: str = 
     semantic labels, with the C++ metrics. ``preset``: semantickitti, nuscenes or rellis3d;
     ``rule``: patchwork++ (vegetation, unlabeled and outliers left out) or patchwork.
     ``sensor_height_m`` (m) matters only to the patchwork rule; default: the preset's sensor."""
-    heights = {"semantickitti": 1.73, "nuscenes": 1.84, "rellis3d": 1.3}
     if sensor_height_m is None:
-        sensor_height_m = heights.get(preset, 1.73)
+        sensor_height_m = _core._default_sensor_height(preset)
     predicted = _np.ascontiguousarray(predicted, dtype=_np.uint8)
     labels = _np.ascontiguousarray(labels, dtype=_np.uint32)
     return _core._score(as_points(points), predicted.reshape(-1), labels.reshape(-1), preset, rule,

@@ -20,12 +20,10 @@ import sys
 
 import numpy as np
 
-from . import GroundSegmenter, PlaneFitParams
+from . import GroundSegmenter, PlaneFitParams, as_points, record_dtype
 
 CLOUD_TYPES = ("sensor_msgs/msg/PointCloud2", "sensor_msgs/PointCloud2")
 
-# sensor_msgs/PointField datatypes.
-_FIELD_TYPES = {1: "i1", 2: "u1", 3: "i2", 4: "u2", 5: "i4", 6: "u4", 7: "f4", 8: "f8"}
 _UINT32 = 6
 
 
@@ -36,17 +34,11 @@ class BagError(RuntimeError):
 def cloud_to_array(msg) -> np.ndarray:
     """A PointCloud2's points as a structured array over its data (every field, N = height x
     width)."""
-    endian = ">" if msg.is_bigendian else "<"
-    names, formats, offsets = [], [], []
-    for field in msg.fields:
-        if field.datatype not in _FIELD_TYPES:
-            raise BagError(f"field '{field.name}' has datatype {field.datatype}, not 1-8")
-        kind = endian + _FIELD_TYPES[field.datatype]
-        names.append(field.name)
-        formats.append((kind, (field.count,)) if field.count > 1 else kind)
-        offsets.append(field.offset)
-    dtype = np.dtype({"names": names, "formats": formats, "offsets": offsets,
-                      "itemsize": msg.point_step})
+    try:
+        dtype = record_dtype([(f.name, f.offset, f.datatype, f.count) for f in msg.fields],
+                             msg.point_step, msg.is_bigendian)
+    except ValueError as error:
+        raise BagError(str(error)) from None
     data = np.asarray(msg.data, dtype=np.uint8)
     rows = msg.height
     if data.size < rows * msg.row_step or msg.row_step < msg.width * msg.point_step:
@@ -56,11 +48,13 @@ def cloud_to_array(msg) -> np.ndarray:
 
 
 def _points_of(cloud: np.ndarray) -> np.ndarray:
+    # as_points() reads x, y, z in place where they are float32 side by side; the check here only
+    # words the error for a bag.
     names = cloud.dtype.names or ()
     missing = [axis for axis in ("x", "y", "z") if axis not in names]
     if missing:
         raise BagError(f"cloud has no {', '.join(missing)} field (fields: {', '.join(names)})")
-    return np.stack([cloud[axis].astype(np.float32) for axis in ("x", "y", "z")], axis=1)
+    return as_points(cloud)
 
 
 def _with_label(types, msg, records: np.ndarray, labels: np.ndarray):

@@ -447,6 +447,12 @@ NB_MODULE(_plane_ground, m) {
   m.def("_score", &score, "points"_a, "predicted"_a, "labels"_a, "preset"_a, "rule"_a,
         "sensor_height_m"_a);
   m.def(
+      "_default_sensor_height",
+      [](const std::string& preset) {
+        return eval::default_sensor_height(eval::parse_label_preset(preset));
+      },
+      "preset"_a, "A dataset preset's sensor height (m)");
+  m.def(
       "read_kitti_bin",
       [](const std::string& path) {
         const io::KittiScan scan = io::read_kitti_bin(path);
