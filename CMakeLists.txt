@@ -44,8 +44,9 @@ include(cmake/plane_ground_helpers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-# Each layer's PCL modules (docs/ARCHITECTURE.md, "Layers"): the filters need common and filters,
-# RANSAC also sample_consensus and segmentation; only the readers and writers need io (and VTK).
+# Each layer's PCL modules (docs/ARCHITECTURE.md, "Layers"): the filters need common and filters;
+# only the readers and writers need io (and VTK). sample_consensus and segmentation serve the tests
+# alone (PCL's RANSAC is the reference the core's RANSAC is checked against).
 if(NOT PLANE_GROUND_BUILD_PYTHON)
   find_package(PCL 1.10 REQUIRED COMPONENTS common filters sample_consensus segmentation io)
   find_package(yaml-cpp REQUIRED)  # parameter files (plane_ground::io only)
@@ -65,7 +66,7 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # The libraries, one per dependency layer (docs/ARCHITECTURE.md, "Layers"):
 #   plane_ground::core     steps 1-5 and the PCL-free baselines core; Eigen and OpenMP only
-#   plane_ground::pcl      the PCL filters (PCL common, filters; RANSAC: sample_consensus, segmentation)
+#   plane_ground::pcl      the PCL filters (PCL common, filters)
 #   plane_ground::io       readers and writers (.pcd, .ply, KITTI .bin, labels), YAML parameters
 #   plane_ground::eval     metrics, perturbations, bird's-eye pictures
 #   plane_ground::sim      the LiDAR simulator (std only)
@@ -106,6 +107,7 @@ plane_ground_layer(core plane_ground_core
   src/core/baseline_params.cpp
   src/core/gpf_segmenter.cpp
   src/core/labels.cpp
+  src/core/ransac_segmenter.cpp
   src/core/kernels/cpu.cpp
   src/core/kernels/portable.cpp
   src/core/kernels/avx2.cpp
@@ -131,7 +133,7 @@ plane_ground_layer(pcl plane_ground_pcl
   src/filters/gpf_ground_filter.cpp
 )
 target_link_libraries(plane_ground_pcl PUBLIC plane_ground_core ${PCL_COMMON_LIBRARIES}
-  ${PCL_FILTERS_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})
+  ${PCL_FILTERS_LIBRARIES})
 
 plane_ground_layer(io plane_ground_io
   src/io/scans.cpp

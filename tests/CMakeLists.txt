@@ -34,9 +34,12 @@ endforeach()
 plane_ground_layer_test(test_plane_fit_ground_filter pcl/test_plane_fit_ground_filter.cpp)
 plane_ground_layer_test(test_ransac_ground_filter pcl/test_ransac_ground_filter.cpp)
 plane_ground_layer_test(test_gpf_ground_filter pcl/test_gpf_ground_filter.cpp)
+plane_ground_layer_test(test_ransac_matches_pcl pcl/test_ransac_matches_pcl.cpp)
+target_link_libraries(test_ransac_matches_pcl PRIVATE ${PCL_SAMPLE_CONSENSUS_LIBRARIES}
+  ${PCL_SEGMENTATION_LIBRARIES})  # PCL's RANSAC, the reference
 plane_ground_layer_test(test_ground_filters pcl/test_ground_filters.cpp)
 foreach(t test_plane_fit_ground_filter test_ransac_ground_filter test_gpf_ground_filter
-          test_ground_filters)
+          test_ground_filters test_ransac_matches_pcl)
   target_link_libraries(${t} PRIVATE plane_ground_sim)
 endforeach()
 

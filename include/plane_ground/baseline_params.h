@@ -10,8 +10,9 @@
 
 namespace plane_ground {
 
-/// RansacGroundFilter: one ground plane for the whole scan, found by PCL's RANSAC with
-/// SACMODEL_PERPENDICULAR_PLANE (normal within max_angle_deg of the sensor's z axis). Lengths in
+/// segment_ground_ransac() and RansacGroundFilter: one ground plane for the whole scan, found by
+/// RANSAC as PCL's SACMODEL_PERPENDICULAR_PLANE does it (normal within max_angle_deg of the
+/// sensor's z axis). Lengths in
 /// metres, angles in degrees, sensor frame (z up).
 ///
 /// Candidate pre-selection (why: a single RANSAC plane over the whole scan is as likely to land on
@@ -23,12 +24,10 @@ struct RansacParams {
   float sensor_height_m = 1.73f;  ///< (m) used to reject planes far from the expected ground and to
                                   ///< pre-select candidates
   float distance_threshold_m = 0.2f;  ///< (m) inlier distance = ground classification distance
-  float max_angle_deg =
-      10.f;  ///< (deg) eps angle of SACMODEL_PERPENDICULAR_PLANE around the up axis
-  int max_iterations = 1000;  ///< RANSAC iterations
-  int num_threads =
-      1;  ///< 0 = all cores; used by the classification pass only: PCL's parallel RANSAC
-          ///< draws its samples in thread order, which would make results unrepeatable
+  float max_angle_deg = 10.f;  ///< (deg) largest angle between a plane's normal and the up axis
+  int max_iterations = 1000;   ///< RANSAC iterations
+  int num_threads = 1;  ///< OpenMP threads for the inlier counts and the classification (0 = all
+                        ///< cores); the same plane and labels for any count
 
   /// (m) candidates lie at most this far above the expected ground z = -sensor_height_m: the road
   /// and gentle slopes, not walls, car bodies or canopies.

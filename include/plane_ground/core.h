@@ -1,7 +1,7 @@
 /// @file core.h
 /// @brief The library plane_ground::core, without PCL: the method on a view of any point array
-/// (ground_segmenter.h), the GPF baselines' core (gpf_segmenter.h), their parameters, areas and
-/// planes.
+/// (ground_segmenter.h), the GPF and RANSAC baselines' cores (gpf_segmenter.h,
+/// ransac_segmenter.h), their parameters, areas and planes.
 #pragma once
 
 #include <plane_ground/area_grid.h>
@@ -11,3 +11,4 @@
 #include <plane_ground/plane.h>
 #include <plane_ground/plane_fit_params.h>
 #include <plane_ground/point_view.h>
+#include <plane_ground/ransac_segmenter.h>

@@ -16,14 +16,15 @@
 #include <plane_ground/ground_filter_base.h>
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/plane.h>
+#include <plane_ground/ransac_segmenter.h>
 
 namespace plane_ground {
 
-/// One ground plane for the whole scan, found by `pcl::SACSegmentation` (RANSAC,
-/// SACMODEL_PERPENDICULAR_PLANE around +z, eps angle max_angle_deg) among the candidate points of
-/// RansacParams (a height band around the expected ground); a point is ground when its distance to
-/// that plane is below distance_threshold_m, above or below it. Repeatable: PCL's samplers are
-/// seeded with a fixed seed, and the RANSAC search runs on one thread.
+/// One ground plane for the whole scan, found by RANSAC (segment_ground_ransac(): the steps and the
+/// fixed-seed draws of PCL's SACSegmentation with SACMODEL_PERPENDICULAR_PLANE around +z, eps angle
+/// max_angle_deg) among the candidate points of RansacParams (a height band around the expected
+/// ground); a point is ground when its distance to that plane is below distance_threshold_m, above
+/// or below it. Repeatable: the same plane on every run and for any thread count.
 ///
 /// Same contract as PlaneFitGroundFilter: `filter()` keeps the ground points, `setNegative(true)`
 /// the others; `*indices_` is honoured, removed indices are filled when constructed with
@@ -35,8 +36,7 @@ namespace plane_ground {
 /// Point types: precompiled for the common PCL types (impl/instantiate.h). For another one with
 /// x, y, z as consecutive floats, e.g. your own registered with POINT_CLOUD_REGISTER_POINT_STRUCT,
 /// include <plane_ground/impl/ransac_ground_filter.hpp> where you use the filter (no
-/// PCL_NO_PRECOMPILE needed; it compiles PCL's RANSAC and plane models for that type); see
-/// GroundFilterBase.
+/// PCL_NO_PRECOMPILE needed); see GroundFilterBase.
 template <typename PointT>
 class RansacGroundFilter : public GroundFilterBase<PointT, RansacParams> {
   using Base = GroundFilterBase<PointT, RansacParams>;
@@ -51,8 +51,8 @@ class RansacGroundFilter : public GroundFilterBase<PointT, RansacParams> {
   explicit RansacGroundFilter(const RansacParams& params, bool extract_removed_indices = false);
 
   // setParams / getParams, setSensorHeight, setDistanceThreshold (inlier and classification
-  // distance), setNumberOfThreads (the classification pass), segment(), getLabels(): see
-  // GroundFilterBase. getPlanes(): the plane as a one-area list.
+  // distance), setNumberOfThreads (the inlier counts and the classification), segment(),
+  // getLabels(): see GroundFilterBase. getPlanes(): the plane as a one-area list.
 
   /// The ground plane of the last filter() or segment() call (status kFitted, or kEmpty /
   /// kRejectedHeight when no plane was accepted); fit_point_count = RANSAC inliers,
@@ -65,7 +65,7 @@ class RansacGroundFilter : public GroundFilterBase<PointT, RansacParams> {
   void clearAfterFailure() override { plane_ = Plane{}; }
 
  private:
-  pcl::Indices candidates_;  ///< reused across calls
+  RansacWorkspace workspace_;  ///< reused across calls
   Plane plane_;
 };
 

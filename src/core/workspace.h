@@ -12,6 +12,7 @@
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/plane.h>
 #include <plane_ground/point_view.h>
+#include <plane_ground/ransac_segmenter.h>
 
 #include "area_groups.h"
 
@@ -106,6 +107,13 @@ struct GpfWorkspaceData {
   std::vector<std::uint32_t> region_ids;    ///< per entry: segment (GPF) or area (R-GPF)
   AreaGroups groups;                        ///< entries grouped by region
   std::vector<std::vector<float>> scratch;  ///< per-thread heights for the lowest-point selection
+};
+
+/// What a RansacWorkspace holds: segment_ground_ransac()'s buffers. Kept across calls, a scan of
+/// the same size allocates nothing. Not shareable between concurrent calls.
+struct RansacWorkspaceData {
+  CoordinateColumns candidates;         ///< the candidates' coordinates, in entry order (m)
+  std::vector<std::uint32_t> shuffled;  ///< the sampler's permutation of candidate positions
 };
 
 }  // namespace plane_ground::detail

@@ -80,7 +80,7 @@ const Floor kFloors[] = {
 
     {Method::kRansac,    "urban_flat",           95.5,  97.0},  //  97.27 100.00  98.62
     // One plane for the scan cannot follow rolling terrain and 10-15 deg hillsides.
-    {Method::kRansac,    "hills",                98.0,  78.5},  //  99.69  66.89  80.06
+    {Method::kRansac,    "hills",                98.0,  78.5},  //  99.69  66.90  80.07
     {Method::kRansac,    "wall_close",           94.0,  94.0},  //  95.88  95.80  95.84
     // One plane: the raised walkway and planter 0.25-0.35 m above the road lie beyond the 0.2 m
     // distance.
