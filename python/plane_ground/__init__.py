@@ -16,6 +16,8 @@ float32, before the segmentation. The C++ core runs without the GIL.
 
 from __future__ import annotations
 
+import copy as _copy
+
 import numpy as _np
 
 from ._plane_ground import (  # noqa: F401  (re-exported)
@@ -45,6 +47,7 @@ __all__ = [
     "PatchworkppAdapter",
     "PlaneFitParams",
     "RansacParams",
+    "RansacSegmenter",
     "Result",
     "ScanDiagnosis",
     "SensorPose",
@@ -156,29 +159,34 @@ class Result:
         labels: per point, 1 ground and 0 not (uint8, N). Non-finite points are never ground.
         ground_indices, nonground_indices: row numbers of each side (int64).
         normals (K x 3), offsets (K, m), centroids (K x 3, m), status (K, AreaStatus values),
-        fit_point_counts, area_point_counts: every area's plane, n . p + d = 0.
-        diagnosis: ScanDiagnosis (the mount found, warnings); step_ms: StepTimes (ms).
-        core_ms: wall time of the C++ call alone (ms; GroundSegmenter only, else None).
+        fit_point_counts, area_point_counts: every area's plane, n . p + d = 0 (RANSAC: K = 1).
+        diagnosis: ScanDiagnosis (the mount found, warnings); step_ms: StepTimes (ms);
+        beam_spacing_deg: the beam spacing the column check used (degrees).
+        core_ms: wall time of the C++ call alone (ms; None for segment_many()'s scans).
     """
 
-    __slots__ = ("labels", "diagnosis", "step_ms", "beam_spacing_deg", "core_ms", "_planes",
-                 "_arrays", "_ground", "_nonground")
+    __slots__ = ("labels", "_scan", "_arrays", "_ground", "_nonground", "_timed")
 
-    def __init__(self, core_result, labels=None):
-        self.labels = core_result["labels"] if labels is None else labels
-        self.diagnosis = core_result["diagnosis"]
-        self.step_ms = core_result["step_ms"]
-        self.beam_spacing_deg = core_result["beam_spacing_deg"]
-        self.core_ms = core_result.get("core_ms")
-        self._planes = core_result["planes"]
-        self._arrays = {}
+    def __init__(self, scan, labels, timed=True):
+        # Only references here: everything else is read from the C++ result when asked for.
+        self.labels = labels
+        self._scan = scan
+        self._arrays = None
         self._ground = None
         self._nonground = None
+        self._timed = timed
+
+    diagnosis = property(lambda self: self._scan.diagnosis)
+    step_ms = property(lambda self: self._scan.step_ms)
+    beam_spacing_deg = property(lambda self: self._scan.beam_spacing_deg)
+    core_ms = property(lambda self: self._scan.core_ms if self._timed else None)
 
     def _plane_array(self, name):
         # Made on first use, then kept: a NumPy array costs microseconds to make.
+        if self._arrays is None:
+            self._arrays = {}
         if name not in self._arrays:
-            self._arrays[name] = getattr(self._planes, name)
+            self._arrays[name] = getattr(self._scan, name)
         return self._arrays[name]
 
     normals = property(lambda self: self._plane_array("normals"))
@@ -206,40 +214,42 @@ class Result:
                 f"areas, warnings={list(self.diagnosis.warning_names)})")
 
 
-def _params_from(params, overrides, kind):
-    if params is None:
-        params = kind()
-    elif not isinstance(params, kind):
-        raise TypeError(f"params: expected {kind.__name__}, got {type(params).__name__}")
-    for name, value in overrides.items():
-        if not hasattr(params, name) or name.startswith("_"):
-            raise TypeError(f"{kind.__name__} has no parameter '{name}'")
-        setattr(params, name, value)
-    params.validate()
-    return params
+_FLOAT32 = _np.dtype(_np.float32)
 
 
-class GroundSegmenter:
-    """The method with its own reusable buffers: keep one per stream of scans (a scan of the same
-    size then allocates nothing). One object must not be used from two threads at once; separate
-    objects may (each call releases the GIL)."""
+def _core_rows(points):
+    # What the core reads: the common case (a float32 array whose rows start with x, y, z side by
+    # side: what read_kitti_bin() and most readers give) as it is, in a few attribute reads, since
+    # each line of Python here costs more than the C++ call's bookkeeping; anything else through
+    # as_points().
+    if (type(points) is _np.ndarray and points.dtype is _FLOAT32 and points.ndim == 2
+            and points.shape[1] >= 3 and points.strides[1] == 4 and points.strides[0] > 0):
+        return points
+    return as_points(points)
 
-    def __init__(self, params: PlaneFitParams | None = None, **overrides):
-        self._core = _core._GroundSegmenter(_params_from(params, overrides, PlaneFitParams))
+
+class _Segmenter:
+    # What the three segmenters share: a C++ method object with its buffers, and pickling by
+    # parameters.
+    _params_type = None
+    _core_type = None
+
+    def __init__(self, params=None, **overrides):
+        self._core = self._core_type(_params_from(params, overrides, self._params_type))
 
     @property
-    def params(self) -> PlaneFitParams:
+    def params(self):
         return self._core.params
 
     @params.setter
-    def params(self, params: PlaneFitParams) -> None:
+    def params(self, params) -> None:
         self._core.params = params
 
     def segment(self, points) -> Result:
         """Segments one scan (see the module's help for the accepted arrays)."""
-        view = as_points(points)
-        labels = _np.empty(view.shape[0], _np.uint8)
-        return Result(self._core.segment(view, labels), labels)
+        rows = _core_rows(points)
+        labels = _np.empty(rows.shape[0], _np.uint8)
+        return Result(self._core.segment(rows, labels), labels)
 
     def __getstate__(self):
         return {"params": self.params}
@@ -248,20 +258,54 @@ class GroundSegmenter:
         self.__init__(state["params"])
 
 
-class GpfSegmenter:
-    """The GPF baseline (Zermas et al. 2017), or R-GPF with ``regionwise=True``."""
+class GroundSegmenter(_Segmenter):
+    """The method with its own reusable buffers: keep one per stream of scans (a scan of the same
+    size then allocates nothing). One object must not be used from two threads at once; separate
+    objects may (each call releases the GIL)."""
+
+    _params_type = PlaneFitParams
+    _core_type = _core._GroundSegmenter
+
+    def __init__(self, params: PlaneFitParams | None = None, **overrides):
+        super().__init__(params, **overrides)
+
+
+class GpfSegmenter(_Segmenter):
+    """The GPF baseline (Zermas et al. 2017), or R-GPF with ``regionwise=True``; one plane per
+    region (segments along x, or the areas of ``layout``). Same use as GroundSegmenter."""
+
+    _params_type = GpfParams
+    _core_type = _core._GpfSegmenter
 
     def __init__(self, params: GpfParams | None = None, **overrides):
-        self._core = _core._GpfSegmenter(_params_from(params, overrides, GpfParams))
+        super().__init__(params, **overrides)
 
-    @property
-    def params(self) -> GpfParams:
-        return self._core.params
 
-    def segment(self, points) -> Result:
-        view = as_points(points)
-        labels = _np.empty(view.shape[0], _np.uint8)
-        return Result(self._core.segment(view, labels), labels)
+class RansacSegmenter(_Segmenter):
+    """The RANSAC baseline: one plane for the whole scan, PCL's fixed-seed RANSAC with a
+    perpendicular-plane model, steps and draws repeated without PCL (RansacParams). Same use as
+    GroundSegmenter; the result has one plane."""
+
+    _params_type = RansacParams
+    _core_type = _core._RansacSegmenter
+
+    def __init__(self, params: RansacParams | None = None, **overrides):
+        super().__init__(params, **overrides)
+
+
+def _params_from(params, overrides, kind):
+    if params is None:
+        params = kind()
+    elif not isinstance(params, kind):
+        raise TypeError(f"params: expected {kind.__name__}, got {type(params).__name__}")
+    elif overrides:
+        params = _copy.copy(params)  # the caller's object stays as it was
+    for name, value in overrides.items():
+        if not hasattr(params, name) or name.startswith("_"):
+            raise TypeError(f"{kind.__name__} has no parameter '{name}'")
+        setattr(params, name, value)
+    params.validate()
+    return params
 
 
 def segment(points, params: PlaneFitParams | None = None, **overrides) -> Result:
@@ -275,8 +319,9 @@ def segment_many(scans, params: PlaneFitParams | None = None, threads: int = 0,
     """Segments a list of scans side by side in C++ on up to ``threads`` threads (0: every core),
     one scan per thread; the labels are those of one scan at a time."""
     chosen = _params_from(params, overrides, PlaneFitParams)
-    views = [as_points(scan) for scan in scans]
-    return [Result(r) for r in _core._segment_many(chosen, views, int(threads))]
+    views = [_core_rows(scan) for scan in scans]
+    return [Result(scan, labels, timed=False)
+            for scan, labels in _core._segment_many(chosen, views, int(threads))]
 
 
 def score(points, predicted, labels, preset: str = "semantickitti", rule: str = "patchwork++",

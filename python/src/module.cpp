@@ -1,8 +1,9 @@
 // plane_ground._plane_ground: the nanobind module under the Python package (python/plane_ground).
-// It binds plane_ground::core (the method and the GPF baselines' core, on a view of the caller's
-// points) and the PCL-free scan readers and metrics; python/plane_ground/__init__.py adds the NumPy
-// conveniences (dtype, strides, structured arrays) on top. Every call that segments releases the
-// GIL, and a float32 array of x, y, z columns is read where it lies: no copy.
+// It binds plane_ground::core (the method and the RANSAC, GPF and R-GPF baselines' cores, on a view
+// of the caller's points) and the PCL-free scan readers and metrics;
+// python/plane_ground/__init__.py adds the NumPy conveniences (dtype, strides, structured arrays)
+// on top. Every call that segments releases the GIL, and a float32 array of x, y, z columns is read
+// where it lies: no copy.
 #include <chrono>
 #include <cstdint>
 #include <cstring>
@@ -13,6 +14,7 @@
 
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
+#include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
@@ -22,6 +24,7 @@
 #include <plane_ground/gpf_segmenter.h>
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/io/scans.h>
+#include <plane_ground/ransac_segmenter.h>
 
 #include "core/core_support.h"  // detail::resolve_thread_count
 #include "io/pcd_format.h"      // the library's own .pcd reader, PCL-free
@@ -59,11 +62,23 @@ nb::ndarray<nb::numpy, T> numpy_copy(const T* values, std::size_t count,
   return nb::ndarray<nb::numpy, T>(owned, shape, free_when_done);
 }
 
-// A scan's planes, kept as C++ values until asked for: each array is made on first use (making a
-// NumPy array costs microseconds of Python's time, several of them more than the rest of the
-// binding's work on a scan).
-struct PyPlanes {
+// One scan's result but the labels, as C++ values until asked for: each plane array is made on
+// first use, the diagnosis and step times when read (making a NumPy array or a Python object costs
+// microseconds of Python's time; one object per scan is the least the binding can make).
+struct PyScan {
   std::vector<Plane> planes;
+  ScanDiagnosis diagnosis;
+  SegmentationResult::StepTimes step_ms;
+  float beam_spacing_deg = 0.f;
+  double core_ms = 0.0;  ///< wall time of the C++ call alone
+
+  PyScan() = default;
+  PyScan(const SegmentationResult& r, double core_ms)
+      : planes(r.planes),
+        diagnosis(r.diagnosis),
+        step_ms(r.step_ms),
+        beam_spacing_deg(r.beam_spacing_deg),
+        core_ms(core_ms) {}
 
   template <typename T, typename Get>
   nb::ndarray<nb::numpy, T> column(std::size_t width, Get get) const {
@@ -74,13 +89,12 @@ struct PyPlanes {
   }
 };
 
-// A read-only property of _Planes: one value (width 1) or row (width 3) per area, as a NumPy
-// array made when asked for.
+// A read-only property of _Scan: one value (width 1) or row (width 3) per area, as a NumPy array
+// made when asked for.
 template <typename T, typename Get>
-void plane_column(nb::class_<PyPlanes>& planes, const char* name, std::size_t width, Get get) {
-  planes.def_prop_ro(
-      name, [width, get](const PyPlanes& p) { return p.column<T>(width, get); },
-      nb::rv_policy::move);
+void plane_column(nb::class_<PyScan>& scan, const char* name, std::size_t width, Get get) {
+  scan.def_prop_ro(
+      name, [width, get](const PyScan& p) { return p.column<T>(width, get); }, nb::rv_policy::move);
 }
 
 // The labels, into a NumPy array of the scan's length that the caller made (np.empty: making one
@@ -94,73 +108,75 @@ void copy_labels(const SegmentationResult& r, LabelArray& labels) {
   if (!r.ground.empty()) std::memcpy(labels.data(), r.ground.data(), r.ground.size());
 }
 
-// One scan's result but the labels: the planes (PyPlanes) and the diagnosis, by name:
-// python/plane_ground/__init__.py's Result reads them.
-nb::dict to_python(const SegmentationResult& r) {
-  nb::dict out;
-  out["planes"] = PyPlanes{r.planes};
-  out["diagnosis"] = r.diagnosis;
-  out["step_ms"] = r.step_ms;
-  out["beam_spacing_deg"] = r.beam_spacing_deg;
-  return out;
-}
-
-// The method with its buffers: kept across calls, a scan of the same size allocates nothing.
-class PySegmenter {
+// A method with its buffers, kept across calls: a scan of the same size allocates nothing.
+// `Segment` runs it: (view, params, workspace, result).
+template <typename ParamsT, typename WorkspaceT, typename Segment>
+class PyMethod {
  public:
-  explicit PySegmenter(const PlaneFitParams& params) : segmenter_(params) {}
-  const PlaneFitParams& params() const { return segmenter_.params(); }
-  void set_params(const PlaneFitParams& params) { segmenter_.setParams(params); }
+  using Params = ParamsT;
+  explicit PyMethod(const Params& params) : params_(params) { params_.validate(); }
+  const Params& params() const { return params_; }
+  void set_params(const Params& params) {
+    params.validate();
+    params_ = params;
+  }
 
-  nb::dict segment(const PointArray& points, LabelArray labels) {
+  PyScan segment(const PointArray& points, LabelArray labels) {
     const PointView view = view_of(points);
     double core_ms;
     {
       nb::gil_scoped_release release;
       const auto start = std::chrono::steady_clock::now();
-      segmenter_.segment(view, IndexSpan{});
+      Segment{}(view, params_, workspace_, result_);
       core_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                     .count();
     }
-    copy_labels(segmenter_.result(), labels);
-    nb::dict out = to_python(segmenter_.result());
-    out["core_ms"] = core_ms;
-    return out;
-  }
-
- private:
-  GroundSegmenter segmenter_;
-};
-
-// GPF / R-GPF on the same terms.
-class PyGpfSegmenter {
- public:
-  explicit PyGpfSegmenter(const GpfParams& params) : params_(params) { params_.validate(); }
-  const GpfParams& params() const { return params_; }
-  void set_params(const GpfParams& params) {
-    params.validate();
-    params_ = params;
-  }
-  nb::dict segment(const PointArray& points, LabelArray labels) {
-    const PointView view = view_of(points);
-    {
-      nb::gil_scoped_release release;
-      segment_ground_gpf(view, IndexSpan{}, params_, workspace_, result_);
-    }
     copy_labels(result_, labels);
-    return to_python(result_);
+    return PyScan(result_, core_ms);
   }
 
  private:
-  GpfParams params_;
-  GpfWorkspace workspace_;
+  Params params_;
+  WorkspaceT workspace_;
   SegmentationResult result_;
 };
 
+struct RunPlaneFit {
+  void operator()(const PointView& v, const PlaneFitParams& p, Workspace& w,
+                  SegmentationResult& r) const {
+    segment_ground(v, IndexSpan{}, p, w, r);
+  }
+};
+struct RunGpf {
+  void operator()(const PointView& v, const GpfParams& p, GpfWorkspace& w,
+                  SegmentationResult& r) const {
+    segment_ground_gpf(v, IndexSpan{}, p, w, r);
+  }
+};
+struct RunRansac {
+  void operator()(const PointView& v, const RansacParams& p, RansacWorkspace& w,
+                  SegmentationResult& r) const {
+    segment_ground_ransac(v, IndexSpan{}, p, w, r);
+  }
+};
+using PySegmenter = PyMethod<PlaneFitParams, Workspace, RunPlaneFit>;
+using PyGpfSegmenter = PyMethod<GpfParams, GpfWorkspace, RunGpf>;
+using PyRansacSegmenter = PyMethod<RansacParams, RansacWorkspace, RunRansac>;
+
+template <typename Method>
+void bind_method(nb::module_& m, const char* name) {
+  nb::class_<Method>(m, name)
+      .def(nb::init<const typename Method::Params&>(), "params"_a)
+      .def_prop_rw("params", &Method::params, &Method::set_params)
+      .def("segment", &Method::segment, "points"_a, "labels"_a,
+           "float32 rows of x, y, z (m), consecutive within a row, any row stride; the labels "
+           "(uint8, one per row) written into `labels`");
+}
+
 // Scans segmented side by side on up to `threads` threads (0: every core), each scan on one
 // thread with its own buffers: the labels are those of one scan at a time.
-std::vector<nb::dict> segment_many(const PlaneFitParams& params,
-                                   const std::vector<PointArray>& scans, int threads) {
+std::vector<std::pair<PyScan, nb::ndarray<nb::numpy, std::uint8_t>>> segment_many(
+    const PlaneFitParams& params, const std::vector<PointArray>& scans, int threads) {
   params.validate();
   std::vector<PointView> views;
   views.reserve(scans.size());
@@ -188,13 +204,11 @@ std::vector<nb::dict> segment_many(const PlaneFitParams& params,
   for (std::size_t s = 0; s < errors.size(); ++s)
     if (!errors[s].empty())
       throw std::runtime_error("scan " + std::to_string(s) + ": " + errors[s]);
-  std::vector<nb::dict> out;
+  std::vector<std::pair<PyScan, nb::ndarray<nb::numpy, std::uint8_t>>> out;
   out.reserve(results.size());
-  for (const SegmentationResult& r : results) {
-    nb::dict one = to_python(r);
-    one["labels"] = numpy_copy(r.ground.data(), r.ground.size(), {r.ground.size()});
-    out.push_back(one);
-  }
+  for (const SegmentationResult& r : results)
+    out.emplace_back(PyScan(r, 0.0),
+                     numpy_copy(r.ground.data(), r.ground.size(), {r.ground.size()}));
   return out;
 }
 
@@ -413,32 +427,29 @@ NB_MODULE(_plane_ground, m) {
                t.fits_ms;
       });
 
-  nb::class_<PyPlanes> planes(m, "_Planes");
-  plane_column<float>(planes, "normals", 3, [](const Plane& q, float* v) {
+  nb::class_<PyScan> scan(m, "_Scan", "One scan's planes, diagnosis and step times");
+  scan.def_ro("diagnosis", &PyScan::diagnosis)
+      .def_ro("step_ms", &PyScan::step_ms)
+      .def_ro("beam_spacing_deg", &PyScan::beam_spacing_deg)
+      .def_ro("core_ms", &PyScan::core_ms);
+  plane_column<float>(scan, "normals", 3, [](const Plane& q, float* v) {
     v[0] = q.normal.x(), v[1] = q.normal.y(), v[2] = q.normal.z();
   });
-  plane_column<float>(planes, "offsets", 1, [](const Plane& q, float* v) { *v = q.d; });
-  plane_column<float>(planes, "centroids", 3, [](const Plane& q, float* v) {
+  plane_column<float>(scan, "offsets", 1, [](const Plane& q, float* v) { *v = q.d; });
+  plane_column<float>(scan, "centroids", 3, [](const Plane& q, float* v) {
     v[0] = q.centroid.x(), v[1] = q.centroid.y(), v[2] = q.centroid.z();
   });
-  plane_column<std::uint8_t>(planes, "status", 1, [](const Plane& q, std::uint8_t* v) {
+  plane_column<std::uint8_t>(scan, "status", 1, [](const Plane& q, std::uint8_t* v) {
     *v = static_cast<std::uint8_t>(q.status);
   });
-  plane_column<std::uint32_t>(planes, "fit_point_counts", 1,
+  plane_column<std::uint32_t>(scan, "fit_point_counts", 1,
                               [](const Plane& q, std::uint32_t* v) { *v = q.fit_point_count; });
-  plane_column<std::uint32_t>(planes, "area_point_counts", 1,
+  plane_column<std::uint32_t>(scan, "area_point_counts", 1,
                               [](const Plane& q, std::uint32_t* v) { *v = q.area_point_count; });
 
-  nb::class_<PySegmenter>(m, "_GroundSegmenter")
-      .def(nb::init<const PlaneFitParams&>(), "params"_a)
-      .def_prop_rw("params", &PySegmenter::params, &PySegmenter::set_params)
-      .def("segment", &PySegmenter::segment, "points"_a, "labels"_a,
-           "float32 rows of x, y, z (m), consecutive within a row, any row stride; the labels "
-           "(uint8, one per row) written into `labels`");
-  nb::class_<PyGpfSegmenter>(m, "_GpfSegmenter")
-      .def(nb::init<const GpfParams&>(), "params"_a)
-      .def_prop_rw("params", &PyGpfSegmenter::params, &PyGpfSegmenter::set_params)
-      .def("segment", &PyGpfSegmenter::segment, "points"_a, "labels"_a);
+  bind_method<PySegmenter>(m, "_GroundSegmenter");
+  bind_method<PyGpfSegmenter>(m, "_GpfSegmenter");
+  bind_method<PyRansacSegmenter>(m, "_RansacSegmenter");
   m.def(
       "_address_of",
       [](const PointArray& points) { return reinterpret_cast<std::uintptr_t>(points.data()); },

@@ -107,11 +107,31 @@ def test_segment_many_gives_each_scan_its_own_labels(street):
             np.testing.assert_array_equal(got.labels, want)
 
 
-def test_gpf_and_rgpf(street):
+def test_baselines(street):
     gpf = pg.GpfSegmenter().segment(street)
     rgpf = pg.GpfSegmenter(regionwise=True).segment(street)
-    for result in (gpf, rgpf):
+    ransac = pg.RansacSegmenter(sensor_height_m=1.73).segment(street)
+    for result in (gpf, rgpf, ransac):
         assert result.labels.shape == (street.shape[0],) and result.labels[:20000].mean() > 0.8
+        assert result.core_ms > 0
+    # RANSAC's one plane: the road under a sensor 1.73 m up, normal up.
+    assert ransac.normals.shape == (1, 3) and ransac.normals[0, 2] > 0.99
+    assert abs(ransac.offsets[0] - 1.73) < 0.1
+    assert ransac.status[0] == pg.AreaStatus.FITTED.value
+    assert ransac.fit_point_counts[0] <= ransac.area_point_counts[0]
+    # The same plane and labels on every call, pickled or not, for any thread count.
+    again = pickle.loads(pickle.dumps(pg.RansacSegmenter(sensor_height_m=1.73, num_threads=2)))
+    np.testing.assert_array_equal(again.segment(street).labels, ransac.labels)
+    with pytest.raises(ValueError, match="distance_threshold_m"):
+        pg.RansacSegmenter(distance_threshold_m=-1.0)
+
+
+def test_overrides_leave_the_callers_params_alone(street):
+    params = pg.PlaneFitParams()
+    before = params.sensor_height_m
+    pg.GroundSegmenter(params, sensor_height_m=before + 0.5)
+    pg.segment(street, params, sensor_height_m=before + 0.5)
+    assert params.sensor_height_m == before
 
 
 def test_segmentation_releases_the_gil(street):
