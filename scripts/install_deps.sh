@@ -13,5 +13,5 @@ apt-get install -y -qq \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libyaml-cpp-dev libpng-dev \
   clang libclang-rt-14-dev libomp-14-dev \
-  python3 python3-venv >/dev/null
+  python3 python3-venv python3-dev >/dev/null
 echo "plane_ground: dependencies installed"
