@@ -14,9 +14,9 @@ if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
     >/dev/null
 fi
 pcl_found=""
-for place in /usr/include/pcl-* /usr/local/include/pcl-* /usr/lib/*/libpcl_common.so* \
-  /usr/local/lib/libpcl_common.so*; do
-  [ -e "$place" ] && pcl_found="$pcl_found $place"
+for place in /usr/include/pcl-*/pcl/pcl_base.h /usr/local/include/pcl-*/pcl/pcl_base.h \
+  /usr/lib/*/libpcl_common.so* /usr/local/lib/libpcl_common.so*; do
+  [ -s "$place" ] && pcl_found="$pcl_found $place"  # a real file, not an empty stand-in
 done
 if [ -n "$pcl_found" ]; then
   echo "plane_ground python: PCL is installed here ($pcl_found ); building anyway, the module's" \
