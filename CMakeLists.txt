@@ -108,6 +108,7 @@ plane_ground_layer(core plane_ground_core
   src/core/gpf_segmenter.cpp
   src/core/labels.cpp
   src/core/ransac_segmenter.cpp
+  src/core/sensor_presets.cpp
   src/core/kernels/cpu.cpp
   src/core/kernels/portable.cpp
   src/core/kernels/avx2.cpp
@@ -206,6 +207,9 @@ install(TARGETS plane_ground EXPORT plane_groundTargets)
 install(EXPORT plane_groundTargets NAMESPACE plane_ground::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/plane_ground)
 install(DIRECTORY include/plane_ground DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The sensor presets as --config files (sensor_presets.h; scripts/write_presets.sh writes them).
+install(DIRECTORY presets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/plane_ground/presets
+  FILES_MATCHING PATTERN "*.yaml")
 set(PLANE_GROUND_INSTALLED_LAYERS ${_plane_ground_layers})
 configure_package_config_file(cmake/plane_groundConfig.cmake.in
   ${PROJECT_BINARY_DIR}/plane_groundConfig.cmake

@@ -26,6 +26,10 @@ plane_ground_internal_test(test_ground_segmenter core/test_ground_segmenter.cpp)
 plane_ground_layer_test(test_mount core/test_mount.cpp)
 plane_ground_internal_test(test_parallel core/test_parallel.cpp)
 plane_ground_internal_test(test_kernels core/test_kernels.cpp)
+plane_ground_layer_test(test_presets core/test_presets.cpp)
+target_link_libraries(test_presets PRIVATE plane_ground_sim)
+target_compile_definitions(test_presets PRIVATE
+  PLANE_GROUND_PRESETS_DIR="${PROJECT_SOURCE_DIR}/presets")
 foreach(t test_area_grid test_plane_fit test_ground_segmenter test_mount)
   target_link_libraries(${t} PRIVATE plane_ground_sim)  # test_helpers.h
 endforeach()

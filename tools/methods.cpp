@@ -1,5 +1,6 @@
 #include "methods.h"
 
+#include <cstdio>
 #include <stdexcept>
 #include <type_traits>
 
@@ -8,6 +9,7 @@
 #include <plane_ground/io/params_yaml.h>
 #include <plane_ground/plane_fit_ground_filter.h>
 #include <plane_ground/ransac_ground_filter.h>
+#include <plane_ground/sensor_presets.h>
 
 #include "cli.h"
 
@@ -46,6 +48,14 @@ bool parse_override_option(int argc, char** argv, int& i, MethodOverrides& overr
     } catch (const std::invalid_argument&) {
       throw UsageError("--mount-estimation: '" + mode + "' (expected estimate or fixed)");
     }
+  } else if (a == "--sensor-preset") {
+    const std::string name = option_value(argc, argv, i);
+    try {
+      sensor_preset(name);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--sensor-preset: ") + e.what() + "; see --list-presets");
+    }
+    overrides.sensor_preset = name;
   } else if (a == "--threads") {
     overrides.num_threads = static_cast<int>(parse_int(a, option_value(argc, argv, i), 0, 4096));
   } else {
@@ -54,15 +64,39 @@ bool parse_override_option(int argc, char** argv, int& i, MethodOverrides& overr
   return true;
 }
 
+std::string preset_listing() {
+  std::string out;
+  char line[512];
+  for (const SensorPreset& p : sensor_presets()) {
+    const std::string beams = p.kind == ScanKind::kNonRepetitive
+                                  ? std::string("non-repetitive")
+                                  : std::to_string(p.beams) + " beams";
+    std::snprintf(line, sizeof line, "%-9s %-30s %-14s %5.1f..%5.1f deg x %5.1f deg, %5.0f m, %s\n",
+                  p.name.c_str(), p.sensor.c_str(), beams.c_str(), p.elevation_min_deg,
+                  p.elevation_max_deg, p.horizontal_fov_deg, p.max_range_m, p.mount.c_str());
+    out += line;
+    out += "          source: " + p.source + "\n";
+  }
+  return out;
+}
+
 namespace {
 
-// Defaults, then the preset's height, then the file, then the command line: the file may change
-// anything, the command line has the last word.
+// Defaults, then the dataset's height, then the sensor preset, then the file, then the command
+// line: the file may change anything, the command line has the last word.
 template <typename Params>
 Params resolve(Params params, const std::string& yaml_text, const std::string& source,
                const MethodOverrides& overrides) {
   if (overrides.default_sensor_height_m)
     params.sensor_height_m = *overrides.default_sensor_height_m;
+  if (overrides.sensor_preset) {
+    const SensorPreset& preset = sensor_preset(*overrides.sensor_preset);
+    if constexpr (std::is_same_v<Params, PlaneFitParams>) {
+      params = preset.params;
+    } else {
+      params.sensor_height_m = preset.params.sensor_height_m;
+    }
+  }
   if (!yaml_text.empty()) io::from_yaml(yaml_text, params, source);
   if (overrides.sensor_height_m) params.sensor_height_m = *overrides.sensor_height_m;
   if (overrides.num_threads) params.num_threads = *overrides.num_threads;

@@ -36,11 +36,20 @@ struct MethodOverrides {
   std::optional<SensorPose> sensor_pose;
   /// How the mount is found, winning over the file (--mount-estimation; planefit only).
   std::optional<MountEstimation> mount_estimation;
+  /// A sensor preset (--sensor-preset; sensor_presets.h): planefit starts from its parameters, the
+  /// baselines take its mount height; the file and the options above still win over it, and it
+  /// wins over default_sensor_height_m.
+  std::optional<std::string> sensor_preset;
 };
+
+/// The presets as --list-presets prints them: one line each (name, sensor, beams, fields, mount),
+/// then its source.
+std::string preset_listing();
 
 /// Parses the options both tools share that set MethodOverrides: `--sensor-height H` (metres, any
 /// finite value), `--sensor-pose X Y Z ROLL PITCH YAW` (metres, degrees), `--mount-estimation
-/// estimate|fixed` and `--threads N`. Advances i past the option's values.
+/// estimate|fixed`, `--sensor-preset NAME` (checked against sensor_preset_names()) and
+/// `--threads N`. Advances i past the option's values.
 /// @return false (i unchanged) when argv[i] is none of them
 /// @throws UsageError (cli.h) for a missing or malformed value
 bool parse_override_option(int argc, char** argv, int& i, MethodOverrides& overrides);
@@ -54,9 +63,9 @@ struct Method {
   std::optional<AreaLayout> layout;  ///< the area grid, for methods that have one (BEV picture)
 };
 
-/// Builds method `name` from its defaults, the overrides' default sensor height, `yaml_text` (may
-/// be empty), then the other overrides (sensor_pose and mount_estimation only where the method has
-/// them: planefit).
+/// Builds method `name` from its defaults, the overrides' default sensor height, the sensor preset,
+/// `yaml_text` (may be empty), then the other overrides (sensor_pose and mount_estimation only
+/// where the method has them: planefit).
 /// @param source names the YAML in error messages (the --config file)
 /// @throws std::invalid_argument naming the method, key or field that is wrong.
 Method make_method(const std::string& name, const std::string& yaml_text, const std::string& source,

@@ -82,6 +82,9 @@ void usage(std::ostream& out) {
          "  --rule R             patchwork++ (default)|patchwork\n"
          "  --config P.yaml      parameters of the method (one method only; see\n"
          "                       plane_ground_segment --print-config)\n"
+         "  --sensor-preset NAME start planefit from a sensor's parameters (the baselines take "
+         "its\n"
+         "                       mount height; see plane_ground_segment --list-presets)\n"
          "  --sensor-height H    metres; default per preset (1.73, 1.84, 1.3) unless the config\n"
          "                       sets it; any finite value for planefit, > 0 for the baselines\n"
          "  --sensor-pose X Y Z ROLL PITCH YAW\n"
@@ -124,7 +127,8 @@ struct Options {
   std::string labels = "auto";
   eval::EvaluationRule rule = eval::EvaluationRule::kPatchworkPlusPlus;
   std::string config;
-  MethodOverrides overrides;  // --sensor-height, --sensor-pose, --mount-estimation, --threads
+  MethodOverrides overrides;  // --sensor-height, --sensor-pose, --mount-estimation,
+                              // --sensor-preset, --threads
   std::vector<const eval::Perturbation*> perturbations;  // --perturb, in the suite's order
   std::size_t shard_index = 0, shard_count = 1;
   std::string json, csv;

@@ -37,7 +37,9 @@ void usage(std::ostream& out) {
   out << "Usage: plane_ground_segment INPUT [options]\n"
          "       plane_ground_segment --demo [options]\n"
          "       plane_ground_segment --simulate SCENARIO [--sensor MODEL] [--seed N] -o OUT.pcd\n"
-         "       plane_ground_segment --print-config [--method M] [--config P.yaml]\n"
+         "       plane_ground_segment --print-config [--method M] [--sensor-preset NAME]\n"
+         "                            [--config P.yaml]\n"
+         "       plane_ground_segment --list-presets\n"
          "\n"
          "Segments the ground out of a LiDAR scan. INPUT is a .pcd (ascii, binary or\n"
          "binary_compressed; any fields with x, y, z; organized or not), a .ply or a KITTI .bin.\n"
@@ -49,6 +51,9 @@ void usage(std::ostream& out) {
          "  --method M             "
       << method_list()
       << " (default planefit)\n"
+         "  --sensor-preset NAME   start from a sensor's parameters (planefit; the baselines take\n"
+         "                         its mount height); --config and the options below still win\n"
+         "  --list-presets         list the sensor presets, with their figures' sources, and exit\n"
          "  --config P.yaml        parameters of the method (see --print-config)\n"
          "  --print-config         write the method's parameters as YAML to stdout and exit (the\n"
          "                         defaults, or as --config and the options above set them)\n"
@@ -87,6 +92,7 @@ struct Options {
   std::string method = "planefit";
   std::string config;
   bool print_config = false;
+  bool list_presets = false;
   std::string ground_out, nonground_out, bev_out;
   MethodOverrides overrides;
   io::LabelFieldType label_type = io::LabelFieldType::kUint8;
@@ -111,6 +117,8 @@ Options parse(int argc, char** argv) {
       o.config = option_value(argc, argv, i);
     } else if (a == "--print-config") {
       o.print_config = true;
+    } else if (a == "--list-presets") {
+      o.list_presets = true;
     } else if (a == "--ground") {
       o.ground_out = option_value(argc, argv, i);
     } else if (a == "--nonground") {
@@ -144,6 +152,7 @@ Options parse(int argc, char** argv) {
       throw UsageError("one INPUT only (got '" + o.input + "' and '" + a + "')");
     }
   }
+  if (o.list_presets) return o;
   const int modes = (!o.input.empty()) + o.demo + !o.simulate.empty();
   if (!o.print_config && modes == 0) throw UsageError("no INPUT given (or --demo / --simulate)");
   if (modes > 1) throw UsageError("give one of INPUT, --demo and --simulate");
@@ -277,6 +286,10 @@ void print_scores(const io::LoadedCloud& cloud, const sim::Scan& scan, const Seg
 #endif
 
 int run(const Options& o) {
+  if (o.list_presets) {
+    std::cout << preset_listing();
+    return 0;
+  }
   // The filter reports its scan warnings through PCL_WARN too; this tool prints them itself
   // (write_outputs), once each. (run_tool() lowers the verbosity already; this says why here.)
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);

@@ -12,3 +12,4 @@
 #include <plane_ground/plane_fit_params.h>
 #include <plane_ground/point_view.h>
 #include <plane_ground/ransac_segmenter.h>
+#include <plane_ground/sensor_presets.h>

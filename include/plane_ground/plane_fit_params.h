@@ -150,6 +150,11 @@ struct PlaneFitParams {
   /// OpenMP threads for the area and point loops (0 = all cores); output is identical for any value
   int num_threads = 1;
 
+  /// The parameters of a sensor preset ("vlp16", "os128", "mid360", ...; sensor_presets.h lists
+  /// them with their sources). @throws std::invalid_argument for an unknown name, listing the
+  /// known ones
+  static PlaneFitParams for_sensor(const std::string& preset_name);
+
   /// Throws std::invalid_argument naming the first field that cannot be used.
   void validate() const;
   /// The layout actually used: `layout`, or one zone of one area when area division is off.

@@ -33,6 +33,7 @@ from ._plane_ground import (  # noqa: F401  (re-exported)
     Zone,
     read_kitti_bin,
     read_labels,
+    sensor_presets,
 )
 from . import _plane_ground as _core
 from ._params import from_dict, from_yaml, to_dict, to_yaml  # noqa: F401  (also methods of params)
@@ -63,6 +64,7 @@ __all__ = [
     "score",
     "segment",
     "segment_many",
+    "sensor_presets",
     "to_dict",
     "to_yaml",
 ]

@@ -25,6 +25,7 @@
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/io/scans.h>
 #include <plane_ground/ransac_segmenter.h>
+#include <plane_ground/sensor_presets.h>
 
 #include "core/core_support.h"  // detail::resolve_thread_count
 #include "io/pcd_format.h"      // the library's own .pcd reader, PCL-free
@@ -287,6 +288,9 @@ NB_MODULE(_plane_ground, m) {
       .def("validate", &PlaneFitParams::validate,
            "Raises ValueError naming the first field out of range")
       .def("effective_layout", &PlaneFitParams::effective_layout)
+      .def_static("for_sensor", &PlaneFitParams::for_sensor, "preset_name"_a,
+                  "The parameters of a sensor preset (see sensor_presets()); ValueError for an "
+                  "unknown name")
       .def_rw("sensor_height_m", &PlaneFitParams::sensor_height_m,
               "sensor origin's height above the ground under it (m); the prior of the first ring")
       .def_rw("sensor_pose", &PlaneFitParams::sensor_pose, "the sensor's pose in the cloud's frame")
@@ -454,6 +458,25 @@ NB_MODULE(_plane_ground, m) {
       "_address_of",
       [](const PointArray& points) { return reinterpret_cast<std::uintptr_t>(points.data()); },
       "points"_a, "Where the core would read `points` (for the zero-copy test)");
+  m.def(
+      "sensor_presets",
+      []() {
+        std::vector<nb::dict> out;
+        for (const SensorPreset& p : plane_ground::sensor_presets()) {
+          nb::dict d;
+          d["name"] = p.name, d["sensor"] = p.sensor;
+          d["non_repetitive"] = p.kind == ScanKind::kNonRepetitive, d["beams"] = p.beams;
+          d["elevation_min_deg"] = p.elevation_min_deg,
+          d["elevation_max_deg"] = p.elevation_max_deg;
+          d["horizontal_fov_deg"] = p.horizontal_fov_deg, d["max_range_m"] = p.max_range_m;
+          d["mount"] = p.mount, d["source"] = p.source;
+          out.push_back(d);
+        }
+        return out;
+      },
+      "Every sensor preset: name (for PlaneFitParams.for_sensor), sensor, beams (0 and "
+      "non_repetitive for Livox patterns), vertical field (degrees), horizontal field (degrees), "
+      "range (m), mount and the source of the figures");
   m.def("_segment_many", &segment_many, "params"_a, "scans"_a, "threads"_a);
   m.def("_score", &score, "points"_a, "predicted"_a, "labels"_a, "preset"_a, "rule"_a,
         "sensor_height_m"_a);

@@ -1,6 +1,7 @@
 """The API: parameters (every C++ field, validate, YAML, repr, pickle), the segmenters and their
 results, segment_many, the readers, score and the pypatchworkpp adapter."""
 
+import pathlib
 import pickle
 import subprocess
 import sys
@@ -270,3 +271,21 @@ def test_read_pcd_of_a_dev_scan_matches_its_bin(scans):
     points = pg.read_pcd(str(pcd))
     kitti = pg.read_kitti_bin(str(scans[0][0]))
     np.testing.assert_array_equal(np.stack([points[a] for a in "xyz"], axis=1), kitti[:, :3])
+
+
+def test_sensor_presets_match_the_shipped_yaml_files():
+    presets = pg.sensor_presets()
+    names = [p["name"] for p in presets]
+    assert {"hdl64", "vlp16", "os0_128", "avia", "mid360"} <= set(names)
+    root = pathlib.Path(__file__).resolve().parents[2]
+    for preset in presets:
+        params = pg.PlaneFitParams.for_sensor(preset["name"])
+        params.validate()
+        assert "datasheet" in preset["source"]
+        assert preset["non_repetitive"] == (preset["beams"] == 0)
+        shipped = pg.from_yaml((root / "presets" / f"{preset['name']}.yaml").read_text(),
+                               pg.PlaneFitParams)
+        assert shipped == params, preset["name"]
+    assert pg.PlaneFitParams.for_sensor("hdl64") == pg.PlaneFitParams()
+    with pytest.raises(ValueError, match="mid360"):
+        pg.PlaneFitParams.for_sensor("hdl65")

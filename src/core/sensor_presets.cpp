@@ -1,0 +1,109 @@
+#include <plane_ground/sensor_presets.h>
+
+#include <stdexcept>
+
+namespace plane_ground {
+
+namespace {
+
+// A preset's common part: the defaults at the given mount height.
+SensorPreset spinning(std::string name, std::string sensor, int beams, float elevation_min_deg,
+                      float elevation_max_deg, float max_range_m, float mount_height_m,
+                      std::string mount, std::string source) {
+  SensorPreset p;
+  p.name = std::move(name);
+  p.sensor = std::move(sensor);
+  p.kind = ScanKind::kSpinning;
+  p.beams = beams;
+  p.elevation_min_deg = elevation_min_deg;
+  p.elevation_max_deg = elevation_max_deg;
+  p.max_range_m = max_range_m;
+  p.mount = std::move(mount);
+  p.source = std::move(source);
+  p.params.sensor_height_m = mount_height_m;
+  return p;
+}
+
+std::vector<SensorPreset> build_presets() {
+  const std::string roof = "car roof, 1.8 m (any height: the mount is estimated per scan)";
+  std::vector<SensorPreset> presets;
+  presets.push_back(spinning(
+      "hdl64", "Velodyne HDL-64E S2", 64, -24.8f, 2.0f, 120.f, 1.73f, "car roof, 1.73 m (KITTI)",
+      "Velodyne HDL-64E S2 datasheet: 64 lasers, +2.0 to -24.8 deg, 0.08 deg "
+      "azimuth, 120 m; KITTI's mount. The project's defaults are tuned on it"));
+  presets.push_back(spinning("hdl32", "Velodyne HDL-32E", 32, -30.67f, 10.67f, 100.f, 1.84f,
+                             "car roof, 1.84 m (nuScenes)",
+                             "Velodyne HDL-32E datasheet: 32 lasers, +10.67 to -30.67 deg at 1.33 "
+                             "deg, 100 m; nuScenes' mount"));
+  presets.push_back(spinning("vlp16", "Velodyne VLP-16 (Puck)", 16, -15.f, 15.f, 100.f, 1.8f, roof,
+                             "Velodyne VLP-16 datasheet: 16 channels, +15 to -15 deg at 2 deg, "
+                             "0.1-0.4 deg azimuth, 100 m"));
+  presets.push_back(spinning("vlp32c", "Velodyne VLP-32C (Ultra Puck)", 32, -25.f, 15.f, 200.f,
+                             1.8f, roof,
+                             "Velodyne VLP-32C datasheet: 32 channels, +15 to -25 deg, densest "
+                             "(0.33 deg) near the horizon, 200 m"));
+  presets.push_back(spinning("os64", "Ouster OS1-64", 64, -22.5f, 22.5f, 120.f, 1.8f, roof,
+                             "Ouster OS1 rev 6 datasheet: 64 channels, 45 deg uniform (+22.5 to "
+                             "-22.5), 512-2048 columns, 120 m"));
+  presets.push_back(spinning("os128", "Ouster OS1-128", 128, -22.5f, 22.5f, 120.f, 1.8f, roof,
+                             "Ouster OS1 rev 6 datasheet: 128 channels, 45 deg uniform (+22.5 to "
+                             "-22.5), 512-2048 columns, 120 m"));
+  presets.push_back(spinning("os0_128", "Ouster OS0-128", 128, -45.f, 45.f, 50.f, 1.8f, roof,
+                             "Ouster OS0 rev 6 datasheet: 128 channels, 90 deg uniform (+45 to "
+                             "-45), 512-2048 columns, 50 m"));
+  presets.push_back(spinning("pandar64", "Hesai Pandar64", 64, -25.f, 15.f, 200.f, 1.8f, roof,
+                             "Hesai Pandar64 datasheet: 64 channels, +15 to -25 deg, 0.167 deg "
+                             "finest near the horizon, 0.2 deg azimuth at 10 Hz, 200 m"));
+  presets.push_back(spinning("xt32", "Hesai PandarXT-32", 32, -16.f, 15.f, 120.f, 1.8f, roof,
+                             "Hesai PandarXT-32 datasheet: 32 channels, +15 to -16 deg at 1 deg, "
+                             "0.18 deg azimuth at 10 Hz, 120 m"));
+  presets.push_back(spinning("helios32", "RoboSense RS-Helios-5515", 32, -55.f, 15.f, 110.f, 1.8f,
+                             roof,
+                             "RoboSense RS-Helios-5515 datasheet: 32 channels, +15 to -55 deg, "
+                             "non-uniform, 0.2 deg azimuth at 10 Hz, 110 m (150 m at 10% "
+                             "reflectivity quoted for the 1615)"));
+
+  SensorPreset avia = spinning("avia", "Livox Avia", 0, -38.6f, 38.6f, 190.f, 1.7f,
+                               "vehicle front or roof, 1.7 m, facing forward",
+                               "Livox Avia datasheet: non-repetitive (rosette) pattern over 70.4 x "
+                               "77.2 deg, 240,000 points/s, 190 m at 80% reflectivity");
+  avia.kind = ScanKind::kNonRepetitive;
+  avia.horizontal_fov_deg = 70.4f;
+  presets.push_back(avia);
+
+  SensorPreset mid360 =
+      spinning("mid360", "Livox Mid-360", 0, -7.f, 52.f, 70.f, 1.7f,
+               "robot or vehicle top, 1.7 m: no ground is seen nearer than about 14 m",
+               "Livox Mid-360 datasheet: non-repetitive pattern over 360 x 59 deg (-7 to +52), "
+               "200,000 points/s, 70 m at 80% reflectivity");
+  mid360.kind = ScanKind::kNonRepetitive;
+  presets.push_back(mid360);
+  return presets;
+}
+
+}  // namespace
+
+const std::vector<SensorPreset>& sensor_presets() {
+  static const std::vector<SensorPreset> presets = build_presets();
+  return presets;
+}
+
+std::vector<std::string> sensor_preset_names() {
+  std::vector<std::string> names;
+  for (const SensorPreset& p : sensor_presets()) names.push_back(p.name);
+  return names;
+}
+
+const SensorPreset& sensor_preset(const std::string& name) {
+  for (const SensorPreset& p : sensor_presets())
+    if (p.name == name) return p;
+  std::string known;
+  for (const SensorPreset& p : sensor_presets()) known += (known.empty() ? "" : ", ") + p.name;
+  throw std::invalid_argument("unknown sensor preset '" + name + "' (known: " + known + ")");
+}
+
+PlaneFitParams PlaneFitParams::for_sensor(const std::string& preset_name) {
+  return sensor_preset(preset_name).params;
+}
+
+}  // namespace plane_ground
