@@ -1,4 +1,5 @@
-// The ray caster: one ray per (beam, azimuth step), nearest hit of terrain and objects.
+// The ray caster: one ray per (beam, azimuth step) of a spinning sensor or per firing of a
+// non-repetitive pattern, nearest hit of terrain and objects.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -235,27 +236,164 @@ void fail(const char* what) {
   throw std::invalid_argument(std::string("plane_ground::sim::simulate: ") + what);
 }
 
-}  // namespace
+// ---- non-repetitive patterns: the direction fired at time t ----------------------------------
 
-Scan simulate(const Scene& scene, const SensorModel& sensor, const Mount& mount,
-              std::uint64_t seed) {
-  sensor.validate();
-  if (!(std::isfinite(mount.height_m) && mount.height_m > 0.f)) fail("mount.height_m must be > 0");
-  if (!std::isfinite(mount.roll_deg) || !std::isfinite(mount.pitch_deg))
-    fail("mount.roll_deg and mount.pitch_deg must be finite");
+constexpr double kGoldenRatio = 1.6180339887498948482;
 
-  const Rot rot = mount_rotation(mount);
-  const V3 origin{0, 0, scene.height_at(0, 0) + mount.height_m};
-  const V3 world_up_in_sensor = rot.apply_transposed({0, 0, 1});
-  const auto& prims = scene.primitives();
-  const AzimuthBins bins(prims, origin);
-  const std::vector<double> curbs = scene.curb_offsets();
+double fraction(double x) {
+  return x - std::floor(x);
+}
 
+// kRosette: two prisms at f1 and f2 Hz, f1 / f2 = golden ratio, f1 + f2 = 500 Hz (the header
+// explains the choice: 50 petals of ~42 deg per 0.1 s). Phases from the fractional turns keep full
+// precision however far into the pattern t is.
+constexpr double kRosettePetalsPerSecond = 500.0;
+constexpr double kRosettePrism1Hz = kRosettePetalsPerSecond / kGoldenRatio;
+constexpr double kRosettePrism2Hz = kRosettePetalsPerSecond / (kGoldenRatio * kGoldenRatio);
+
+// kMid360: 100 azimuth revolutions per second; the elevation's triangle wave runs 16.618 times as
+// fast, so each revolution's zig-zag is shifted by 0.618 of a period from the previous one.
+constexpr double kMid360RevolutionsPerSecond = 100.0;
+constexpr double kMid360ElevationHz = kMid360RevolutionsPerSecond * (16.0 + kGoldenRatio - 1.0);
+
+struct AzimuthElevation {
+  double azimuth_deg, elevation_deg;  // sensor frame: azimuth from +x towards +y, elevation up
+};
+
+AzimuthElevation pattern_direction(const SensorModel& sensor, double t) {
+  const double half_fov = 0.5 * sensor.horizontal_fov_deg;
+  const double el_lo = sensor.elevation_min_deg, el_hi = sensor.elevation_max_deg;
+  if (sensor.pattern == ScanPattern::kRosette) {
+    const double p1 = 2 * kPi * fraction(kRosettePrism1Hz * t);
+    const double p2 = 2 * kPi * fraction(kRosettePrism2Hz * t);
+    const double offset_x = 0.5 * (std::cos(p1) + std::cos(p2));  // in [-1, 1], |offset| <= 1
+    const double offset_y = 0.5 * (std::sin(p1) - std::sin(p2));
+    return {offset_x * half_fov, 0.5 * (el_lo + el_hi) + offset_y * 0.5 * (el_hi - el_lo)};
+  }
+  // kMid360: clockwise from the left edge of the field, as the spinning sensors' columns run.
+  const double sweep = fraction(kMid360RevolutionsPerSecond * t);
+  const double triangle = 1.0 - std::fabs(2.0 * fraction(kMid360ElevationHz * t) - 1.0);  // [0, 1]
+  return {half_fov - 2.0 * half_fov * sweep, el_lo + (el_hi - el_lo) * triangle};
+}
+
+V3 unit_direction(double azimuth_rad, double elevation_rad) {
+  const double ce = std::cos(elevation_rad);
+  return {ce * std::cos(azimuth_rad), ce * std::sin(azimuth_rad), std::sin(elevation_rad)};
+}
+
+// ---- casting one ray ---------------------------------------------------------------------------
+
+// One return: a point in the sensor frame and its label.
+struct Return {
+  V3 point;
+  std::uint32_t label;
+};
+
+// Everything a ray needs that is the same for the whole scan; cast() is the per-ray work, shared by
+// the spinning grid and the patterns.
+class RayCaster {
+ public:
+  RayCaster(const Scene& scene, const SensorModel& sensor, const Mount& mount)
+      : scene_(scene),
+        sensor_(sensor),
+        rot_(mount_rotation(mount)),
+        origin_{0, 0, scene.height_at(0, 0) + mount.height_m},
+        world_up_in_sensor_(rot_.apply_transposed({0, 0, 1})),
+        bins_(scene.primitives(), origin_),
+        curbs_(scene.curb_offsets()) {}
+
+  // Casts the ray of unit sensor-frame direction ds, its random draws keyed on ray_key; false when
+  // it gives no return (nothing in range, the ego vehicle, or a dropout).
+  bool cast(V3 ds, std::uint64_t ray_key, Return* out) const {
+    const auto& prims = scene_.primitives();
+    const double min_r = sensor_.min_range_m, max_r = sensor_.max_range_m;
+    const V3 dw = rot_.apply(ds);  // world frame
+    detail::CounterRng rng(ray_key);
+
+    // Objects (via the ray's azimuth bin), then terrain only up to the nearest object.
+    double t_hit = kInf;
+    const detail::Primitive* hit = nullptr;
+    const int bin = AzimuthBins::bin_of(std::atan2(dw.y, dw.x));
+    for (const std::uint32_t* it = bins_.begin(bin); it != bins_.end(bin); ++it) {
+      const auto& p = prims[*it];
+      const double t = hit_primitive(p, origin_, dw);
+      if (t >= t_hit) continue;
+      if (p.transmission > 0.f) {
+        detail::CounterRng leaf(ray_key ^ detail::mix64(0x1eaf0000ull + *it));
+        if (leaf.uniform() < p.transmission) continue;  // through a gap in the foliage
+      }
+      t_hit = t;
+      hit = &p;
+    }
+    bool ground = false;
+    if (scene_.has_ground()) {
+      const double t = march_terrain(scene_, curbs_, origin_, dw, std::min(t_hit, max_r));
+      if (t < t_hit) {
+        t_hit = t;
+        hit = nullptr;
+        ground = true;
+      }
+    }
+    // Draws in a fixed order whatever the outcome, so one ray's result never shifts another's.
+    const double u_drop = rng.uniform(), noise = rng.gaussian(), u_refl = rng.uniform(),
+                 u_depth = rng.uniform();
+    if (!(t_hit <= max_r) || t_hit < min_r) return false;
+    if (hit != nullptr && !hit->returns) return false;
+    if (u_drop < sensor_.dropout_probability) return false;
+
+    const double range = t_hit + sensor_.range_noise_m * noise;
+    if (ground && u_refl < scene_.reflection_fraction()) {
+      out->label = label::kOutlier;
+      const double depth = 0.5 + 2.5 * u_depth;  // metres below the ground
+      const double t_long = dw.z < 0 ? t_hit + depth / -dw.z : kInf;
+      if (t_long <= max_r) {
+        out->point = (t_long + sensor_.range_noise_m * noise) * ds;
+      } else {  // straight down from the ground point
+        out->point = range * ds + (-depth) * world_up_in_sensor_;
+      }
+    } else {
+      // Looked up 0.1 mm further along the ray so that a curb's vertical face takes the label of
+      // the raised side it belongs to.
+      const V3 w = origin_ + (t_hit + 1e-4) * dw;
+      out->label = ground ? scene_.ground_label(static_cast<float>(w.x), static_cast<float>(w.y))
+                          : hit->label;
+      out->point = range * ds;
+    }
+    return true;
+  }
+
+ private:
+  const Scene& scene_;
+  const SensorModel& sensor_;
+  const Rot rot_;
+  const V3 origin_;
+  const V3 world_up_in_sensor_;
+  const AzimuthBins bins_;
+  const std::vector<double> curbs_;
+};
+
+// The stream of ray `index` (a grid cell, or a pattern's firing number) under `seed`.
+std::uint64_t ray_key(std::uint64_t seed, std::uint64_t index) {
+  return detail::mix64(seed ^ detail::mix64(index));
+}
+
+void append_return(Scan& scan, const Return& r) {
+  scan.xyz.insert(scan.xyz.end(), {static_cast<float>(r.point.x), static_cast<float>(r.point.y),
+                                   static_cast<float>(r.point.z)});
+  scan.labels.push_back(r.label);
+}
+
+// One ray per (beam, azimuth step); ray index = beam * azimuth_steps + column.
+Scan simulate_spinning(const RayCaster& caster, const SensorModel& sensor, std::uint64_t seed) {
   const int rows = static_cast<int>(sensor.beam_elevations_deg.size());
   const int cols = sensor.azimuth_steps;
+  // Column j at half_fov - 2 half_fov j / cols (radians): exactly pi - 2 pi j / cols for the full
+  // circle, as before the field was configurable (pi * 1.0 == pi), so full-circle scans are
+  // unchanged bit for bit.
+  const double half_fov = kPi * (static_cast<double>(sensor.horizontal_fov_deg) / 360.0);
   std::vector<double> cos_az(cols), sin_az(cols);
   for (int j = 0; j < cols; ++j) {
-    const double az = kPi - 2.0 * kPi * j / cols;
+    const double az = half_fov - 2.0 * half_fov * j / cols;
     cos_az[j] = std::cos(az);
     sin_az[j] = std::sin(az);
   }
@@ -269,79 +407,21 @@ Scan simulate(const Scene& scene, const SensorModel& sensor, const Mount& mount,
     scan.xyz.reserve(3 * n_rays / 2);
     scan.labels.reserve(n_rays / 2);
   }
-  const double min_r = sensor.min_range_m, max_r = sensor.max_range_m;
-  const double refl = scene.reflection_fraction();
-
+  Return r;
   for (int i = 0; i < rows; ++i) {
     const double el = sensor.beam_elevations_deg[i] * kDegToRad;
     const double ce = std::cos(el), se = std::sin(el);
     for (int j = 0; j < cols; ++j) {
       const std::size_t ray = static_cast<std::size_t>(i) * cols + j;
       const V3 ds{ce * cos_az[j], ce * sin_az[j], se};  // sensor frame
-      const V3 dw = rot.apply(ds);                      // world frame
-      const std::uint64_t ray_key = detail::mix64(seed ^ detail::mix64(ray));
-      detail::CounterRng rng(ray_key);
-
-      // Objects (via the ray's azimuth bin), then terrain only up to the nearest object.
-      double t_hit = kInf;
-      const detail::Primitive* hit = nullptr;
-      const int bin = AzimuthBins::bin_of(std::atan2(dw.y, dw.x));
-      for (const std::uint32_t* it = bins.begin(bin); it != bins.end(bin); ++it) {
-        const auto& p = prims[*it];
-        const double t = hit_primitive(p, origin, dw);
-        if (t >= t_hit) continue;
-        if (p.transmission > 0.f) {
-          detail::CounterRng leaf(ray_key ^ detail::mix64(0x1eaf0000ull + *it));
-          if (leaf.uniform() < p.transmission) continue;  // through a gap in the foliage
-        }
-        t_hit = t;
-        hit = &p;
-      }
-      bool ground = false;
-      if (scene.has_ground()) {
-        const double t = march_terrain(scene, curbs, origin, dw, std::min(t_hit, max_r));
-        if (t < t_hit) {
-          t_hit = t;
-          hit = nullptr;
-          ground = true;
-        }
-      }
-      // Draws in a fixed order whatever the outcome, so one ray's result never shifts another's.
-      const double u_drop = rng.uniform(), noise = rng.gaussian(), u_refl = rng.uniform(),
-                   u_depth = rng.uniform();
-      if (!(t_hit <= max_r) || t_hit < min_r) continue;
-      if (hit != nullptr && !hit->returns) continue;
-      if (u_drop < sensor.dropout_probability) continue;
-
-      std::uint32_t lab;
-      V3 p;
-      const double range = t_hit + sensor.range_noise_m * noise;
-      if (ground && u_refl < refl) {
-        lab = label::kOutlier;
-        const double depth = 0.5 + 2.5 * u_depth;  // metres below the ground
-        const double t_long = dw.z < 0 ? t_hit + depth / -dw.z : kInf;
-        if (t_long <= max_r) {
-          p = (t_long + sensor.range_noise_m * noise) * ds;
-        } else {  // straight down from the ground point
-          p = range * ds + (-depth) * world_up_in_sensor;
-        }
-      } else {
-        // Looked up 0.1 mm further along the ray so that a curb's vertical face takes the label of
-        // the raised side it belongs to.
-        const V3 w = origin + (t_hit + 1e-4) * dw;
-        lab = ground ? scene.ground_label(static_cast<float>(w.x), static_cast<float>(w.y))
-                     : hit->label;
-        p = range * ds;
-      }
+      if (!caster.cast(ds, ray_key(seed, ray), &r)) continue;
       if (sensor.organized) {
-        scan.xyz[3 * ray] = static_cast<float>(p.x);
-        scan.xyz[3 * ray + 1] = static_cast<float>(p.y);
-        scan.xyz[3 * ray + 2] = static_cast<float>(p.z);
-        scan.labels[ray] = lab;
+        scan.xyz[3 * ray] = static_cast<float>(r.point.x);
+        scan.xyz[3 * ray + 1] = static_cast<float>(r.point.y);
+        scan.xyz[3 * ray + 2] = static_cast<float>(r.point.z);
+        scan.labels[ray] = r.label;
       } else {
-        scan.xyz.insert(scan.xyz.end(), {static_cast<float>(p.x), static_cast<float>(p.y),
-                                         static_cast<float>(p.z)});
-        scan.labels.push_back(lab);
+        append_return(scan, r);
       }
     }
   }
@@ -350,9 +430,43 @@ Scan simulate(const Scene& scene, const SensorModel& sensor, const Mount& mount,
     scan.height = static_cast<std::uint32_t>(rows);
   } else {
     scan.width = static_cast<std::uint32_t>(scan.labels.size());
-    scan.height = 1;
   }
   return scan;
+}
+
+// One ray per firing: ray k of the scan is firing n = first + k of the endless pattern, fired at
+// t = n / points_per_second, its draws keyed on n (see SensorModel::frame_start_s).
+Scan simulate_pattern(const RayCaster& caster, const SensorModel& sensor, std::uint64_t seed) {
+  const double rate = sensor.points_per_second;
+  const std::uint64_t first = static_cast<std::uint64_t>(std::llround(sensor.frame_start_s * rate));
+  const std::size_t n_rays = sensor.ray_count();
+
+  Scan scan;
+  scan.xyz.reserve(3 * n_rays / 2);
+  scan.labels.reserve(n_rays / 2);
+  Return r;
+  for (std::size_t k = 0; k < n_rays; ++k) {
+    const std::uint64_t firing = first + k;
+    const AzimuthElevation dir = pattern_direction(sensor, static_cast<double>(firing) / rate);
+    const V3 ds = unit_direction(dir.azimuth_deg * kDegToRad, dir.elevation_deg * kDegToRad);
+    if (caster.cast(ds, ray_key(seed, firing), &r)) append_return(scan, r);
+  }
+  scan.width = static_cast<std::uint32_t>(scan.labels.size());
+  return scan;
+}
+
+}  // namespace
+
+Scan simulate(const Scene& scene, const SensorModel& sensor, const Mount& mount,
+              std::uint64_t seed) {
+  sensor.validate();
+  if (!(std::isfinite(mount.height_m) && mount.height_m > 0.f)) fail("mount.height_m must be > 0");
+  if (!std::isfinite(mount.roll_deg) || !std::isfinite(mount.pitch_deg))
+    fail("mount.roll_deg and mount.pitch_deg must be finite");
+
+  const RayCaster caster(scene, sensor, mount);
+  return sensor.pattern == ScanPattern::kSpinning ? simulate_spinning(caster, sensor, seed)
+                                                  : simulate_pattern(caster, sensor, seed);
 }
 
 Scan simulate(const Scenario& s, std::uint64_t seed) {

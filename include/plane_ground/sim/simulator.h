@@ -1,26 +1,30 @@
 #pragma once
 /// @file
-/// A spinning-LiDAR simulator with exact per-point ground truth, for tests, the demo and
-/// benchmarks.
+/// A LiDAR simulator with exact per-point ground truth, for tests, the demo and benchmarks.
 ///
 /// A `Scene` is built from labelled parts in the world frame (z up, x forward, the terrain under
-/// the sensor at (0, 0)); `simulate()` casts one ray per beam and azimuth step of a `SensorModel`
-/// from a sensor placed by a `Mount`, and returns the returns in the SENSOR frame with
-/// SemanticKITTI class ids as labels, so the project's evaluation rule applies unchanged.
+/// the sensor at (0, 0)); `simulate()` casts the rays of a `SensorModel` from a sensor placed by a
+/// `Mount` and returns the returns in the SENSOR frame with SemanticKITTI class ids as labels, so
+/// the project's evaluation rule applies unchanged. A sensor is either spinning (one ray per beam
+/// and azimuth step: Velodyne, Ouster, Hesai, RoboSense) or a time-driven non-repetitive pattern
+/// (Livox: one ray per firing, its direction a function of the firing time).
 ///
 /// Determinism: every random draw (range noise, dropout, reflections, canopy transmission) comes
 /// from a counter-based hash of (seed, ray index), never from time or from a standard-library
 /// distribution (whose output differs between standard libraries): the same scene, sensor, mount
 /// and seed give byte-identical output, and the rays are independent (parallel-safe by
-/// construction).
+/// construction). For a pattern the ray index is the firing's index in the endless pattern, so
+/// consecutive frames draw independent noise.
 ///
 /// Thread safety: `Scene`, `SensorModel` and `Scenario` are plain values; `simulate()` only reads
 /// them, so any number of threads may simulate the same scene at once.
 ///
-/// Size: the number of rays is `beam_elevations_deg.size() * azimuth_steps`; the fields are public,
-/// so a 2M-point scan is `auto s = sensor_model("os128"); s.azimuth_steps = 16384;` (128 x 16384
-/// rays). Cost is linear in the ray count: ~0.5-1 us per ray at -O2 on one core (~2 us on the
-/// hills scenario, whose height field is costlier to march); urban_flat (128k rays) takes ~0.1 s.
+/// Size: a spinning sensor casts `beam_elevations_deg.size() * azimuth_steps` rays, a pattern
+/// `round(points_per_second * frame_time_s)`; the fields are public, so a 2M-point scan is
+/// `auto s = sensor_model("os128"); s.azimuth_steps = 16384;` (128 x 16384 rays), and a Livox scan
+/// accumulated over a second is `auto s = sensor_model("avia"); s.frame_time_s = 1.f;`. Cost is
+/// linear in the ray count: ~0.5-1 us per ray at -O2 on one core (~2 us on the hills scenario,
+/// whose height field is costlier to march); urban_flat (128k rays) takes ~0.1 s.
 ///
 /// PCL-free: std and nothing else, so the simulator links into any test or tool.
 
@@ -54,35 +58,100 @@ constexpr std::uint32_t kPole = 80;
 /// True for the SemanticKITTI ground classes of the Patchwork++ rule (40, 44, 48, 49, 60, 72).
 bool is_ground_label(std::uint32_t label);
 
-/// A spinning LiDAR: one ray per (beam, azimuth step), all from the sensor origin.
-/// The fields are public and may be edited (e.g. `azimuth_steps` for denser scans); `simulate()`
-/// calls `validate()`.
+/// How a SensorModel samples its field of view.
+enum class ScanPattern : std::uint8_t {
+  /// Beams at fixed elevations (beam_elevations_deg) fired at azimuth_steps evenly spaced azimuths
+  /// over horizontal_fov_deg: one ray per (beam, azimuth step), the same grid every revolution.
+  kSpinning = 0,
+  /// Livox's two counter-rotating Risley prisms (Avia, Horizon, Mid-40): at time t the ray's offset
+  /// from the field's centre is o(t) = (cos(w1 t) + cos(w2 t), sin(w1 t) - sin(w2 t)) / 2, scaled
+  /// by the half-fields: azimuth = o_x * horizontal_fov_deg / 2 about +x, elevation = centre +
+  /// o_y * (elevation_max_deg - elevation_min_deg) / 2. That is a rose curve: |o| = |cos((w1 + w2)
+  /// t / 2)| while the petal turns at (w1 - w2) / 2, so the rays fill an ellipse inscribed in the
+  /// field, densest at its centre. w1 / w2 is the golden ratio (the most irrational number): the
+  /// pattern never repeats and its coverage grows with the integration time. w1 + w2 = 2 pi 500
+  /// rad/s: 50 petals of 42 deg per 0.1 s frame, which already spans the whole field.
+  kRosette,
+  /// Livox Mid-360's pattern, approximated: the azimuth sweeps clockwise (as seen from above) at a
+  /// steady 100 revolutions per second over horizontal_fov_deg (10 per 0.1 s frame) while the
+  /// elevation runs a triangle wave over [elevation_min_deg, elevation_max_deg] at 16.618 times
+  /// that rate (16 + the golden ratio's fraction: the zig-zag of each revolution falls between
+  /// those of the previous ones, never on them). Elevation is uniform over the field, so the
+  /// lowest ray is exactly elevation_min_deg: no ground is seen nearer than height / tan(-min).
+  kMid360,
+};
+
+/// A LiDAR: a spinning beam x azimuth grid, or a time-driven non-repetitive pattern (`pattern`).
+/// The fields are public and may be edited (e.g. `azimuth_steps` for denser scans, `frame_time_s`
+/// for a longer Livox integration); `simulate()` calls `validate()`. Fields marked "spinning" are
+/// ignored by patterns and those marked "patterns" by spinning sensors.
 struct SensorModel {
-  std::string name;  ///< short name, e.g. "hdl64"
-  /// Elevation of each beam, degrees, positive up, in row order (row 0 of an organized scan = first
-  /// entry; the built-in models list beams from the top down).
+  std::string name;                              ///< short name, e.g. "hdl64"
+  ScanPattern pattern = ScanPattern::kSpinning;  ///< how the rays are laid out (see ScanPattern)
+
+  // ---- spinning ----
+  /// Spinning: elevation of each beam, degrees, positive up, in row order (row 0 of an organized
+  /// scan = first entry; the built-in models list beams from the top down).
   std::vector<float> beam_elevations_deg;
-  /// Firings per revolution (= columns of an organized scan), evenly spaced over 360 degrees.
-  /// Column j looks at azimuth 180 - 360 * j / azimuth_steps degrees in the sensor frame: column 0
-  /// looks back
-  /// (-x), the sweep runs clockwise seen from above as Velodyne and Ouster sensors spin, and column
-  /// azimuth_steps / 2 looks forward (+x).
+  /// Spinning: firings per scan (= columns of an organized scan), evenly spaced over
+  /// horizontal_fov_deg. Column j looks at azimuth F / 2 - F * j / azimuth_steps degrees in the
+  /// sensor frame, F = horizontal_fov_deg: the sweep runs clockwise seen from above as Velodyne and
+  /// Ouster sensors spin, and column azimuth_steps / 2 looks forward (+x). With the full circle
+  /// (F = 360, the default) column 0 looks back (-x); with a partial field column 0 is its left
+  /// edge (+F / 2) and the right edge -F / 2 is not reached (the field is half-open, as the circle
+  /// is).
   int azimuth_steps = 0;
+
+  // ---- field of view ----
+  /// Degrees, in (0, 360], centred on +x (forward). Spinning: the azimuth range the columns cover
+  /// (360 = a full revolution; e.g. 180 keeps the forward half, as an azimuth window does).
+  /// kRosette: the full horizontal field, at most 180 (it looks forward). kMid360: the range the
+  /// azimuth sweeps.
+  float horizontal_fov_deg = 360.f;
+  /// Patterns: lowest elevation of the field, degrees, >= -90 (spinning: the beams set it).
+  float elevation_min_deg = 0.f;
+  /// Patterns: highest elevation of the field, degrees, <= 90 and > elevation_min_deg.
+  float elevation_max_deg = 0.f;
+
+  // ---- patterns: timing ----
+  /// Patterns: firings (rays) per second, > 0; one return per firing at most (single return).
+  float points_per_second = 0.f;
+  /// Patterns: seconds of pattern integrated into one scan, > 0. 0.1 s is one Livox frame (10 Hz);
+  /// Livox users often accumulate 1.0 s, which fills the field far more densely. The scan has
+  /// round(points_per_second * frame_time_s) rays, >= 1.
+  float frame_time_s = 0.1f;
+  /// Patterns: seconds, >= 0 and finite: where in the endless pattern this scan starts, so that
+  /// consecutive frames (0, 0.1, 0.2, ...) continue the pattern instead of repeating it. It is
+  /// rounded to the nearest firing: the scan's ray k is firing n = round(frame_start_s *
+  /// points_per_second) + k, fired at t = n / points_per_second, and its random draws are keyed on
+  /// n. So frames are independent draws, and a 0.2 s scan is byte for byte the 0.1 s scans
+  /// starting at 0 and 0.1 end to end. A double: a float would lose whole firings after a minute.
+  double frame_start_s = 0.0;
+
+  // ---- ranging (both kinds) ----
   float min_range_m = 0.5f;      ///< metres; nearer hits give no return (the ray is still blocked)
   float max_range_m = 120.f;     ///< metres; rays that hit nothing nearer give no return
   float range_noise_m = 0.015f;  ///< metres, 1 sigma Gaussian noise along the ray
   float dropout_probability = 0.02f;  ///< [0, 1): chance that a ray with a hit gives no return
-  /// true: the scan is width = azimuth_steps x height = beams, NaN (label 0) where there is no
-  /// return; false: only returns, width = count, height = 1.
+  /// Spinning only: true: the scan is width = azimuth_steps x height = beams, NaN (label 0) where
+  /// there is no return; false: only returns, width = count, height = 1. A pattern has no grid, so
+  /// its scans are never organized.
   bool organized = false;
 
-  /// Throws std::invalid_argument naming the offending field (no beams, a non-finite elevation or
-  /// one outside [-90, 90], azimuth_steps < 1, ranges not 0 <= min < max, negative noise, dropout
-  /// outside [0, 1)).
+  /// Throws std::invalid_argument naming the offending field. Both kinds: ranges not 0 <= min <
+  /// max, negative noise, dropout outside [0, 1), horizontal_fov_deg outside (0, 360]. Spinning: no
+  /// beams, a non-finite elevation or one outside [-90, 90], azimuth_steps < 1. Patterns:
+  /// organized, points_per_second or frame_time_s not > 0 (or fewer than one ray, or more than
+  /// 2^31), frame_start_s negative or not finite, elevations not -90 <= min < max <= 90, and for
+  /// kRosette horizontal_fov_deg > 180.
   void validate() const;
+
+  /// The number of rays one simulate() casts: beams x azimuth_steps, or the pattern's
+  /// round(points_per_second * frame_time_s) firings (0 if validate() would reject that count).
+  std::size_t ray_count() const;
 };
 
-/// Built-in sensor models:
+/// Built-in sensor models (approximate datasheet figures; spinning unless marked):
 /// - "hdl64": Velodyne HDL-64E S2 as in KITTI; 64 beams, upper block +2.0..-8.33 deg, lower block
 ///   -8.83..-24.8 deg; 2000 azimuth steps (~0.18 deg, ~120k returns in a street); 0.9-120 m.
 /// - "hdl32": Velodyne HDL-32E as in nuScenes; 32 beams +10.67..-30.67 deg at 1.33 deg; 1080 steps;
@@ -91,10 +160,34 @@ struct SensorModel {
 /// - "os128": Ouster OS1-128 (rev 6); 128 beams uniform +22.5..-22.5 deg; 2048 columns; 0.3-120 m;
 ///   organized (128 x 2048, NaN where there is no return). The project's real Ouster scans are
 ///   128 x 1875: set azimuth_steps = 1875 to match them.
-/// Throws std::invalid_argument naming an unknown name.
+/// - "vlp32c": Velodyne VLP-32C (Ultra Puck); 32 beams +15..-25 deg from Velodyne's published
+///   elevation table, 0.33 deg apart from -4 to +1.67 deg, coarser outwards; 1800 steps
+///   (0.2 deg at 10 Hz); 1-120 m (the datasheet's 200 m cut to 120 m like the others).
+/// - "os64": Ouster OS1-64 (rev 6); 64 beams uniform +22.5..-22.5 deg (0.71 deg); 1024 columns;
+///   0.3-120 m; organized (64 x 1024).
+/// - "os0_128": Ouster OS0-128 (rev 6), the short-range wide-field model; 128 beams uniform
+///   +45..-45 deg (0.71 deg); 2048 columns; 0.3-50 m; organized (128 x 2048).
+/// - "pandar64": Hesai Pandar64; 64 channels +15..-25 deg: 49 beams 0.167 deg apart from +2 to
+///   -6 deg, 1 deg steps from -7 to -14 deg, and +3, +5, +8, +11, +15 above and -19, -25 below
+///   (rounded from Hesai's table, whose outer steps are as uneven, so that exactly 64 span the
+///   field); 1800 steps (0.2 deg at 10 Hz); 0.3-120 m (datasheet 200 m).
+/// - "xt32": Hesai PandarXT-32; 32 channels uniform +15..-16 deg (1 deg); 2000 steps (0.18 deg at
+///   10 Hz); 0.05-120 m; 1 cm noise.
+/// - "helios32": RoboSense RS-Helios-5515; 32 beams +15..-55 deg, non-uniform (an approximation:
+///   RoboSense's exact table is not reproduced): 2 deg steps from +15 to +7, 1.5 then ~1.33 deg
+///   down to -8 deg, 2 deg to -20 deg, 3.5 deg to -55 deg; 1800 steps (0.2 deg at 10 Hz);
+///   0.2-110 m (the range at 10% reflectivity).
+/// - "avia": Livox Avia, kRosette (non-repetitive) over a forward 70.4 deg (horizontal) x 77.2 deg
+///   (vertical, +-38.6) field; 240,000 points/s (single return; 24,000 rays per 0.1 s frame);
+///   1-190 m; 2 cm noise. The prism speeds are chosen for the pattern's look, not Livox's.
+/// - "mid360": Livox Mid-360, kMid360 (non-repetitive) over 360 x 59 deg (-7..+52 deg); 200,000
+///   points/s (20,000 rays per 0.1 s frame); 0.1-70 m; 2 cm noise. Mounted at 1.7 m it sees no
+///   ground nearer than 1.7 / tan(7 deg) = 13.8 m.
+/// Throws std::invalid_argument naming an unknown name and listing the known ones.
 SensorModel sensor_model(const std::string& name);
 
-/// Names accepted by sensor_model(), in a stable order.
+/// Names accepted by sensor_model(), in a stable order: hdl64, hdl32, vlp16, os128, vlp32c, os64,
+/// os0_128, pandar64, xt32, helios32, avia, mid360.
 std::vector<std::string> sensor_names();
 
 /// Where the sensor sits: its origin is height_m above the terrain at world (0, 0). The sensor
@@ -113,7 +206,8 @@ struct Scan {
   std::vector<std::uint32_t> labels;  ///< one SemanticKITTI class id per point
   /// Organized: width = azimuth steps, height = beams, row-major (row = beam, in SensorModel
   /// order), NaN xyz and label 0 where there is no return. Otherwise width = number of points,
-  /// height = 1.
+  /// height = 1, in firing order (spinning: beam by beam, each beam's columns in order; patterns:
+  /// by firing time).
   std::uint32_t width = 0;
   std::uint32_t height = 1;                           ///< rows; 1 when not organized
   std::size_t size() const { return labels.size(); }  ///< number of points (width * height)
