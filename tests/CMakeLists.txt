@@ -104,7 +104,7 @@ endforeach()
 if(PLANE_GROUND_BUILD_TOOLS)  # the tools are defined later (tools/), known at generate time
   add_executable(json_metrics_close tools/json_metrics_close.cpp)
   target_link_libraries(json_metrics_close PRIVATE yaml-cpp)
-  foreach(mode errors config_round_trip demo simulate real_pcd eval shard_merge perturb)
+  foreach(mode errors config_round_trip demo simulate presets real_pcd eval shard_merge perturb)
     add_test(NAME tools_cli_${mode}
              COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSEGMENT=$<TARGET_FILE:plane_ground_segment>
                      -DEVAL=$<TARGET_FILE:plane_ground_eval>

@@ -27,6 +27,7 @@
 #include <plane_ground/io/params_yaml.h>
 #include <plane_ground/io/scans.h>
 #include <plane_ground/plane_fit_ground_filter.h>
+#include <plane_ground/sensor_presets.h>
 
 #include "cli.h"
 #include "methods.h"
@@ -247,7 +248,16 @@ struct Sequence {
   std::string name;  // "<preset>/<folder>", as the JSON reports it
   fs::path dir;
   eval::LabelPreset preset;
+  /// Set for a folder of a sensor preset (plane_ground_segment --simulate-dataset's
+  /// <sensor>/<scenario>): its methods run with that preset unless --sensor-preset says otherwise.
+  std::optional<std::string> sensor_preset;
 };
+
+// A folder named after a sensor preset (sensor_presets.h).
+bool is_sensor_preset_name(const std::string& name) {
+  const std::vector<std::string> names = sensor_preset_names();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
 
 bool is_sequence_dir(const fs::path& dir) {
   return fs::is_directory(dir / "velodyne");
@@ -287,13 +297,32 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
   };
   std::vector<Sequence> found;
   auto add = [&](const fs::path& dir, eval::LabelPreset preset) {
-    found.push_back({std::string(to_string(preset)) + "/" + dir.filename().string(), dir, preset});
+    found.push_back(
+        {std::string(to_string(preset)) + "/" + dir.filename().string(), dir, preset, {}});
+  };
+  // A simulated dataset's sensor folder: its scenarios hold the simulator's SemanticKITTI classes.
+  auto add_sensor_folder = [&](const fs::path& sensor_dir) {
+    const eval::LabelPreset preset = forced.value_or(eval::LabelPreset::kSemanticKitti);
+    for (const fs::path& d : sorted_subdirs(sensor_dir))
+      if (is_sequence_dir(d))
+        found.push_back({sensor_dir.filename().string() + "/" + d.filename().string(), d, preset,
+                         sensor_dir.filename().string()});
   };
   auto add_children = [&](const fs::path& parent, eval::LabelPreset preset) {
     for (const fs::path& d : sorted_subdirs(parent))
       if (is_sequence_dir(d)) add(d, preset);
   };
 
+  if (is_sequence_dir(root_clean) && is_sensor_preset_name(root_clean.parent_path().filename())) {
+    const fs::path parent = root_clean.parent_path();
+    found.push_back({parent.filename().string() + "/" + root_clean.filename().string(), root_clean,
+                     forced.value_or(eval::LabelPreset::kSemanticKitti),
+                     parent.filename().string()});
+    return found;
+  }
+  if (is_sensor_preset_name(root_clean.filename())) {
+    add_sensor_folder(root_clean);  // ROOT is one sensor's folder
+  }
   if (is_sequence_dir(root_clean)) {
     // ROOT is a sequence: its parent names the preset (or "sequences" of SemanticKITTI).
     const fs::path parent = root_clean.parent_path();
@@ -315,6 +344,10 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
   }
   for (const fs::path& d : sorted_subdirs(root_clean)) {
     if (d.filename() == "sequences") continue;
+    if (is_sensor_preset_name(d.filename())) {
+      add_sensor_folder(d);
+      continue;
+    }
     // Only folders named after a preset (with --labels, after that preset): unlabeled/ and the
     // like hold nothing the evaluator can score.
     const std::optional<eval::LabelPreset> p = preset_named(d.filename().string());
@@ -612,14 +645,17 @@ std::vector<Result> evaluate(const Options& o) {
     const Sequence& seq = sequences[q];
     // The dataset's sensor height: what the rule's vegetation test and the perturbations use,
     // whatever a method is told.
-    const float nominal =
-        o.overrides.sensor_height_m.value_or(eval::default_sensor_height(seq.preset));
+    const float nominal = o.overrides.sensor_height_m.value_or(
+        seq.sensor_preset ? sensor_preset(*seq.sensor_preset).params.sensor_height_m
+                          : eval::default_sensor_height(seq.preset));
     // methods[c][m], seq_results[c][m]: case c, method m.
     std::vector<std::vector<Method>> methods(cases.size());
     std::vector<std::vector<Result>> seq_results(cases.size());
     for (std::size_t c = 0; c < cases.size(); ++c) {
       MethodOverrides overrides = o.overrides;
       overrides.default_sensor_height_m = eval::default_sensor_height(seq.preset);
+      if (seq.sensor_preset && !overrides.sensor_preset)
+        overrides.sensor_preset = seq.sensor_preset;
       if (cases[c]) overrides.sensor_height_m = cases[c]->told_height(nominal);
       for (const std::string& name : o.methods) {
         try {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -19,6 +20,7 @@
 #include <plane_ground/io/clouds.h>
 #include <plane_ground/io/params_yaml.h>
 #include <plane_ground/plane_fit_ground_filter.h>
+#include <plane_ground/sensor_presets.h>
 
 #ifdef PLANE_GROUND_HAVE_SIM
 #include <plane_ground/sim/simulator.h>
@@ -40,6 +42,7 @@ void usage(std::ostream& out) {
          "       plane_ground_segment --print-config [--method M] [--sensor-preset NAME]\n"
          "                            [--config P.yaml]\n"
          "       plane_ground_segment --list-presets\n"
+         "       plane_ground_segment --simulate-dataset DIR [--frames N] [--seed N]\n"
          "\n"
          "Segments the ground out of a LiDAR scan. INPUT is a .pcd (ascii, binary or\n"
          "binary_compressed; any fields with x, y, z; organized or not), a .ply or a KITTI .bin.\n"
@@ -76,6 +79,13 @@ void usage(std::ostream& out) {
          "  --simulate SCENARIO    write a simulated scan whose `label` is the simulator's class\n"
          "                         (SemanticKITTI ids) to -o, and print the method's scores on it\n"
          "  --sensor MODEL         sensor model for --simulate (default: the scenario's)\n"
+         "  --simulate-dataset DIR write DIR/<sensor>/<scenario>/{velodyne,labels}: every sensor\n"
+         "                         preset's simulated sensor at the preset's mount height in\n"
+         "                         every scenario (KITTI .bin and SemanticKITTI .label files,\n"
+         "                         the simulator's classes), for plane_ground_eval DIR and\n"
+         "                         bench/compare_peers.py --data DIR\n"
+         "  --frames N             frames per sensor and scenario for --simulate-dataset\n"
+         "                         (default 1; Livox frames continue the pattern, 0.1 s each)\n"
          "  --seed N               noise seed for --demo / --simulate (default 1)\n"
          "  -h, --help             this text\n"
          "\n"
@@ -98,6 +108,8 @@ struct Options {
   io::LabelFieldType label_type = io::LabelFieldType::kUint8;
   bool demo = false;
   std::string simulate, sensor;
+  std::string simulate_dataset;
+  int frames = 1;
   std::uint64_t seed = 1;
 };
 
@@ -140,6 +152,10 @@ Options parse(int argc, char** argv) {
       o.demo = true;
     } else if (a == "--simulate") {
       o.simulate = option_value(argc, argv, i);
+    } else if (a == "--simulate-dataset") {
+      o.simulate_dataset = option_value(argc, argv, i);
+    } else if (a == "--frames") {
+      o.frames = static_cast<int>(parse_int(a, option_value(argc, argv, i), 1, 100000));
     } else if (a == "--sensor") {
       o.sensor = option_value(argc, argv, i);
     } else if (a == "--seed") {
@@ -153,6 +169,11 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.list_presets) return o;
+  if (!o.simulate_dataset.empty()) {
+    if (!o.input.empty() || o.demo || !o.simulate.empty() || o.print_config)
+      throw UsageError("--simulate-dataset goes alone (with --frames and --seed)");
+    return o;
+  }
   const int modes = (!o.input.empty()) + o.demo + !o.simulate.empty();
   if (!o.print_config && modes == 0) throw UsageError("no INPUT given (or --demo / --simulate)");
   if (modes > 1) throw UsageError("give one of INPUT, --demo and --simulate");
@@ -285,10 +306,69 @@ void print_scores(const io::LoadedCloud& cloud, const sim::Scan& scan, const Seg
 }
 #endif
 
+#ifdef PLANE_GROUND_HAVE_SIM
+// Writes `values` to `path` as raw little-endian bytes (the KITTI formats).
+template <typename T>
+void write_raw(const fs::path& path, const std::vector<T>& values) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(values.data()),
+            static_cast<std::streamsize>(values.size() * sizeof(T)));
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+// --simulate-dataset: every sensor preset x scenario, `frames` scans each. Scenarios that are
+// urban_flat seen by one particular sensor (sparse_vlp16, ouster128_organized) are left out: every
+// sensor sees urban_flat here.
+int write_simulated_dataset(const Options& o) {
+  const fs::path root = o.simulate_dataset;
+  std::size_t scans = 0;
+  for (const SensorPreset& preset : sensor_presets()) {
+    for (const std::string& name : sim::scenario_names()) {
+      if (name == "sparse_vlp16" || name == "ouster128_organized") continue;
+      sim::Scenario scenario = sim::scenario(name);
+      scenario.sensor = sim::sensor_model(preset.name);
+      scenario.sensor.organized = false;  // KITTI .bin files hold returns only
+      scenario.mount.height_m = preset.params.sensor_height_m;
+      const fs::path dir = root / preset.name / name;
+      fs::create_directories(dir / "velodyne");
+      fs::create_directories(dir / "labels");
+      for (int frame = 0; frame < o.frames; ++frame) {
+        // Spinning sensors: another noise seed per frame; patterns: the next stretch of the
+        // pattern.
+        scenario.sensor.frame_start_s = frame * static_cast<double>(scenario.sensor.frame_time_s);
+        const sim::Scan scan = sim::simulate(scenario, o.seed + static_cast<std::uint64_t>(frame));
+        std::vector<float> xyzi(4 * scan.size());
+        for (std::size_t i = 0; i < scan.size(); ++i) {
+          for (int k = 0; k < 3; ++k) xyzi[4 * i + k] = scan.xyz[3 * i + k];
+          xyzi[4 * i + 3] = 0.f;  // no intensity
+        }
+        char stem[16];
+        std::snprintf(stem, sizeof stem, "%06d", frame);
+        write_raw(dir / "velodyne" / (std::string(stem) + ".bin"), xyzi);
+        write_raw(dir / "labels" / (std::string(stem) + ".label"), scan.labels);
+        ++scans;
+      }
+    }
+  }
+  std::printf("%zu scans in %zu sensors' folders under %s\n", scans, sensor_presets().size(),
+              root.string().c_str());
+  return 0;
+}
+#endif
+
 int run(const Options& o) {
   if (o.list_presets) {
     std::cout << preset_listing();
     return 0;
+  }
+  if (!o.simulate_dataset.empty()) {
+#ifdef PLANE_GROUND_HAVE_SIM
+    return write_simulated_dataset(o);
+#else
+    std::cerr << "plane_ground_segment: built without the simulator; --simulate-dataset is "
+                 "unavailable\n";
+    return 1;
+#endif
   }
   // The filter reports its scan warnings through PCL_WARN too; this tool prints them itself
   // (write_outputs), once each. (run_tool() lowers the verbosity already; this says why here.)
