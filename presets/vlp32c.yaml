@@ -42,7 +42,7 @@ column_azimuth_deg: 0.5  # deg: column width in azimuth
 column_radial_m: 0.2  # m: column depth in range
 column_gap_m: 0.2  # m: a surface rising from the candidate leaves a smaller gap to the next return above
 column_gap_beams: 2.0  # beams: far away, the allowed gap is this many beam spacings at the range
-beam_spacing_deg: 0.0  # deg: vertical spacing of the sensor's beams (0 = estimate it from each scan)
+beam_spacing_deg: 0.8  # deg: vertical spacing of the sensor's beams (0 = estimate it from each scan)
 column_cap_m: 1.5  # m: returns higher than this above the plane do not count (canopies, signs)
 enable_slope_following: true  # bool: follow ground rising or falling steadily from its area's plane (banks, ditches)
 max_slope_deg: 30.0  # deg: steepest slope followed (0-80)

@@ -386,6 +386,7 @@ struct Result {
   // the baselines, which have no diagnosis.
   std::vector<std::size_t> warning_frames;
   eval::ErrorBreakdown errors;  // with --errors (not written to JSON: a run's, not a shard's)
+  eval::LabelPreset label_preset = eval::LabelPreset::kSemanticKitti;  // the sequence's classes
 
   bool has_counts() const {
     return no_ground_frames > 0 || std::any_of(warning_frames.begin(), warning_frames.end(),
@@ -416,8 +417,7 @@ void heights_above_planes(const PlaneFitGroundFilter<pcl::PointXYZ>& filter,
 // largest first, up to 8), by range band and by height above the local plane.
 void print_errors(const Result& r) {
   const eval::ErrorBreakdown& e = r.errors;
-  const std::string preset_name = r.sequence.substr(0, r.sequence.find('/'));
-  const eval::LabelPreset preset = eval::parse_label_preset(preset_name);
+  const eval::LabelPreset preset = r.label_preset;
   std::printf("\nerrors: %s %s%s%s\n", r.sequence.c_str(), r.method.c_str(),
               r.perturbation.empty() ? "" : " ", r.perturbation.c_str());
   auto band = [](const std::vector<float>& edges, std::size_t b) {
@@ -668,6 +668,7 @@ std::vector<Result> evaluate(const Options& o) {
         }
         Result r;
         r.sequence = seq.name;
+        r.label_preset = seq.preset;
         r.method = name;
         r.perturbation = cases[c] ? cases[c]->name : std::string();
         r.sensor_height_m = methods[c].back().sensor_height_m;

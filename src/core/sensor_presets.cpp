@@ -38,10 +38,16 @@ std::vector<SensorPreset> build_presets() {
   presets.push_back(spinning("vlp16", "Velodyne VLP-16 (Puck)", 16, -15.f, 15.f, 100.f, 1.8f, roof,
                              "Velodyne VLP-16 datasheet: 16 channels, +15 to -15 deg at 2 deg, "
                              "0.1-0.4 deg azimuth, 100 m"));
-  presets.push_back(spinning("vlp32c", "Velodyne VLP-32C (Ultra Puck)", 32, -25.f, 15.f, 200.f,
-                             1.8f, roof,
-                             "Velodyne VLP-32C datasheet: 32 channels, +15 to -25 deg, densest "
-                             "(0.33 deg) near the horizon, 200 m"));
+  SensorPreset vlp32c =
+      spinning("vlp32c", "Velodyne VLP-32C (Ultra Puck)", 32, -25.f, 15.f, 200.f, 1.8f, roof,
+               "Velodyne VLP-32C datasheet: 32 channels, +15 to -25 deg, densest "
+               "(0.33 deg) near the horizon, 200 m");
+  // Half its beams sit 0.33 deg apart around the horizon, so the spacing a scan's histogram shows
+  // (its median) is 0.33 deg; the beams that see the ground where walls and cars stand, 5-30 m
+  // from 1.8 m (-20 to -3 deg), are 0.8 deg apart (the median of their spacings in the datasheet's
+  // table), and that is the spacing a wall's returns climb by in the column check.
+  vlp32c.params.beam_spacing_deg = 0.8f;
+  presets.push_back(vlp32c);
   presets.push_back(spinning("os64", "Ouster OS1-64", 64, -22.5f, 22.5f, 120.f, 1.8f, roof,
                              "Ouster OS1 rev 6 datasheet: 64 channels, 45 deg uniform (+22.5 to "
                              "-22.5), 512-2048 columns, 120 m"));
@@ -77,6 +83,10 @@ std::vector<SensorPreset> build_presets() {
                "Livox Mid-360 datasheet: non-repetitive pattern over 360 x 59 deg (-7 to +52), "
                "200,000 points/s, 70 m at 80% reflectivity");
   mid360.kind = ScanKind::kNonRepetitive;
+  // No beams: the column check's spacing is the pattern's mean angular spacing in a 0.1 s frame,
+  // sqrt(360 x 59 deg^2 / 20,000 points) = 1.0 deg (for frames accumulated over T seconds, divide
+  // by sqrt(T / 0.1 s)).
+  mid360.params.beam_spacing_deg = 1.0f;
   presets.push_back(mid360);
   return presets;
 }

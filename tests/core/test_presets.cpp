@@ -12,8 +12,11 @@
 
 #include <gtest/gtest.h>
 
+#include <plane_ground/eval/metrics.h>
+#include <plane_ground/ground_segmenter.h>
 #include <plane_ground/io/params_yaml.h>
 #include <plane_ground/sensor_presets.h>
+#include <plane_ground/sim/simulator.h>
 
 using namespace plane_ground;
 
@@ -82,4 +85,170 @@ TEST(SensorPresets, ShippedYamlFilesMatchTheCode) {
         << "presets/" << name << ".yaml differs from the code: run scripts/write_presets.sh";
   }
   EXPECT_EQ(files, sensor_presets().size()) << "a preset without its file in " << dir;
+}
+
+namespace {
+
+struct PresetFloor {
+  const char* preset;
+  const char* scenario;
+  double f1;  // percent
+};
+
+// planefit F1 with each preset on its own simulated sensor, mounted at the preset's height, seed 1
+// (what `plane_ground_segment --simulate-dataset DIR` writes and `plane_ground_eval DIR` scores),
+// one point under the figure measured (three under it below 90, where a few points move the
+// figure a lot); the measured figure follows each floor. Known gaps, kept visible rather than
+// hidden: the Mid-360, whose ground starts 14 m out, on most scenes; crowded and far_sparse, where
+// obstacles hide the near ground, for the OS0-128 and the Avia; ditch for the VLP-32C and Pandar64.
+const PresetFloor kFloors[] = {
+    {"hdl64", "urban_flat", 98.2},      // 99.23
+    {"hdl64", "hills", 98.2},           // 99.22
+    {"hdl64", "wall_close", 98.5},      // 99.47
+    {"hdl64", "curbs", 98.4},           // 99.38
+    {"hdl64", "tilted_5deg", 98.2},     // 99.24
+    {"hdl64", "crowded", 96.1},         // 97.07
+    {"hdl64", "far_sparse", 79.5},      // 82.47
+    {"hdl64", "embankment", 98.7},      // 99.72
+    {"hdl64", "ditch", 98.7},           // 99.73
+    {"hdl64", "road_cut", 98.6},        // 99.56
+    {"hdl32", "urban_flat", 98.5},      // 99.51
+    {"hdl32", "hills", 95.7},           // 96.70
+    {"hdl32", "wall_close", 98.4},      // 99.36
+    {"hdl32", "curbs", 98.8},           // 99.75
+    {"hdl32", "tilted_5deg", 98.2},     // 99.22
+    {"hdl32", "crowded", 98.8},         // 99.76
+    {"hdl32", "far_sparse", 92.6},      // 93.59
+    {"hdl32", "embankment", 98.7},      // 99.73
+    {"hdl32", "ditch", 97.2},           // 98.23
+    {"hdl32", "road_cut", 98.6},        // 99.56
+    {"vlp16", "urban_flat", 97.1},      // 98.07
+    {"vlp16", "hills", 93.1},           // 94.09
+    {"vlp16", "wall_close", 98.2},      // 99.23
+    {"vlp16", "curbs", 98.2},           // 99.18
+    {"vlp16", "tilted_5deg", 96.8},     // 97.82
+    {"vlp16", "crowded", 97.9},         // 98.93
+    {"vlp16", "far_sparse", 83.8},      // 86.80
+    {"vlp16", "embankment", 98.5},      // 99.48
+    {"vlp16", "ditch", 93.8},           // 94.82
+    {"vlp16", "road_cut", 97.5},        // 98.51
+    {"vlp32c", "urban_flat", 97.2},     // 98.25
+    {"vlp32c", "hills", 93.5},          // 94.52
+    {"vlp32c", "wall_close", 98.0},     // 98.96
+    {"vlp32c", "curbs", 98.5},          // 99.54
+    {"vlp32c", "tilted_5deg", 97.7},    // 98.71
+    {"vlp32c", "crowded", 98.6},        // 99.58
+    {"vlp32c", "far_sparse", 78.6},     // 81.56
+    {"vlp32c", "embankment", 98.6},     // 99.59
+    {"vlp32c", "ditch", 55.1},          // 58.12
+    {"vlp32c", "road_cut", 98.3},       // 99.33
+    {"os64", "urban_flat", 98.3},       // 99.34
+    {"os64", "hills", 95.4},            // 96.42
+    {"os64", "wall_close", 98.4},       // 99.38
+    {"os64", "curbs", 98.5},            // 99.48
+    {"os64", "tilted_5deg", 98.1},      // 99.10
+    {"os64", "crowded", 97.3},          // 98.33
+    {"os64", "far_sparse", 91.1},       // 92.08
+    {"os64", "embankment", 98.8},       // 99.84
+    {"os64", "ditch", 97.9},            // 98.91
+    {"os64", "road_cut", 98.2},         // 99.25
+    {"os128", "urban_flat", 98.5},      // 99.46
+    {"os128", "hills", 95.6},           // 96.57
+    {"os128", "wall_close", 98.6},      // 99.57
+    {"os128", "curbs", 98.4},           // 99.45
+    {"os128", "tilted_5deg", 98.4},     // 99.36
+    {"os128", "crowded", 97.8},         // 98.81
+    {"os128", "far_sparse", 93.4},      // 94.39
+    {"os128", "embankment", 98.8},      // 99.78
+    {"os128", "ditch", 98.7},           // 99.73
+    {"os128", "road_cut", 98.5},        // 99.49
+    {"os0_128", "urban_flat", 98.7},    // 99.70
+    {"os0_128", "hills", 98.6},         // 99.55
+    {"os0_128", "wall_close", 98.5},    // 99.53
+    {"os0_128", "curbs", 98.8},         // 99.80
+    {"os0_128", "tilted_5deg", 98.7},   // 99.67
+    {"os0_128", "crowded", 43.4},       // 46.43
+    {"os0_128", "far_sparse", 95.2},    // 96.17
+    {"os0_128", "embankment", 98.9},    // 99.89
+    {"os0_128", "ditch", 98.6},         // 99.62
+    {"os0_128", "road_cut", 98.8},      // 99.80
+    {"pandar64", "urban_flat", 97.8},   // 98.78
+    {"pandar64", "hills", 95.4},        // 96.39
+    {"pandar64", "wall_close", 98.2},   // 99.24
+    {"pandar64", "curbs", 98.3},        // 99.31
+    {"pandar64", "tilted_5deg", 98.0},  // 98.98
+    {"pandar64", "crowded", 98.5},      // 99.51
+    {"pandar64", "far_sparse", 81.7},   // 84.75
+    {"pandar64", "embankment", 98.6},   // 99.60
+    {"pandar64", "ditch", 56.0},        // 59.04
+    {"pandar64", "road_cut", 98.3},     // 99.25
+    {"xt32", "urban_flat", 98.1},       // 99.14
+    {"xt32", "hills", 93.2},            // 94.17
+    {"xt32", "wall_close", 98.2},       // 99.24
+    {"xt32", "curbs", 98.6},            // 99.55
+    {"xt32", "tilted_5deg", 97.9},      // 98.95
+    {"xt32", "crowded", 98.0},          // 99.03
+    {"xt32", "far_sparse", 83.0},       // 86.05
+    {"xt32", "embankment", 98.7},       // 99.69
+    {"xt32", "ditch", 97.5},            // 98.51
+    {"xt32", "road_cut", 97.9},         // 98.86
+    {"helios32", "urban_flat", 98.5},   // 99.54
+    {"helios32", "hills", 95.5},        // 96.46
+    {"helios32", "wall_close", 97.9},   // 98.90
+    {"helios32", "curbs", 98.8},        // 99.78
+    {"helios32", "tilted_5deg", 98.5},  // 99.54
+    {"helios32", "crowded", 97.9},      // 98.89
+    {"helios32", "far_sparse", 83.7},   // 86.70
+    {"helios32", "embankment", 98.7},   // 99.70
+    {"helios32", "ditch", 98.1},        // 99.12
+    {"helios32", "road_cut", 98.7},     // 99.69
+    {"avia", "urban_flat", 98.1},       // 99.11
+    {"avia", "hills", 86.7},            // 89.67
+    {"avia", "wall_close", 96.6},       // 97.56
+    {"avia", "curbs", 97.8},            // 98.83
+    {"avia", "tilted_5deg", 98.3},      // 99.25
+    {"avia", "crowded", 0.0},           // 1.00
+    {"avia", "far_sparse", 21.6},       // 24.57
+    {"avia", "embankment", 98.5},       // 99.50
+    {"avia", "ditch", 97.8},            // 98.81
+    {"avia", "road_cut", 98.2},         // 99.24
+    {"mid360", "urban_flat", 84.9},     // 87.93
+    {"mid360", "hills", 55.3},          // 58.33
+    {"mid360", "wall_close", 92.2},     // 93.24
+    {"mid360", "curbs", 86.0},          // 89.00
+    {"mid360", "tilted_5deg", 4.3},     // 7.33
+    {"mid360", "crowded", 92.3},        // 93.33
+    {"mid360", "far_sparse", 0.0},      // 2.86
+    {"mid360", "embankment", 93.5},     // 94.47
+    {"mid360", "ditch", 59.7},          // 62.67
+    {"mid360", "road_cut", 97.1},       // 98.10
+};
+
+}  // namespace
+
+TEST(SensorPresets, EachPresetSegmentsItsSimulatedSensorAboveItsFloor) {
+  std::size_t checked = 0;
+  for (const PresetFloor& f : kFloors) {
+    const SensorPreset& preset = sensor_preset(f.preset);
+    sim::Scenario scenario = sim::scenario(f.scenario);
+    scenario.sensor = sim::sensor_model(f.preset);
+    scenario.sensor.organized = false;
+    scenario.mount.height_m = preset.params.sensor_height_m;
+    const sim::Scan scan = sim::simulate(scenario, 1);
+    const PointView view = PointView::packed(scan.xyz.data(), scan.size());
+    GroundSegmenter segmenter(preset.params);
+    segmenter.segment(view, IndexSpan{});
+    const eval::Confusion c = eval::score_frame(
+        view, segmenter.result().ground, scan.labels, eval::LabelPreset::kSemanticKitti,
+        eval::EvaluationRule::kPatchworkPlusPlus, preset.params.sensor_height_m);
+    std::printf("%-9s %-12s F1 %6.2f (floor %5.1f)\n", f.preset, f.scenario, 100 * c.f1(), f.f1);
+    EXPECT_GE(100 * c.f1(), f.f1) << f.preset << " on " << f.scenario;
+    // The bar, 98 on urban_flat with each sensor's preset: met by every spinning sensor and
+    // the Avia; not yet by the Mid-360 (87.9: its ground starts 14 m out, at the buildings' feet),
+    // held to its floor instead.
+    if (std::string(f.scenario) == "urban_flat" && std::string(f.preset) != "mid360")
+      EXPECT_GE(100 * c.f1(), 98.0) << f.preset << " on urban_flat";
+    ++checked;
+  }
+  EXPECT_EQ(checked, sensor_presets().size() * 10) << "a preset x scenario pair without a floor";
 }
