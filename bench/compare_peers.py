@@ -10,7 +10,9 @@ What it does, in one run so that speed ratios mean something on a shared, noisy 
   1. creates a virtual environment and pip-installs the peers pinned in bench/requirements-peers.txt
      (pypatchworkpp: Patchwork++ and classic PatchWork; linefit; numpy), one at a time, so that a
      package that fails to install is reported and the others still run;
-  2. for every labelled sequence of the data folder (<preset>/<sequence>/{velodyne,labels}) and
+  2. for every labelled sequence of the data folder (<preset>/<sequence>/{velodyne,labels}, and the
+     <sensor>/<scenario> folders of a simulated dataset, plane_ground_segment --simulate-dataset,
+     every method told the sensor preset's mount height, planefit run with the preset) and
      every round, runs build/bin/plane_ground_eval on the sequence, then the peers on the same scans
      (interleaved, sequence by sequence), timing only the segmentation call with time.perf_counter;
   3. scores the peers with the project's rule (src/eval/metrics.cpp, Patchwork++'s rule: vegetation,
@@ -462,7 +464,10 @@ def run_worker(args):
         try:
             import plane_ground
 
-            segmenters["planefit_py"] = plane_ground.GroundSegmenter(sensor_height_m=height)
+            segmenters["planefit_py"] = (
+                plane_ground.GroundSegmenter(plane_ground.PlaneFitParams.for_sensor(
+                    args.sensor_preset)) if args.sensor_preset else
+                plane_ground.GroundSegmenter(sensor_height_m=height))
         except ImportError as e:
             out["errors"]["planefit_py"] = f"cannot import plane_ground: {e}"
 
@@ -682,8 +687,28 @@ def ensure_venv(venv, requirements):
     return python, missing
 
 
+# Sequence name -> (sensor height in metres, sensor preset) for the sequences of a simulated dataset
+# (plane_ground_segment --simulate-dataset: <sensor>/<scenario>/{velodyne,labels}, the simulator's
+# SemanticKITTI classes): every method is told the sensor preset's mount height, and planefit runs
+# with the preset (plane_ground_eval picks it from the folder name; the worker from --sensor-preset).
+SIMULATED = {}
+
+
+def preset_height(name):
+    """A sensor preset's mount height (m), from its shipped file presets/<name>.yaml."""
+    for line in (REPO / "presets" / f"{name}.yaml").read_text().splitlines():
+        if line.startswith("sensor_height_m:"):
+            return float(line.split(":", 1)[1].split("#", 1)[0])
+    raise Failure(f"presets/{name}.yaml has no sensor_height_m")
+
+
+def sequence_height(name, preset):
+    return SIMULATED[name][0] if name in SIMULATED else PRESETS[preset][0]
+
+
 def find_sequences(data):
-    """Labelled sequences <preset>/<sequence>/{velodyne,labels} of the data folder, sorted."""
+    """Labelled sequences <preset>/<sequence>/{velodyne,labels} of the data folder, and those of
+    a simulated dataset's sensor folders (<sensor>/<scenario>/...), sorted."""
     found = []
     for preset in PRESETS:  # the README's order: SemanticKITTI first
         pdir = data / preset
@@ -692,6 +717,13 @@ def find_sequences(data):
         for seq in sorted(p for p in pdir.iterdir() if p.is_dir()):
             if (seq / "velodyne").is_dir() and (seq / "labels").is_dir():
                 found.append((f"{preset}/{seq.name}", seq, preset))
+    sensors = {p.stem for p in (REPO / "presets").glob("*.yaml")}
+    for sdir in sorted(p for p in data.iterdir() if p.is_dir() and p.name in sensors):
+        for seq in sorted(p for p in sdir.iterdir() if p.is_dir()):
+            if (seq / "velodyne").is_dir() and (seq / "labels").is_dir():
+                name = f"{sdir.name}/{seq.name}"
+                SIMULATED[name] = (preset_height(sdir.name), sdir.name)
+                found.append((name, seq, "semantickitti"))
     return found
 
 
@@ -736,10 +768,12 @@ def run_eval(binary, seq_dir, threads, all_methods, tmp):
     return {e["method"]: e for e in results}
 
 
-def run_peers(python, seq_dir, preset, height, peers, passes, tmp):
+def run_peers(python, seq_dir, preset, height, peers, passes, tmp, sensor_preset=None):
     out = Path(tmp) / "peers.json"
     cmd = [str(python), str(Path(__file__).resolve()), "--worker", str(seq_dir)]
     cmd += ["--preset", preset, "--sensor-height", repr(height), "--peers", ",".join(peers)]
+    if sensor_preset:
+        cmd += ["--sensor-preset", sensor_preset]
     cmd += ["--out", str(out), "--passes", str(passes)]
     env = dict(os.environ, **SINGLE_THREAD_ENV)
     # The peers print banners on stdout ("INITIALIZATION COMPLETE"); errors come on stderr.
@@ -890,6 +924,7 @@ def main(argv=None):
     # Internal: the peer worker, run under the virtual environment's interpreter.
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     parser.add_argument("--preset", help=argparse.SUPPRESS)
+    parser.add_argument("--sensor-preset", help=argparse.SUPPRESS)
     parser.add_argument("--sensor-height", type=float, help=argparse.SUPPRESS)
     parser.add_argument("--peers", default=",".join(PEERS), help=argparse.SUPPRESS)
     parser.add_argument("--out", help=argparse.SUPPRESS)
@@ -963,7 +998,7 @@ def drive(args):
     with tempfile.TemporaryDirectory(prefix="compare_peers_") as tmp:
         for k in range(args.repeat):
             for name, seq_dir, preset in sequences:
-                height = PRESETS[preset][0]
+                height = sequence_height(name, preset)
                 print(f"round {k + 1}/{args.repeat}: {name}", file=sys.stderr)
                 n = count_labelled(seq_dir)
                 passes = max(1, -(-args.min_scans // n)) if n else 1
@@ -985,7 +1020,8 @@ def drive(args):
                         r["timed_calls"] = r["frames"]
                         rounds.setdefault((name, method), []).append(r)
                 if peers:
-                    w = run_peers(python, seq_dir, preset, height, peers, passes, tmp)
+                    w = run_peers(python, seq_dir, preset, height, peers, passes, tmp,
+                                  SIMULATED.get(name, (None, None))[1])
                     report["versions"].update(w["versions"])
                     alt_f1[name] = w["height_at_patchwork_default_f1"]
                     for method, r in w["methods"].items():
@@ -998,7 +1034,7 @@ def drive(args):
              + ["planefit_py", "ransac", "gpf", "rgpf", "patchworkpp", "patchwork", "linefit",
                 "height"])
     for name, seq_dir, preset in sequences:
-        seq = {"name": name, "sensor_height_m": PRESETS[preset][0], "methods": {}}
+        seq = {"name": name, "sensor_height_m": sequence_height(name, preset), "methods": {}}
         if name in alt_f1:
             seq["height_at_patchwork_default_f1"] = alt_f1[name]
         for method in order:
@@ -1178,7 +1214,7 @@ def drive_perturb(args, binary, sequences):
     self_check = None
     with tempfile.TemporaryDirectory(prefix="compare_peers_") as tmp:
         for name, seq_dir, preset in sequences:
-            height = PRESETS[preset][0]
+            height = sequence_height(name, preset)
             print(f"perturb {len(cases)} case(s): {name}", file=sys.stderr)
             evals, eval_error = run_eval_perturb(binary, seq_dir, cases, tmp)
             w = run_perturb_peers(python, seq_dir, preset, height, peers, cases, tmp)
