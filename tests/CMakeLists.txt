@@ -63,6 +63,8 @@ plane_ground_layer_test(test_simulator sim/test_simulator.cpp)
 plane_ground_layer_test(test_scenarios sim/test_scenarios.cpp)
 target_link_libraries(test_simulator PRIVATE plane_ground_sim)
 target_link_libraries(test_scenarios PRIVATE plane_ground_sim)
+plane_ground_layer_test(test_merged_clouds sim/test_merged_clouds.cpp)
+target_link_libraries(test_merged_clouds PRIVATE plane_ground_sim)
 
 # real_data: the labelled scans of ../shared/data (skipped, saying so, without them)
 plane_ground_layer_test(test_real_data real_data/test_real_data.cpp)

@@ -247,4 +247,29 @@ Scenario scenario(const std::string& name) {
                               "' (known: " + known + ")");
 }
 
+std::vector<std::string> merged_scenario_names() {
+  return {"merged_roof_sides"};
+}
+
+MergedScenario merged_scenario(const std::string& name) {
+  if (name != "merged_roof_sides")
+    throw std::invalid_argument("plane_ground::sim::merged_scenario: unknown scenario '" + name +
+                                "' (known: merged_roof_sides)");
+  MergedScenario s;
+  s.name = name;
+  s.description =
+      "urban_flat's street from a roof HDL-32E at 1.9 m and two side VLP-16 at 1.2 m rolled 15 deg "
+      "outwards, merged into one base_link cloud (origin on the ground under the vehicle).";
+  s.scene = urban_street();
+  MountedSensor roof{sensor_model("hdl32"), Mount{}};
+  roof.mount.height_m = 1.9f;
+  MountedSensor left{sensor_model("vlp16"), Mount{}};
+  left.mount.height_m = 1.2f, left.mount.x_m = 0.5f, left.mount.y_m = 0.9f;
+  left.mount.roll_deg = -15.f;  // its +y axis (outwards, to the left) tipped down
+  MountedSensor right = left;
+  right.mount.y_m = -0.9f, right.mount.roll_deg = 15.f;
+  s.sensors = {roof, left, right};
+  return s;
+}
+
 }  // namespace plane_ground::sim

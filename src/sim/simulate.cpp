@@ -44,7 +44,23 @@ Rot mount_rotation(const Mount& mount) {
   const double r = mount.roll_deg * kDegToRad, p = mount.pitch_deg * kDegToRad;
   const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p);
   // Ry(p) = [cp 0 sp; 0 1 0; -sp 0 cp], Rx(r) = [1 0 0; 0 cr -sr; 0 sr cr]
-  return {{cp, sp * sr, sp * cr, 0, cr, -sr, -sp, cp * sr, cp * cr}};
+  const Rot tilt{{cp, sp * sr, sp * cr, 0, cr, -sr, -sp, cp * sr, cp * cr}};
+  if (mount.yaw_deg == 0.f) return tilt;  // the same bytes as before yaw existed
+  // Rz(y) = [cy -sy 0; sy cy 0; 0 0 1], applied after the tilt.
+  const double y = mount.yaw_deg * kDegToRad, cy = std::cos(y), sy = std::sin(y);
+  Rot out{};
+  for (int row = 0; row < 3; ++row) {
+    const double z[3] = {row == 0   ? cy
+                         : row == 1 ? sy
+                                    : 0.0,
+                         row == 0   ? -sy
+                         : row == 1 ? cy
+                                    : 0.0,
+                         row == 2 ? 1.0 : 0.0};
+    for (int col = 0; col < 3; ++col)
+      out.m[3 * row + col] = z[0] * tilt.m[col] + z[1] * tilt.m[3 + col] + z[2] * tilt.m[6 + col];
+  }
+  return out;
 }
 
 // ---- analytic object intersections: entry distance along a unit ray, or kInf ----------------
@@ -297,7 +313,7 @@ class RayCaster {
       : scene_(scene),
         sensor_(sensor),
         rot_(mount_rotation(mount)),
-        origin_{0, 0, scene.height_at(0, 0) + mount.height_m},
+        origin_{mount.x_m, mount.y_m, scene.height_at(mount.x_m, mount.y_m) + mount.height_m},
         world_up_in_sensor_(rot_.apply_transposed({0, 0, 1})),
         bins_(scene.primitives(), origin_),
         curbs_(scene.curb_offsets()) {}
@@ -461,8 +477,9 @@ Scan simulate(const Scene& scene, const SensorModel& sensor, const Mount& mount,
               std::uint64_t seed) {
   sensor.validate();
   if (!(std::isfinite(mount.height_m) && mount.height_m > 0.f)) fail("mount.height_m must be > 0");
-  if (!std::isfinite(mount.roll_deg) || !std::isfinite(mount.pitch_deg))
-    fail("mount.roll_deg and mount.pitch_deg must be finite");
+  if (!std::isfinite(mount.roll_deg) || !std::isfinite(mount.pitch_deg) ||
+      !std::isfinite(mount.yaw_deg) || !std::isfinite(mount.x_m) || !std::isfinite(mount.y_m))
+    fail("mount.roll_deg, pitch_deg, yaw_deg, x_m and y_m must be finite");
 
   const RayCaster caster(scene, sensor, mount);
   return sensor.pattern == ScanPattern::kSpinning ? simulate_spinning(caster, sensor, seed)
@@ -471,6 +488,43 @@ Scan simulate(const Scene& scene, const SensorModel& sensor, const Mount& mount,
 
 Scan simulate(const Scenario& s, std::uint64_t seed) {
   return simulate(s.scene, s.sensor, s.mount, seed);
+}
+
+Scan simulate_merged(const Scene& scene, const std::vector<MountedSensor>& sensors,
+                     std::uint64_t seed) {
+  if (sensors.empty()) fail("simulate_merged needs at least one sensor");
+  Scan merged;
+  const double ground_at_origin = scene.height_at(0, 0);
+  for (std::size_t k = 0; k < sensors.size(); ++k) {
+    SensorModel sensor = sensors[k].sensor;
+    sensor.organized = false;  // a merged cloud has no rows
+    const Mount& mount = sensors[k].mount;
+    Scan scan;
+    try {
+      scan = simulate(scene, sensor, mount, seed + k);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("plane_ground::sim::simulate_merged: sensor " +
+                                  std::to_string(k) + ": " + e.what());
+    }
+    // Into the vehicle frame: rotate by the mount, then move to where the sensor sits.
+    const Rot rot = mount_rotation(mount);
+    const V3 offset{mount.x_m, mount.y_m,
+                    scene.height_at(mount.x_m, mount.y_m) + mount.height_m - ground_at_origin};
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      const V3 p = rot.apply({scan.xyz[3 * i], scan.xyz[3 * i + 1], scan.xyz[3 * i + 2]});
+      merged.xyz.insert(merged.xyz.end(),
+                        {static_cast<float>(p.x + offset.x), static_cast<float>(p.y + offset.y),
+                         static_cast<float>(p.z + offset.z)});
+    }
+    merged.labels.insert(merged.labels.end(), scan.labels.begin(), scan.labels.end());
+  }
+  merged.width = static_cast<std::uint32_t>(merged.labels.size());
+  merged.height = 1;
+  return merged;
+}
+
+Scan simulate(const MergedScenario& s, std::uint64_t seed) {
+  return simulate_merged(s.scene, s.sensors, seed);
 }
 
 }  // namespace plane_ground::sim

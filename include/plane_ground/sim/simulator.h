@@ -190,14 +190,17 @@ SensorModel sensor_model(const std::string& name);
 /// os0_128, pandar64, xt32, helios32, avia, mid360.
 std::vector<std::string> sensor_names();
 
-/// Where the sensor sits: its origin is height_m above the terrain at world (0, 0). The sensor
-/// frame is the world frame rotated by roll about x, then pitch about y (R = Ry(pitch) * Rx(roll),
-/// right-handed: a positive pitch tips the sensor's +x axis down, a positive roll tips its +y axis
-/// up).
+/// Where the sensor sits: its origin is height_m above the terrain at world (x_m, y_m). The sensor
+/// frame is the world frame rotated by roll about x, then pitch about y, then yaw about z (R =
+/// Rz(yaw) * Ry(pitch) * Rx(roll), right-handed: a positive pitch tips the sensor's +x axis down, a
+/// positive roll tips its +y axis up, a positive yaw turns its +x axis towards +y).
 struct Mount {
-  float height_m = 1.73f;  ///< metres above the terrain at (0, 0) (KITTI's 1.73 m by default)
+  float height_m = 1.73f;  ///< metres above the terrain at (x_m, y_m) (KITTI's 1.73 m by default)
   float roll_deg = 0.f;    ///< degrees about the world x axis
   float pitch_deg = 0.f;   ///< degrees about the world y axis
+  float yaw_deg = 0.f;     ///< degrees about the world z axis (a sensor facing sideways)
+  float x_m = 0.f;         ///< metres: where on the vehicle the sensor sits, world frame
+  float y_m = 0.f;         ///< metres, world frame
 };
 
 /// One simulated scan, in the sensor frame.
@@ -382,5 +385,40 @@ std::vector<std::string> scenario_names();
 
 /// simulate(s.scene, s.sensor, s.mount, seed).
 Scan simulate(const Scenario& s, std::uint64_t seed);
+
+/// One sensor of a vehicle carrying several.
+struct MountedSensor {
+  SensorModel sensor;
+  Mount mount;
+};
+
+/// A cloud merged from several sensors on one vehicle, as Autoware-style stacks publish it: each
+/// sensor's scan (seed + its index) moved into the vehicle frame, whose origin is on the terrain
+/// at world (0, 0), x forward, z up (p = R p_sensor + (x_m, y_m, terrain(x_m, y_m) + height_m -
+/// terrain(0, 0))), and the scans concatenated in order; never organized. Throws as simulate()
+/// does, naming the sensor's index, and for an empty list.
+Scan simulate_merged(const Scene& scene, const std::vector<MountedSensor>& sensors,
+                     std::uint64_t seed);
+
+/// A named vehicle with several sensors, in a scene.
+struct MergedScenario {
+  std::string name;
+  std::string description;
+  Scene scene;
+  std::vector<MountedSensor> sensors;
+};
+
+/// Built-in merged scenarios:
+/// - merged_roof_sides: urban_flat's street seen by a roof HDL-32E at 1.9 m and two VLP-16 on the
+///   vehicle's sides at 1.2 m (0.5 m forward, 0.9 m out), rolled 15 deg outwards, as a
+///   base_link-frame cloud (origin on the ground under the vehicle's centre).
+/// Throws std::invalid_argument naming an unknown name.
+MergedScenario merged_scenario(const std::string& name);
+
+/// Names accepted by merged_scenario().
+std::vector<std::string> merged_scenario_names();
+
+/// simulate_merged(s.scene, s.sensors, seed).
+Scan simulate(const MergedScenario& s, std::uint64_t seed);
 
 }  // namespace plane_ground::sim
