@@ -300,13 +300,16 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
     found.push_back(
         {std::string(to_string(preset)) + "/" + dir.filename().string(), dir, preset, {}});
   };
-  // A simulated dataset's sensor folder: its scenarios hold the simulator's SemanticKITTI classes.
+  // A simulated dataset's scenario folder, under its sensor's folder: the simulator's SemanticKITTI
+  // classes, and that sensor's preset.
+  auto add_simulated = [&](const fs::path& dir) {
+    const std::string sensor = dir.parent_path().filename().string();
+    found.push_back({sensor + "/" + dir.filename().string(), dir,
+                     forced.value_or(eval::LabelPreset::kSemanticKitti), sensor});
+  };
   auto add_sensor_folder = [&](const fs::path& sensor_dir) {
-    const eval::LabelPreset preset = forced.value_or(eval::LabelPreset::kSemanticKitti);
     for (const fs::path& d : sorted_subdirs(sensor_dir))
-      if (is_sequence_dir(d))
-        found.push_back({sensor_dir.filename().string() + "/" + d.filename().string(), d, preset,
-                         sensor_dir.filename().string()});
+      if (is_sequence_dir(d)) add_simulated(d);
   };
   auto add_children = [&](const fs::path& parent, eval::LabelPreset preset) {
     for (const fs::path& d : sorted_subdirs(parent))
@@ -314,10 +317,7 @@ std::vector<Sequence> find_sequences(const fs::path& root_in, const std::string&
   };
 
   if (is_sequence_dir(root_clean) && is_sensor_preset_name(root_clean.parent_path().filename())) {
-    const fs::path parent = root_clean.parent_path();
-    found.push_back({parent.filename().string() + "/" + root_clean.filename().string(), root_clean,
-                     forced.value_or(eval::LabelPreset::kSemanticKitti),
-                     parent.filename().string()});
+    add_simulated(root_clean);  // ROOT is one scenario of a sensor's folder
     return found;
   }
   if (is_sensor_preset_name(root_clean.filename())) {

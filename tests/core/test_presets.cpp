@@ -4,9 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -20,16 +18,7 @@
 
 using namespace plane_ground;
 
-namespace {
-
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 TEST(SensorPresets, EveryPresetIsValidAndSaysWhereItsFiguresComeFrom) {
   std::set<std::string> names;
@@ -80,7 +69,7 @@ TEST(SensorPresets, ShippedYamlFilesMatchTheCode) {
     SCOPED_TRACE(entry.path().string());
     const SensorPreset& preset = sensor_preset(name);  // a file for a preset that exists
     PlaneFitParams from_file;
-    io::from_yaml(read_file(entry.path()), from_file, entry.path().string());
+    io::from_yaml(io::read_text_file(entry.path().string()), from_file, entry.path().string());
     EXPECT_EQ(io::to_yaml(from_file), io::to_yaml(preset.params))
         << "presets/" << name << ".yaml differs from the code: run scripts/write_presets.sh";
   }
