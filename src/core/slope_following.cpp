@@ -39,6 +39,37 @@ std::uint64_t bits_at(const std::uint8_t* bits, std::size_t offset, std::uint32_
   return count == 64 ? word : word & ((std::uint64_t{1} << count) - 1);
 }
 
+// The set bits of one column of a bit array, rows [from, end) in ascending order, a word of 64
+// rows at a time: next() gives the next set row, or `end` when there is none.
+class SetRows {
+ public:
+  SetRows(const std::uint8_t* bits, std::size_t first_cell, std::uint32_t from, std::uint32_t end)
+      : bits_(bits), first_cell_(first_cell), base_(from), end_(end) {
+    load();
+  }
+  std::uint32_t next() {
+    while (word_ == 0) {
+      base_ += 64;
+      if (base_ >= end_) return end_;
+      load();
+    }
+    const auto row = base_ + static_cast<std::uint32_t>(__builtin_ctzll(word_));
+    word_ &= word_ - 1;
+    return row;
+  }
+
+ private:
+  void load() {
+    word_ = base_ < end_
+                ? bits_at(bits_, first_cell_ + base_, std::min<std::uint32_t>(64, end_ - base_))
+                : 0;
+  }
+  const std::uint8_t* bits_;
+  std::size_t first_cell_;
+  std::uint32_t base_, end_;
+  std::uint64_t word_ = 0;
+};
+
 }  // namespace
 
 // Slope following (step 5, after the column check; docs/ARCHITECTURE.md): ground that rises or
@@ -166,15 +197,21 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
     const float range = range_of(static_cast<std::uint32_t>(row));
     front = top[cell] == kNone ? SlopeFront{range, low[cell], range, low[cell]} : SlopeFront{};
   };
-  // The owned bins' fronts as if nothing were followed; the walks below redo theirs.
+  // The owned bins' fronts as if nothing were followed; the walks below redo theirs, and use
+  // the last row with returns found here.
   const std::uint32_t owned_first = std::max(owned.first, azimuth_min);
   const std::uint32_t owned_end = std::min(owned.second, azimuth_max + 1);
+  if (scratch.bin_last_filled.size() < width) scratch.bin_last_filled.resize(width);
+  std::int32_t* last_filled_of = scratch.bin_last_filled.data();
   for (std::uint32_t bin = owned_first; bin < owned_end; ++bin) {
     const std::size_t first_cell = static_cast<std::size_t>(bin - azimuth_min) * rows;
     SlopeFront front = front_in[bin];
-    front_left_by(first_cell, highest_row(filled_bits, first_cell, rows), front);
+    const std::int32_t last_filled = highest_row(filled_bits, first_cell, rows);
+    last_filled_of[bin - azimuth_min] = last_filled;
+    front_left_by(first_cell, last_filled, front);
     front_out[bin] = front;
   }
+  auto owned_here = [&](std::uint32_t bin) { return bin >= owned_first && bin < owned_end; };
   // The bins holding followable cells, from the followable bits a word at a time.
   for (std::size_t cell = 0; cell < size;) {
     const auto count = static_cast<std::uint32_t>(std::min<std::size_t>(64, size - cell));
@@ -206,12 +243,11 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
       if (ground_row < 0) continue;
       start = static_cast<std::uint32_t>(ground_row);
     }
-    // The rows with returns, through the bits (lowest_row()): no branch per empty cell.
-    auto next_filled = [&](std::uint32_t row) {  // the first at or after `row`, or `rows`
-      const std::int32_t found = lowest_row(filled_bits, first_cell, row, rows);
-      return found < 0 ? rows : static_cast<std::uint32_t>(found);
-    };
-    for (std::uint32_t row = start; row <= last_followable; row = next_filled(row + 1)) {
+    // The rows with returns, from the bits a word at a time: no branch per empty cell. `row`
+    // runs over them, `ahead` is the next (the look-ahead below needs it too).
+    SetRows filled_rows(filled_bits, first_cell, start + 1, rows);
+    for (std::uint32_t row = start, ahead; row <= last_followable; row = ahead) {
+      ahead = filled_rows.next();
       const float cell_z = column_low[row];
       const float range = range_of(row);
       if (column_top[row] == kNone) {  // labelled ground
@@ -233,7 +269,6 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
       const bool stacked = column_top[row] - cell_z > threshold;
       // The foot of a surface rising steeply from the cell (a car's sill, a wall's plinth) is not
       // ground either: the next cell out along the bin would climb too fast.
-      const std::uint32_t ahead = next_filled(row + 1);
       const bool climbs =
           ahead <= row + kLookAhead && ahead < rows &&
           column_low[ahead] - cell_z >
@@ -246,7 +281,8 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
         front = SlopeFront{};
       }
     }
-    const std::int32_t last_filled = highest_row(filled_bits, first_cell, rows);
+    const std::int32_t last_filled =
+        owned_here(bin) ? last_filled_of[column] : highest_row(filled_bits, first_cell, rows);
     if (last_filled > static_cast<std::int32_t>(last_followable))
       front_left_by(first_cell, last_filled, front);
     if (bin >= owned.first && bin < owned.second) front_out[bin] = front;

@@ -48,7 +48,9 @@ struct AreaScratch {
   std::vector<float> cell_top;    ///< slope following: highest z per cell (m), +inf: plane ground
   std::vector<float> cell_limit;  ///< slope following: highest z followed per cell (m)
   std::vector<float> slope_point_z;  ///< slope following: per point, its z for each statistic (m)
-  std::vector<std::uint8_t> cell_bits;  ///< slope following: cells with returns, followable
+  std::vector<std::int32_t> bin_last_filled;  ///< slope following: per bin of the area, its last
+                                              ///< row with returns (-1: none)
+  std::vector<std::uint8_t> cell_bits;        ///< slope following: cells with returns, followable
   /// Makes room for n candidates (keeps what is there).
   void reserve_points(std::size_t n) {
     if (x.size() < n) x.resize(n), y.resize(n), z.resize(n), height.resize(n), lowest.resize(n);
