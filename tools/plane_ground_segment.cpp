@@ -42,7 +42,8 @@ void usage(std::ostream& out) {
          "       plane_ground_segment --print-config [--method M] [--sensor-preset NAME]\n"
          "                            [--config P.yaml]\n"
          "       plane_ground_segment --list-presets\n"
-         "       plane_ground_segment --simulate-dataset DIR [--frames N] [--seed N]\n"
+         "       plane_ground_segment --simulate-dataset DIR [--frames N] [--frame-time S]\n"
+         "                            [--seed N]\n"
          "\n"
          "Segments the ground out of a LiDAR scan. INPUT is a .pcd (ascii, binary or\n"
          "binary_compressed; any fields with x, y, z; organized or not), a .ply or a KITTI .bin.\n"
@@ -86,6 +87,9 @@ void usage(std::ostream& out) {
          "                         bench/compare_peers.py --data DIR\n"
          "  --frames N             frames per sensor and scenario for --simulate-dataset\n"
          "                         (default 1; Livox frames continue the pattern, 0.1 s each)\n"
+         "  --frame-time S         integration time of the Livox patterns' frames for\n"
+         "                         --simulate-dataset, seconds in (0, 10] (default 0.1; 1 is\n"
+         "                         how Livox users accumulate; spinning sensors ignore it)\n"
          "  --seed N               noise seed for --demo / --simulate (default 1)\n"
          "  -h, --help             this text\n"
          "\n"
@@ -110,6 +114,7 @@ struct Options {
   std::string simulate, sensor;
   std::string simulate_dataset;
   int frames = 1;
+  float frame_time_s = 0.f;  // 0: each sensor model's own
   std::uint64_t seed = 1;
 };
 
@@ -154,6 +159,10 @@ Options parse(int argc, char** argv) {
       o.simulate = option_value(argc, argv, i);
     } else if (a == "--simulate-dataset") {
       o.simulate_dataset = option_value(argc, argv, i);
+    } else if (a == "--frame-time") {
+      o.frame_time_s = parse_float(a, option_value(argc, argv, i));
+      if (!(o.frame_time_s > 0.f && o.frame_time_s <= 10.f))
+        throw UsageError("--frame-time must be in (0, 10] seconds");
     } else if (a == "--frames") {
       o.frames = static_cast<int>(parse_int(a, option_value(argc, argv, i), 1, 100000));
     } else if (a == "--sensor") {
@@ -171,7 +180,7 @@ Options parse(int argc, char** argv) {
   if (o.list_presets) return o;
   if (!o.simulate_dataset.empty()) {
     if (!o.input.empty() || o.demo || !o.simulate.empty() || o.print_config)
-      throw UsageError("--simulate-dataset goes alone (with --frames and --seed)");
+      throw UsageError("--simulate-dataset goes alone (with --frames, --frame-time and --seed)");
     return o;
   }
   const int modes = (!o.input.empty()) + o.demo + !o.simulate.empty();
@@ -180,6 +189,7 @@ Options parse(int argc, char** argv) {
   if (!o.simulate.empty() && o.output.empty())
     throw UsageError("--simulate needs -o OUT.pcd for the simulated scan");
   if (!o.sensor.empty() && o.simulate.empty()) throw UsageError("--sensor goes with --simulate");
+  if (o.frame_time_s > 0.f) throw UsageError("--frame-time goes with --simulate-dataset");
   if ((o.overrides.sensor_pose || o.overrides.mount_estimation) && o.method != "planefit")
     throw UsageError("--sensor-pose and --mount-estimation apply to --method planefit only");
   return o;
@@ -329,6 +339,8 @@ int write_simulated_dataset(const Options& o) {
       scenario.sensor = sim::sensor_model(preset.name);
       scenario.sensor.organized = false;  // KITTI .bin files hold returns only
       scenario.mount.height_m = preset.params.sensor_height_m;
+      if (o.frame_time_s > 0.f && scenario.sensor.pattern != sim::ScanPattern::kSpinning)
+        scenario.sensor.frame_time_s = o.frame_time_s;
       const fs::path dir = root / preset.name / name;
       fs::create_directories(dir / "velodyne");
       fs::create_directories(dir / "labels");
