@@ -178,6 +178,102 @@ Sides count_sides(const PointColumns& p, const Eigen::Vector3f& n, float d, floa
   return {in_band, above, below};
 }
 
+// As count_sides, with the points within `band` of a second plane (nb . p + db = 0) counted
+// neither above nor below the first. A vector loop.
+Sides count_sides_beside(const PointColumns& p, const Eigen::Vector3f& n, float d,
+                         const Eigen::Vector3f& nb, float db, float band) {
+  const float nx = n.x(), ny = n.y(), nz = n.z();
+  const float bx = nb.x(), by = nb.y(), bz = nb.z();
+  std::uint32_t in_band = 0, above = 0, below = 0;
+  for (std::size_t k = 0; k < p.size; ++k) {
+    const float s = nx * p.x[k] + ny * p.y[k] + nz * p.z[k] + d;
+    const bool counted = std::fabs(bx * p.x[k] + by * p.y[k] + bz * p.z[k] + db) >= band;
+    in_band += std::fabs(s) < band;
+    above += counted & (s > kOffPlane);
+    below += counted & (s < -kOffPlane);
+  }
+  return {in_band, above, below};
+}
+
+// Directions about the sensor at right angles to `up`, summed over fixed lanes so that the
+// compiler vectorises the loops (the summation order is fixed: the same sums on any machine).
+// The sum of the unit directions of the points `select` takes, their number, and the number of
+// those on the axis (no direction).
+struct DirectionSum {
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  std::uint32_t count = 0, on_axis = 0;
+};
+template <typename Select>
+DirectionSum sum_directions(const PointColumns& p, const Eigen::Vector3f& up, Select&& select) {
+  constexpr std::size_t kLanes = 8;
+  const float ux = up.x(), uy = up.y(), uz = up.z();
+  float sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {};
+  std::uint32_t count[kLanes] = {}, on_axis[kLanes] = {};
+  auto lane_add = [&](std::size_t lane, std::size_t k) {
+    const float x = p.x[k], y = p.y[k], z = p.z[k];
+    const float h = ux * x + uy * y + uz * z;
+    const float ax = x - h * ux, ay = y - h * uy, az = z - h * uz;
+    const float length2 = ax * ax + ay * ay + az * az;
+    const bool taken = select(k), off_axis = length2 > 0.f;
+    const float w = taken & off_axis ? 1.f / std::sqrt(length2) : 0.f;
+    sx[lane] += w * ax, sy[lane] += w * ay, sz[lane] += w * az;
+    count[lane] += taken;
+    on_axis[lane] += taken & !off_axis;
+  };
+  std::size_t k = 0;
+  for (; k + kLanes <= p.size; k += kLanes)
+    for (std::size_t lane = 0; lane < kLanes; ++lane) lane_add(lane, k + lane);
+  for (std::size_t lane = 0; k < p.size; ++k, ++lane) lane_add(lane, k);
+  DirectionSum result;
+  for (std::size_t lane = 0; lane < kLanes; ++lane) {
+    result.sum += Eigen::Vector3f(sx[lane], sy[lane], sz[lane]);
+    result.count += count[lane], result.on_axis += on_axis[lane];
+  }
+  return result;
+}
+
+// How the points within `band` of the plane n . p + d = 0 spread around the sensor: the length
+// of the mean of their unit directions from it at right angles to `up` (1: all in one direction;
+// 0: evenly all around; 1 for no points).
+float spread_around(const PointColumns& p, const Eigen::Vector3f& n, float d, float band,
+                    const Eigen::Vector3f& up) {
+  const float nx = n.x(), ny = n.y(), nz = n.z();
+  const DirectionSum directions = sum_directions(p, up, [&](std::size_t k) {
+    return std::fabs(nx * p.x[k] + ny * p.y[k] + nz * p.z[k] + d) < band;
+  });
+  return directions.count > 0 ? directions.sum.norm() / static_cast<float>(directions.count) : 1.f;
+}
+
+// The least cosine between the points' directions from the sensor (at right angles to `up`) and
+// their mean direction (-1 if a point has none). Above a spread s, every set of the points
+// spreads less evenly than s (the mean of its directions is at least that long): all lie within
+// a narrow field of view.
+float least_cosine_to_mean(const PointColumns& p, const Eigen::Vector3f& up) {
+  const DirectionSum all = sum_directions(p, up, [](std::size_t) { return true; });
+  const float length = all.sum.norm();
+  if (all.on_axis > 0 || !(length > 0.f)) return -1.f;
+  const Eigen::Vector3f mean = all.sum / length;
+  const float ux = up.x(), uy = up.y(), uz = up.z();
+  constexpr std::size_t kLanes = 8;
+  float least[kLanes];
+  for (float& l : least) l = 1.f;
+  auto lane_min = [&](std::size_t lane, std::size_t k) {
+    const float x = p.x[k], y = p.y[k], z = p.z[k];
+    const float h = ux * x + uy * y + uz * z;
+    const float ax = x - h * ux, ay = y - h * uy, az = z - h * uz;
+    const float cosine =
+        (ax * mean.x() + ay * mean.y() + az * mean.z()) / std::sqrt(ax * ax + ay * ay + az * az);
+    least[lane] = cosine < least[lane] ? cosine : least[lane];
+  };
+  std::size_t k = 0;
+  for (; k + kLanes <= p.size; k += kLanes)
+    for (std::size_t lane = 0; lane < kLanes; ++lane) lane_min(lane, k + lane);
+  for (std::size_t lane = 0; k < p.size; ++k, ++lane) lane_min(lane, k);
+  float result = 1.f;
+  for (const float l : least) result = std::min(result, l);
+  return result;
+}
+
 }  // namespace
 
 MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& configured_up,
@@ -270,6 +366,52 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   });
   for (int h = 0; h < listed; ++h) compare(normals[h], offsets[h], scores[h]);
   if (best < kMinInliers) return estimate;
+  // The ground under the sensor surrounds it. A best plane seen on one side of the sensor only
+  // may be lower terrain beside that ground, beyond a drop (the floor of a ditch beside the road,
+  // a field below an embankment): its points lie under the ground's plane there and count against
+  // it (the simulator's ditch seen by a VLP-32C: the floor, 1.5 m under the road beyond 16 m on
+  // the left, has 86 points in its band; 88 lie under the road's plane, 170 in its band). Then a
+  // plane nearer the origin, seen all around it, that scores better once the best plane's points
+  // are set aside is the ground under the sensor. A layer of bonnets and roofs over a street is not
+  // taken for it: the street shows under the layer all around (the simulator's crowded street,
+  // 360-degree sensors, seeds 1 to 8: the spread of the road's points at most 0.53; a ditch's
+  // floor, at least 0.74). One side: the points' mean direction longer than that of points spread
+  // evenly over half the circle, 2 / pi.
+  constexpr float kOneSided = static_cast<float>(2.0 / M_PI);
+  // (A scan whose points all lie within a narrow field, a forward-looking sensor's, has no plane
+  // seen all around: not counted again.)
+  if (spread_around(points, best_up, best_d, kBand, configured_up) > kOneSided &&
+      !(least_cosine_to_mean(points, configured_up) > kOneSided)) {
+    const Eigen::Vector3f lower_up = best_up;
+    const float lower_d = best_d;
+    // A plane scores at most the points in its band, as counted above: only those with more than
+    // the best plane's score are counted again.
+    int again[kHeightBins + kHypotheses];
+    Sides beside[kHeightBins + kHypotheses];
+    int candidates = 0;
+    for (int h = 0; h < listed; ++h)
+      if (static_cast<std::int64_t>(scores[h].in_band) > best) again[candidates++] = h;
+    parallel_for(candidates, threads, [&](std::int64_t c) {
+      const int h = again[c];
+      beside[c] = count_sides_beside(points, normals[h], offsets[h], lower_up, lower_d, kBand);
+    });
+    for (int c = 0; c < candidates; ++c) {
+      const int h = again[c];
+      float spread = -1.f;  // read only for a plane that would win (a pass with a root a point)
+      // Facing the normal and facing away, as compare(); only planes the origin is nearer to.
+      for (const float sign : {1.f, -1.f}) {
+        const Eigen::Vector3f up = sign * normals[h];
+        const float d = sign * offsets[h];
+        const std::uint32_t under = sign > 0.f ? beside[c].below : beside[c].above;
+        const std::int64_t score = static_cast<std::int64_t>(beside[c].in_band) -
+                                   kUnderWeight * static_cast<std::int64_t>(under);
+        if (!(score > best && d < lower_d && origin_side_ok(up, d))) continue;
+        if (spread < 0.f)
+          spread = spread_around(points, normals[h], offsets[h], kBand, configured_up);
+        if (spread <= kOneSided) best = score, best_up = up, best_d = d;
+      }
+    }
+  }
   // Least squares on the inliers, in a narrowing band: the last fit sees little of the grass and
   // kerbs that lie within the first.
   Plane plane;

@@ -25,7 +25,10 @@ struct MountEstimate {
 /// beyond it on the other side (things stand on the ground; little lies under it), among the sides
 /// that leave the cloud's origin where the prior says (above the ground for a prior >= 0, within
 /// noise of it for a base_link frame, clearly above it for an upside-down sensor; below it for a
-/// negative prior). The best is refitted to its inliers by least squares in narrowing bands.
+/// negative prior). When the best plane's inliers lie on one side of the sensor only (lower
+/// terrain beside the ground: a ditch's floor), a plane nearer the origin whose inliers surround
+/// it is taken instead if it scores better with the best plane's inliers not counted beyond it.
+/// The plane taken is refitted to its inliers by least squares in narrowing bands.
 /// Deterministic and allocation-free.
 /// @param configured_up the cloud frame's z axis in the sensor frame
 /// @param prior_height_m sensor_height_m, for which side of the ground the origin may be on

@@ -84,7 +84,10 @@ TEST_P(MountCases, EstimateFindsHeightAndTiltAndSegments) {
 }
 
 // Floors a little under what each reaches (printed above); the same scenes level and at the true
-// height reach F1 0.99 (urban_flat), 0.99 (wall_close), 0.95 (crowded), 0.98 (hills).
+// height reach F1 0.99 (urban_flat), 0.99 (wall_close), 0.95 (crowded), 0.98 (hills). The ditch's
+// floor, 1.5 m under the road beyond 16 m on one side, lies under the road's plane; seen on that
+// side only, it is not taken for the ground under the sensor (it was: h 3.23, F1 0.57 for both).
+// What the ditch costs beyond that is the floor's far points, which the areas' fits miss.
 INSTANTIATE_TEST_SUITE_P(
     Simulated, MountCases,
     ::testing::Values(MountCase{"told_0_8_high", "urban_flat", 0.f, 0.f, "", 0.8f, 0.98},
@@ -95,8 +98,29 @@ INSTANTIATE_TEST_SUITE_P(
                       MountCase{"upside_down_os128", "urban_flat", 0.f, 180.f, "os128", 0.f, 0.97},
                       MountCase{"wall_beside_told_low", "wall_close", 0.f, 0.f, "", -0.5f, 0.98},
                       MountCase{"crowded_told_high", "crowded", 0.f, 0.f, "", 0.8f, 0.93},
-                      MountCase{"slope_told_high", "hills", 0.f, 0.f, "", 0.6f, 0.95}),
+                      MountCase{"slope_told_high", "hills", 0.f, 0.f, "", 0.6f, 0.95},
+                      MountCase{"ditch_vlp32c", "ditch", 0.f, 0.f, "vlp32c", 0.f, 0.88},
+                      MountCase{"ditch_pandar64_told_high", "ditch", 0.f, 0.f, "pandar64", 0.8f,
+                                0.94}),
     [](const auto& info) { return info.param.name; });
+
+// The lower terrain's test (a second scoring of the hypotheses, on the threads) gives the same
+// estimate and labels on any number of threads.
+TEST(Mount, DitchEstimateIsTheSameOnAnyNumberOfThreads) {
+  sim::Scenario s = sim::scenario("ditch");
+  s.sensor = sim::sensor_model("pandar64");
+  const sim::Scan scan = sim::simulate(s, 3);
+  PlaneFitParams params;
+  params.num_threads = 1;
+  const SegmentationResult one = segment_ground(view_of(scan), params);
+  params.num_threads = 2;
+  const SegmentationResult two = segment_ground(view_of(scan), params);
+  ASSERT_TRUE(one.diagnosis.estimate_found);
+  EXPECT_NEAR(one.diagnosis.estimated_height_m, s.mount.height_m, 0.15);
+  EXPECT_EQ(one.diagnosis.estimated_height_m, two.diagnosis.estimated_height_m);
+  EXPECT_EQ(one.diagnosis.estimated_up, two.diagnosis.estimated_up);
+  EXPECT_EQ(one.ground, two.ground);
+}
 
 // A scan whose ground starts 20 m out (a tall mount, a near field hidden or cut away): the
 // estimate extrapolates the far ground to under the sensor.

@@ -89,7 +89,8 @@ struct PresetFloor {
 // one point under the figure measured (three under it below 90, where a few points move the
 // figure a lot); the measured figure follows each floor. Known gaps, kept visible rather than
 // hidden: the Mid-360, whose ground starts 14 m out, on most scenes; crowded and far_sparse, where
-// obstacles hide the near ground, for the OS0-128 and the Avia; ditch for the VLP-32C and Pandar64.
+// obstacles hide the near ground, for the OS0-128 and the Avia; ditch for the VLP-32C, whose
+// areas miss most of the ditch's floor beyond 20 m.
 const PresetFloor kFloors[] = {
     {"hdl64", "urban_flat", 98.2},      // 99.23
     {"hdl64", "hills", 98.2},           // 99.22
@@ -129,7 +130,7 @@ const PresetFloor kFloors[] = {
     {"vlp32c", "crowded", 98.6},        // 99.58
     {"vlp32c", "far_sparse", 78.6},     // 81.56
     {"vlp32c", "embankment", 98.6},     // 99.59
-    {"vlp32c", "ditch", 55.1},          // 58.12
+    {"vlp32c", "ditch", 81.7},          // 84.70
     {"vlp32c", "road_cut", 98.3},       // 99.33
     {"os64", "urban_flat", 98.3},       // 99.34
     {"os64", "hills", 95.4},            // 96.42
@@ -169,7 +170,7 @@ const PresetFloor kFloors[] = {
     {"pandar64", "crowded", 98.5},      // 99.51
     {"pandar64", "far_sparse", 81.7},   // 84.75
     {"pandar64", "embankment", 98.6},   // 99.60
-    {"pandar64", "ditch", 56.0},        // 59.04
+    {"pandar64", "ditch", 98.3},        // 99.32
     {"pandar64", "road_cut", 98.3},     // 99.25
     {"xt32", "urban_flat", 98.1},       // 99.14
     {"xt32", "hills", 93.2},            // 94.17
@@ -209,7 +210,7 @@ const PresetFloor kFloors[] = {
     {"mid360", "crowded", 92.3},        // 93.33
     {"mid360", "far_sparse", 0.0},      // 2.86
     {"mid360", "embankment", 93.5},     // 94.47
-    {"mid360", "ditch", 59.7},          // 62.67
+    {"mid360", "ditch", 65.3},          // 68.35
     {"mid360", "road_cut", 97.1},       // 98.10
 };
 
