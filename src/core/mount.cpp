@@ -412,6 +412,21 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
       }
     }
   }
+  // The configured ground, where the scan shows it, wins over a better-scoring plane. Things
+  // stand on the ground, so the plane of a crowd of them (the bonnets and roofs of the cars around
+  // the sensor) can outscore the street under them, most of which they hide from a sensor that
+  // looks forward only. A configured height that is wrong leaves its plane next to empty (the
+  // mount cases told a height 0.5 m or more off, or in another frame). The share is measured: on
+  // the simulator's crowded street and far_sparse scenario the Avia's road scores 25-30% of the
+  // car layer; no other simulated, test or dev scan changes with it.
+  constexpr float kConfiguredShare = 0.2f;
+  const Sides configured = count_sides(points, configured_up, prior_height_m, kBand);
+  const std::int64_t configured_score = static_cast<std::int64_t>(configured.in_band) -
+                                        kUnderWeight * static_cast<std::int64_t>(configured.below);
+  if (configured_score >= kMinInliers &&
+      static_cast<float>(configured_score) >= kConfiguredShare * static_cast<float>(best) &&
+      origin_side_ok(configured_up, prior_height_m))
+    best_up = configured_up, best_d = prior_height_m;
   // Least squares on the inliers, in a narrowing band: the last fit sees little of the grass and
   // kerbs that lie within the first.
   Plane plane;

@@ -88,6 +88,10 @@ TEST_P(MountCases, EstimateFindsHeightAndTiltAndSegments) {
 // floor, 1.5 m under the road beyond 16 m on one side, lies under the road's plane; seen on that
 // side only, it is not taken for the ground under the sensor (it was: h 3.23, F1 0.57 for both).
 // What the ditch costs beyond that is the floor's far points, which the areas' fits miss.
+// The Avia, which looks forward only, sees the crowded street's and far_sparse's road mostly
+// beyond the cars in front of it: the plane of their bonnets and roofs scores better, and was
+// taken for the ground (F1 0.01 and 0.25); the configured ground, which the scan shows, is kept
+// (far_sparse: tests/core/test_presets.cpp).
 INSTANTIATE_TEST_SUITE_P(
     Simulated, MountCases,
     ::testing::Values(MountCase{"told_0_8_high", "urban_flat", 0.f, 0.f, "", 0.8f, 0.98},
@@ -101,7 +105,8 @@ INSTANTIATE_TEST_SUITE_P(
                       MountCase{"slope_told_high", "hills", 0.f, 0.f, "", 0.6f, 0.95},
                       MountCase{"ditch_vlp32c", "ditch", 0.f, 0.f, "vlp32c", 0.f, 0.88},
                       MountCase{"ditch_pandar64_told_high", "ditch", 0.f, 0.f, "pandar64", 0.8f,
-                                0.94}),
+                                0.94},
+                      MountCase{"crowded_avia", "crowded", 0.f, 0.f, "avia", 0.f, 0.95}),
     [](const auto& info) { return info.param.name; });
 
 // The lower terrain's test (a second scoring of the hypotheses, on the threads) gives the same

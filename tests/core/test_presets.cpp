@@ -89,7 +89,7 @@ struct PresetFloor {
 // one point under the figure measured (three under it below 90, where a few points move the
 // figure a lot); the measured figure follows each floor. Known gaps, kept visible rather than
 // hidden: the Mid-360, whose ground starts 14 m out, on most scenes; crowded and far_sparse, where
-// obstacles hide the near ground, for the OS0-128 and the Avia; ditch for the VLP-32C, whose
+// obstacles hide the near ground, for the OS0-128; ditch for the VLP-32C, whose
 // areas miss most of the ditch's floor beyond 20 m.
 const PresetFloor kFloors[] = {
     {"hdl64", "urban_flat", 98.2},      // 99.23
@@ -197,8 +197,8 @@ const PresetFloor kFloors[] = {
     {"avia", "wall_close", 96.6},       // 97.56
     {"avia", "curbs", 97.8},            // 98.83
     {"avia", "tilted_5deg", 98.3},      // 99.25
-    {"avia", "crowded", 0.0},           // 1.00
-    {"avia", "far_sparse", 21.6},       // 24.57
+    {"avia", "crowded", 99.0},          // 100.00
+    {"avia", "far_sparse", 85.3},       // 88.32
     {"avia", "embankment", 98.5},       // 99.50
     {"avia", "ditch", 97.8},            // 98.81
     {"avia", "road_cut", 98.2},         // 99.24
