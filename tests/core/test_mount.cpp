@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -43,6 +44,15 @@ Score score(const sim::Scan& scan, const std::vector<std::uint8_t>& ground) {
 
 PointView view_of(const sim::Scan& scan) {
   return PointView::packed(scan.xyz.data(), scan.size());
+}
+
+// The scan segmented with the default parameters on one thread and on two.
+std::pair<SegmentationResult, SegmentationResult> on_one_and_two_threads(const sim::Scan& scan) {
+  PlaneFitParams params;
+  params.num_threads = 1;
+  SegmentationResult one = segment_ground(view_of(scan), params);
+  params.num_threads = 2;
+  return {std::move(one), segment_ground(view_of(scan), params)};
 }
 
 struct MountCase {
@@ -114,12 +124,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Mount, DitchEstimateIsTheSameOnAnyNumberOfThreads) {
   sim::Scenario s = sim::scenario("ditch");
   s.sensor = sim::sensor_model("pandar64");
-  const sim::Scan scan = sim::simulate(s, 3);
-  PlaneFitParams params;
-  params.num_threads = 1;
-  const SegmentationResult one = segment_ground(view_of(scan), params);
-  params.num_threads = 2;
-  const SegmentationResult two = segment_ground(view_of(scan), params);
+  const auto [one, two] = on_one_and_two_threads(sim::simulate(s, 3));
   ASSERT_TRUE(one.diagnosis.estimate_found);
   EXPECT_NEAR(one.diagnosis.estimated_height_m, s.mount.height_m, 0.15);
   EXPECT_EQ(one.diagnosis.estimated_height_m, two.diagnosis.estimated_height_m);
@@ -242,7 +247,9 @@ TEST(Mount, NoGroundIsWarned) {
   EXPECT_TRUE(r.diagnosis.has(ScanWarning::kNoGround));
   EXPECT_FALSE(r.diagnosis.ok());
   for (const ScanWarning w : all_scan_warnings())
-    if (r.diagnosis.has(w)) EXPECT_FALSE(warning_message(r.diagnosis, w).empty());
+    if (r.diagnosis.has(w)) {
+      EXPECT_FALSE(warning_message(r.diagnosis, w).empty());
+    }
 }
 
 TEST(Mount, AnUnperturbedScanRaisesNoWarning) {
@@ -261,12 +268,7 @@ TEST(Mount, AnUnperturbedScanRaisesNoWarning) {
 TEST(Mount, LevelledScanIsDeterministicAcrossThreads) {
   sim::Scenario s = sim::scenario("urban_flat");
   s.mount.pitch_deg = 20.f;
-  const sim::Scan scan = sim::simulate(s, 9);
-  PlaneFitParams params;
-  params.num_threads = 1;
-  const SegmentationResult one = segment_ground(view_of(scan), params);
-  params.num_threads = 2;
-  const SegmentationResult two = segment_ground(view_of(scan), params);
+  const auto [one, two] = on_one_and_two_threads(sim::simulate(s, 9));
   ASSERT_TRUE(one.diagnosis.levelled);
   EXPECT_EQ(one.ground, two.ground);
   EXPECT_EQ(one.beam_spacing_deg, two.beam_spacing_deg);
