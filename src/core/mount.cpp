@@ -12,6 +12,7 @@
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/plane_fit_params.h>
 
+#include "fast_math.h"
 #include "mount.h"
 #include "parallel.h"
 
@@ -306,9 +307,13 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   // The hypotheses are listed first, scored on up to `threads` threads, then compared in list
   // order: the same choice on any number of threads.
   constexpr int kHeightBins = 200;  // 0.1 m bins over +-10 m
-  Eigen::Vector3f normals[kHeightBins + kHypotheses];
-  float offsets[kHeightBins + kHypotheses];
-  Sides scores[kHeightBins + kHypotheses];
+  // Level planes at the heights' peaks, planes through random triples, and planes through triples
+  // of the lowest points around the sensor (below).
+  constexpr int kLowHypotheses = 128;
+  constexpr int kMaxHypotheses = kHeightBins + kHypotheses + kLowHypotheses;
+  Eigen::Vector3f normals[kMaxHypotheses];
+  float offsets[kMaxHypotheses];
+  Sides scores[kMaxHypotheses];
   int listed = 0;
   auto consider = [&](const Eigen::Vector3f& normal, float d) {
     normals[listed] = normal, offsets[listed++] = d;
@@ -349,22 +354,75 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   // cone. A third of the points on the ground gives an all-ground triple every 27 draws: 256 draws
   // miss none with a probability under 1e-4.
   Xorshift random;
-  for (int h = 0; h < kHypotheses; ++h) {
-    const std::uint32_t i = random.below(size), j = random.below(size), k = random.below(size);
+  auto consider_triple = [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
     const Eigen::Vector3f a(points.x[i], points.y[i], points.z[i]);
     const Eigen::Vector3f b(points.x[j], points.y[j], points.z[j]);
     const Eigen::Vector3f c(points.x[k], points.y[k], points.z[k]);
     Eigen::Vector3f normal = (b - a).cross(c - a);
     const float norm = normal.norm();
-    if (!(norm > 1.f)) continue;  // collinear, repeated or too close together
+    if (!(norm > 1.f)) return;  // collinear, repeated or too close together
     normal /= norm;
-    if (std::fabs(normal.dot(configured_up)) < min_cos) continue;  // a wall or a steep face
+    if (std::fabs(normal.dot(configured_up)) < min_cos) return;  // a wall or a steep face
     consider(normal, -normal.dot(a));
+  };
+  for (int h = 0; h < kHypotheses; ++h) {
+    const std::uint32_t i = random.below(size), j = random.below(size), k = random.below(size);
+    consider_triple(i, j, k);
   }
-  parallel_for(listed, threads, [&](std::int64_t h) {
-    scores[h] = count_sides(points, normals[h], offsets[h], kBand);
-  });
-  for (int h = 0; h < listed; ++h) compare(normals[h], offsets[h], scores[h]);
+  auto score_from = [&](int first) {
+    parallel_for(listed - first, threads, [&](std::int64_t h) {
+      scores[first + h] = count_sides(points, normals[first + h], offsets[first + h], kBand);
+    });
+    for (int h = first; h < listed; ++h) compare(normals[h], offsets[h], scores[h]);
+  };
+  score_from(0);
+  bool from_lowest = false;  // the best plane is one of the lowest points' (below)
+  if (best < kMinInliers) {
+    // None of those fits: then triples of the lowest points of azimuth sectors about the configured
+    // up axis. The ground lies under what stands on it, so they are mostly ground even where it is
+    // a small share of the scan and not level (a Mid-360 tilted 5 degrees, whose ground starts 14 m
+    // out: 8 % of the points, which no height peak gathers and random triples meet too rarely).
+    // Only then: where a plane was found, the lowest points are as often lower terrain beside the
+    // ground (a ditch's floor, the valleys of hills), and their planes outscored it there.
+    constexpr int kSectors = 16, kLowestPerSector = 4;
+    const Eigen::Vector3f east = configured_up.unitOrthogonal();
+    const Eigen::Vector3f north = configured_up.cross(east);
+    std::uint32_t lowest[kSectors][kLowestPerSector];
+    float lowest_height[kSectors][kLowestPerSector];
+    int held[kSectors] = {};
+    for (std::uint32_t k = 0; k < size; ++k) {
+      const Eigen::Vector3f p(points.x[k], points.y[k], points.z[k]);
+      const float turns = detail::azimuth_turns(p.dot(east), p.dot(north));
+      const int sector = std::min(static_cast<int>(turns * kSectors), kSectors - 1);
+      const float height = p.dot(configured_up);
+      // Insertion into the sector's few lowest, ascending; ties keep the earlier point.
+      int at = held[sector] < kLowestPerSector ? held[sector]++ : kLowestPerSector;
+      if (at == kLowestPerSector) {
+        if (!(height < lowest_height[sector][kLowestPerSector - 1])) continue;
+        at = kLowestPerSector - 1;
+      }
+      for (; at > 0 && height < lowest_height[sector][at - 1]; --at) {
+        lowest[sector][at] = lowest[sector][at - 1];
+        lowest_height[sector][at] = lowest_height[sector][at - 1];
+      }
+      lowest[sector][at] = k, lowest_height[sector][at] = height;
+    }
+    std::uint32_t low[kSectors * kLowestPerSector];
+    std::uint32_t low_count = 0;
+    for (int sector = 0; sector < kSectors; ++sector)
+      for (int r = 0; r < held[sector]; ++r) low[low_count++] = lowest[sector][r];
+    const int first_low = listed;
+    if (low_count >= 3) {
+      for (int h = 0; h < kLowHypotheses; ++h) {
+        const std::uint32_t i = random.below(low_count), j = random.below(low_count),
+                            k = random.below(low_count);
+        consider_triple(low[i], low[j], low[k]);
+      }
+    }
+    const std::int64_t best_before = best;
+    score_from(first_low);
+    from_lowest = best > best_before;
+  }
   if (best < kMinInliers) return estimate;
   // The ground under the sensor surrounds it. A best plane seen on one side of the sensor only
   // may be lower terrain beside that ground, beyond a drop (the floor of a ditch beside the road,
@@ -386,8 +444,8 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
     const float lower_d = best_d;
     // A plane scores at most the points in its band, as counted above: only those with more than
     // the best plane's score are counted again.
-    int again[kHeightBins + kHypotheses];
-    Sides beside[kHeightBins + kHypotheses];
+    int again[kMaxHypotheses];
+    Sides beside[kMaxHypotheses];
     int candidates = 0;
     for (int h = 0; h < listed; ++h)
       if (static_cast<std::int64_t>(scores[h].in_band) > best) again[candidates++] = h;
@@ -440,6 +498,11 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
     if (std::fabs(fitted.normal.dot(configured_up)) < min_cos) break;
     plane = fitted;
   }
+  // A plane of the lowest points gives the tilt where it passes at the configured height; one
+  // further from it is no ground found (the valleys of hills seen from a Mid-360, which used the
+  // configured mount before and keep it).
+  constexpr float kLowestPlaneSlack = 0.3f;  // m: the mount's default height tolerance
+  if (from_lowest && std::fabs(plane.d - prior_height_m) > kLowestPlaneSlack) return estimate;
   estimate.found = true;
   estimate.up = plane.normal.normalized();
   estimate.height_m = plane.d;

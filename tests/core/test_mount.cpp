@@ -81,8 +81,10 @@ TEST_P(MountCases, EstimateFindsHeightAndTiltAndSegments) {
               c.name.c_str(), d.estimated_height_m, s.mount.height_m, d.estimated_tilt_deg,
               d.levelled, d.upside_down, sc.f1);
   ASSERT_TRUE(d.estimate_found);
-  // The terrain under the sensor is at height_m below it; hills slope away from there.
-  EXPECT_NEAR(d.estimated_height_m, s.mount.height_m, c.scenario == "hills" ? 0.3 : 0.15);
+  // The terrain under the sensor is at height_m below it; hills slope away from there, and a
+  // Mid-360's ground starts 14 m out (its height under the sensor is extrapolated).
+  const bool far_or_sloping = c.scenario == "hills" || c.sensor == "mid360";
+  EXPECT_NEAR(d.estimated_height_m, s.mount.height_m, far_or_sloping ? 0.3 : 0.15);
   const double tilt =
       std::acos(std::cos(c.pitch_deg * M_PI / 180) * std::cos(c.roll_deg * M_PI / 180)) * 180 /
       M_PI;
@@ -102,6 +104,9 @@ TEST_P(MountCases, EstimateFindsHeightAndTiltAndSegments) {
 // beyond the cars in front of it: the plane of their bonnets and roofs scores better, and was
 // taken for the ground (F1 0.01 and 0.25); the configured ground, which the scan shows, is kept
 // (far_sparse: tests/core/test_presets.cpp).
+// A Mid-360 pitched 4 and rolled 3 degrees sees its ground only beyond 14 m, 8 % of its points: no
+// height peak and too few random triples found it (no plane, the scan used untilted: F1 0.05); the
+// lowest points of its azimuth sectors do.
 INSTANTIATE_TEST_SUITE_P(
     Simulated, MountCases,
     ::testing::Values(MountCase{"told_0_8_high", "urban_flat", 0.f, 0.f, "", 0.8f, 0.98},
@@ -116,7 +121,8 @@ INSTANTIATE_TEST_SUITE_P(
                       MountCase{"ditch_vlp32c", "ditch", 0.f, 0.f, "vlp32c", 0.f, 0.88},
                       MountCase{"ditch_pandar64_told_high", "ditch", 0.f, 0.f, "pandar64", 0.8f,
                                 0.94},
-                      MountCase{"crowded_avia", "crowded", 0.f, 0.f, "avia", 0.f, 0.95}),
+                      MountCase{"crowded_avia", "crowded", 0.f, 0.f, "avia", 0.f, 0.95},
+                      MountCase{"tilted_mid360", "tilted_5deg", 4.f, 3.f, "mid360", 0.f, 0.9}),
     [](const auto& info) { return info.param.name; });
 
 // The lower terrain's test (a second scoring of the hypotheses, on the threads) gives the same

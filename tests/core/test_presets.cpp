@@ -206,7 +206,7 @@ const PresetFloor kFloors[] = {
     {"mid360", "hills", 55.3},          // 58.33
     {"mid360", "wall_close", 92.2},     // 93.24
     {"mid360", "curbs", 86.0},          // 89.00
-    {"mid360", "tilted_5deg", 4.3},     // 7.33
+    {"mid360", "tilted_5deg", 93.1},    // 94.12
     {"mid360", "crowded", 92.3},        // 93.33
     {"mid360", "far_sparse", 0.0},      // 2.86
     {"mid360", "embankment", 93.5},     // 94.47
