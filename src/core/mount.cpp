@@ -196,6 +196,16 @@ Sides count_sides_beside(const PointColumns& p, const Eigen::Vector3f& n, float 
   return {in_band, above, below};
 }
 
+// Point k's component at right angles to the unit vector (ux, uy, uz).
+struct Across {
+  float x, y, z;
+};
+inline Across across(const PointColumns& p, std::size_t k, float ux, float uy, float uz) {
+  const float x = p.x[k], y = p.y[k], z = p.z[k];
+  const float h = ux * x + uy * y + uz * z;
+  return {x - h * ux, y - h * uy, z - h * uz};
+}
+
 // Directions about the sensor at right angles to `up`, summed over fixed lanes so that the
 // compiler vectorises the loops (the summation order is fixed: the same sums on any machine).
 // The sum of the unit directions of the points `select` takes, their number, and the number of
@@ -211,9 +221,7 @@ DirectionSum sum_directions(const PointColumns& p, const Eigen::Vector3f& up, Se
   float sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {};
   std::uint32_t count[kLanes] = {}, on_axis[kLanes] = {};
   auto lane_add = [&](std::size_t lane, std::size_t k) {
-    const float x = p.x[k], y = p.y[k], z = p.z[k];
-    const float h = ux * x + uy * y + uz * z;
-    const float ax = x - h * ux, ay = y - h * uy, az = z - h * uz;
+    const auto [ax, ay, az] = across(p, k, ux, uy, uz);
     const float length2 = ax * ax + ay * ay + az * az;
     const bool taken = select(k), off_axis = length2 > 0.f;
     const float w = taken & off_axis ? 1.f / std::sqrt(length2) : 0.f;
@@ -259,9 +267,7 @@ float least_cosine_to_mean(const PointColumns& p, const Eigen::Vector3f& up) {
   float least[kLanes];
   for (float& l : least) l = 1.f;
   auto lane_min = [&](std::size_t lane, std::size_t k) {
-    const float x = p.x[k], y = p.y[k], z = p.z[k];
-    const float h = ux * x + uy * y + uz * z;
-    const float ax = x - h * ux, ay = y - h * uy, az = z - h * uz;
+    const auto [ax, ay, az] = across(p, k, ux, uy, uz);
     const float cosine =
         (ax * mean.x() + ay * mean.y() + az * mean.z()) / std::sqrt(ax * ax + ay * ay + az * az);
     least[lane] = cosine < least[lane] ? cosine : least[lane];
@@ -387,8 +393,11 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
     constexpr int kSectors = 16, kLowestPerSector = 4;
     const Eigen::Vector3f east = configured_up.unitOrthogonal();
     const Eigen::Vector3f north = configured_up.cross(east);
-    std::uint32_t lowest[kSectors][kLowestPerSector];
-    float lowest_height[kSectors][kLowestPerSector];
+    struct Low {
+      std::uint32_t point;
+      float height;
+    };
+    Low lowest[kSectors][kLowestPerSector];
     int held[kSectors] = {};
     for (std::uint32_t k = 0; k < size; ++k) {
       const Eigen::Vector3f p(points.x[k], points.y[k], points.z[k]);
@@ -396,21 +405,19 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
       const int sector = std::min(static_cast<int>(turns * kSectors), kSectors - 1);
       const float height = p.dot(configured_up);
       // Insertion into the sector's few lowest, ascending; ties keep the earlier point.
+      Low* held_low = lowest[sector];
       int at = held[sector] < kLowestPerSector ? held[sector]++ : kLowestPerSector;
       if (at == kLowestPerSector) {
-        if (!(height < lowest_height[sector][kLowestPerSector - 1])) continue;
+        if (!(height < held_low[kLowestPerSector - 1].height)) continue;
         at = kLowestPerSector - 1;
       }
-      for (; at > 0 && height < lowest_height[sector][at - 1]; --at) {
-        lowest[sector][at] = lowest[sector][at - 1];
-        lowest_height[sector][at] = lowest_height[sector][at - 1];
-      }
-      lowest[sector][at] = k, lowest_height[sector][at] = height;
+      for (; at > 0 && height < held_low[at - 1].height; --at) held_low[at] = held_low[at - 1];
+      held_low[at] = {k, height};
     }
     std::uint32_t low[kSectors * kLowestPerSector];
     std::uint32_t low_count = 0;
     for (int sector = 0; sector < kSectors; ++sector)
-      for (int r = 0; r < held[sector]; ++r) low[low_count++] = lowest[sector][r];
+      for (int r = 0; r < held[sector]; ++r) low[low_count++] = lowest[sector][r].point;
     const int first_low = listed;
     if (low_count >= 3) {
       for (int h = 0; h < kLowHypotheses; ++h) {
