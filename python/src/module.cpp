@@ -314,6 +314,9 @@ NB_MODULE(_plane_ground, m) {
               "candidates lie at most this above the neighbour's plane (m)")
       .def_rw("reflection_depth_m", &PlaneFitParams::reflection_depth_m,
               "candidates lie at most this below the neighbour's plane (m)")
+      .def_rw("enable_lower_ground", &PlaneFitParams::enable_lower_ground,
+              "an area with nothing near the predicted ground may fit lower ground (a ditch's "
+              "floor)")
       .def_rw("min_fit_points", &PlaneFitParams::min_fit_points,
               "fewer fitting points: the area borrows its neighbour's plane")
       .def_rw("min_fit_spread_m", &PlaneFitParams::min_fit_spread_m,

@@ -99,7 +99,7 @@ float lowest_point_height(const float* heights, std::size_t size, std::uint32_t 
 // prior for the first ring). Pure: returns the area's plane, touches only `scratch`.
 PLANE_GROUND_VECTOR_CLONES
 Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& prior,
-               AreaScratch& scratch) {
+               AreaScratch& scratch, bool allow_lower_ground) {
   const auto entry_count = static_cast<std::uint32_t>(area.size);
   const PlaneFitParams& prm = ctx.params;
   const bool screen = prm.enable_fitting_point_screening;
@@ -120,9 +120,21 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
   scratch.reserve_points(entry_count + kScreenOverhang);
   const Screen screening{
       nx, ny, nz, nd, inverse_nz, min_r2, max_r2, lowest_height, prediction_margin};
-  const std::size_t kept = screen_candidates(
-      screening, area,
-      {scratch.x.data(), scratch.y.data(), scratch.z.data(), scratch.height.data()});
+  const Candidates out{scratch.x.data(), scratch.y.data(), scratch.z.data(), scratch.height.data()};
+  std::size_t kept = screen_candidates(screening, area, out);
+  // Lower ground (enable_lower_ground): with next to nothing near the predicted ground, the points
+  // deeper than the reflection depth are the candidates instead. The ground may have dropped out
+  // of sight (a ditch's floor behind the slope down to it, which faces away from the sensor); the
+  // plane they give is kept below only where it is level and most of them lie on it.
+  // Only with both screenings on: the normal screening is what keeps such a plane level.
+  const bool lower_ground = kept < prm.min_fit_points && allow_lower_ground &&
+                            prm.enable_lower_ground && screen && prm.enable_normal_screening;
+  if (lower_ground) {
+    Screen deeper = screening;
+    deeper.lowest = -std::numeric_limits<float>::infinity();
+    deeper.highest = lowest_height;
+    kept = screen_candidates(deeper, area, out);
+  }
   if (kept < prm.min_fit_points) return borrowed(prior, AreaStatus::kBorrowed, entry_count);
   const PointColumns candidates{scratch.x.data(), scratch.y.data(), scratch.z.data(), kept};
 
@@ -186,8 +198,21 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
     // Lower ground (an embankment, a ditch) cannot be a roof or a platform: only the reflection
     // depth bounds a step down.
     const float step = plane.centroid.z() - prior.height_at(plane.centroid.x(), plane.centroid.y());
-    if (step > prm.max_height_step_m || step < -prm.reflection_depth_m)
+    if (lower_ground) {
+      // Reflections are not lower ground. Carried on along their rays to random depths, they lie
+      // scattered under the ground: a plane through some of them holds less than half, or its
+      // fitting points spread over the band of a threshold either side of it (uniformly: a
+      // standard deviation of 0.58 thresholds; a quarter is allowed), where a floor's returns
+      // spread little (under 0.01 m simulated, 0.005 m on most real ones). One beam's reflections
+      // lie on the cone of its rays: their plane passes through the sensor, while ground out of
+      // sight behind a drop lies under the ground already found all the way to the sensor.
+      const float max_spread = 0.25f * prm.distance_threshold_m;
+      if (2 * static_cast<std::size_t>(plane.fit_point_count) < kept ||
+          plane.eigenvalues[0] > max_spread * max_spread || plane.d < prior.d)
+        return borrowed(prior, AreaStatus::kRejectedHeight, entry_count);
+    } else if (step > prm.max_height_step_m || step < -prm.reflection_depth_m) {
       return borrowed(prior, AreaStatus::kRejectedHeight, entry_count);
+    }
   }
   plane.status = AreaStatus::kFitted;
   plane.area_point_count = entry_count;

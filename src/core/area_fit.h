@@ -22,9 +22,12 @@ Plane borrowed(const Plane& prior, AreaStatus status, std::uint32_t area_points)
 
 /// Steps 2-4 for one area: screen the fitting points, fit iteratively, screen the normal and the
 /// step. `prior` is the ground already found: the nearer neighbour's plane (or the scan's ground
-/// prior for the first ring). Pure: returns the area's plane, touches only `scratch`.
+/// prior for the first ring). With `allow_lower_ground` (the area pass; not the ground prior's
+/// sectors, whose planes start every ring's chain) an area with too few fitting points near the
+/// prior may take lower ground (PlaneFitParams::enable_lower_ground). Pure: returns the area's
+/// plane, touches only `scratch`.
 Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& prior,
-               AreaScratch& scratch);
+               AreaScratch& scratch, bool allow_lower_ground = false);
 
 /// The scan's ground prior for the first ring: a plane fitted to the lowest points all around the
 /// sensor in the first ring (z = -ground height when none is found). The same plane on any

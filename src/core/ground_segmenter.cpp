@@ -147,7 +147,7 @@ struct AreaPass {
       points_of_area = scratch.area.view(0, end - begin);
     }
     // Steps 2-4.
-    result.planes[area] = detail::fit_area(ctx, points_of_area, neighbour, scratch);
+    result.planes[area] = detail::fit_area(ctx, points_of_area, neighbour, scratch, true);
     // Step 5.
     const std::uint32_t heights_above =
         detail::area_heights(ctx, result.planes[area], points_of_area, scratch);

@@ -290,6 +290,9 @@ void visit(V& v, PlaneFitParams& p) {
           "m: and at most this far from the nearer area's plane");
   v.field("reflection_depth_m", p.reflection_depth_m,
           "m: points deeper than this below the predicted ground are reflections");
+  v.field("enable_lower_ground", p.enable_lower_ground,
+          "bool: an area with no fitting points near the prediction may fit a level plane to the "
+          "points deeper than reflection_depth_m (a ditch's floor) where most lie on it");
   v.field("min_fit_points", p.min_fit_points,
           "points: fewer screened points borrow the neighbour's plane (>= 3)");
   v.field("min_fit_spread_m", p.min_fit_spread_m,

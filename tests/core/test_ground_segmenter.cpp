@@ -488,7 +488,8 @@ TEST(GroundSegmenter, SparseFarGroundIsFoundWithAreaDivision) {
 // 0.25-0.5 m above the ground, a height step of 0.5 m let through and passed outwards. With the
 // step at 0.35 m they borrow the ground already found (in the first ring the mount estimate's)
 // instead. Measured: F1 0.8418 against 0.6996 with the 0.5 m step (0.57 with the defaults of
-// 2bef93a), recall beyond 40 m 0.58, car points called ground 0.013.
+// 2bef93a), recall beyond 40 m 0.58, car points called ground 0.013. Lower ground
+// (enable_lower_ground) recovers some of what the 0.5 m step loses (0.7679 with it).
 TEST(GroundSegmenter, FarSparseScenario) {
   const sim::Scan scan = sim::simulate(sim::scenario("far_sparse"), kSeed);
   PlaneFitParams params, loose;
@@ -503,7 +504,7 @@ TEST(GroundSegmenter, FarSparseScenario) {
   print_scores("far_sparse, 0.5 m step", score(scan, ground_loose));
   std::printf("  recall beyond 40 m %.4f, car points called ground %.4f\n", far_recall, car_ground);
   EXPECT_GT(score(scan, ground).f1(), 0.82);
-  EXPECT_GT(score(scan, ground).f1(), score(scan, ground_loose).f1() + 0.1);
+  EXPECT_GT(score(scan, ground).f1(), score(scan, ground_loose).f1() + 0.05);
   EXPECT_GT(far_recall, 0.55);
   EXPECT_LT(car_ground, 0.02);
 }
@@ -575,8 +576,9 @@ TEST(GroundSegmenter, FittingPointScreeningKeepsRoofsAndBoxesOutOfThePlanes) {
 // Slope following (issue #15, item 2) on the scenarios built for it: a bank rising 2 m beside the
 // road from 10 to 30 m, a ditch falling 1.5 m from 8 to 16 m (HDL-32E), and a road cut whose 2.5 m
 // retaining wall must stay non-ground. Measured with the defaults (F1 off -> on): embankment
-// 98.97 -> 99.76, ditch 95.07 -> 97.12, road_cut 99.43 -> 99.58 with the wall's points called
-// ground unchanged; hills 97.18 -> 98.88, wall_close 99.30 -> 99.48.
+// 98.97 -> 99.76, ditch 98.10 -> 99.67 (95.07 -> 97.12 without enable_lower_ground), road_cut 99.43
+// -> 99.58 with the wall's points called ground unchanged; hills 97.18 -> 98.88, wall_close 99.30
+// -> 99.48.
 TEST(GroundSegmenter, SlopeFollowingFollowsBanksAndDitchesButNotWalls) {
   struct Case {
     const char* name;
@@ -611,6 +613,87 @@ TEST(GroundSegmenter, SlopeFollowingFollowsBanksAndDitchesButNotWalls) {
       EXPECT_LE(wall_on, wall_off + 0.001) << c.name;
     }
   }
+}
+
+// Lower ground (enable_lower_ground): the ditch's floor, 1.5 m under the road beyond 16 m, is seen
+// only beyond the slope down to it, which faces away from the sensor. The areas there hold no
+// point within the reflection depth (1 m) of the road's plane, so they borrowed it, and their
+// floor was called non-ground. Measured with the defaults (F1 off -> on): HDL-32E 97.12 -> 99.67,
+// VLP-16 96.83 -> 99.03, VLP-32C 91.21 -> 98.60; with their presets (tests/core/test_presets.cpp)
+// the VLP-16's 94.82 -> 99.44 and the VLP-32C's 84.70 -> 99.15.
+TEST(GroundSegmenter, LowerGroundTakesTheDitchFloorBehindItsSlope) {
+  for (const char* sensor : {"hdl32", "vlp16", "vlp32c"}) {
+    sim::Scenario s = sim::scenario("ditch");
+    s.sensor = sim::sensor_model(sensor);
+    const sim::Scan scan = sim::simulate(s, kSeed);
+    PlaneFitParams on, off;
+    on.sensor_height_m = off.sensor_height_m = s.mount.height_m;
+    off.enable_lower_ground = false;
+    const eval::Confusion c_on =
+        score(scan, segment_ground(view_of(scan), on).ground, s.mount.height_m);
+    const eval::Confusion c_off =
+        score(scan, segment_ground(view_of(scan), off).ground, s.mount.height_m);
+    std::printf("ditch, %s\n", sensor);
+    print_scores("  lower ground on", c_on);
+    print_scores("  lower ground off", c_off);
+    EXPECT_GE(c_on.f1(), 0.98) << sensor;
+    EXPECT_GE(c_on.f1(), c_off.f1() + 0.02) << sensor;
+    EXPECT_GE(c_on.precision(), c_off.precision() - 0.001) << sensor;
+  }
+}
+
+// Reflections are not lower ground: where a sector's ground between 15 and 45 m gives only returns
+// from under it (each ray carried on 1.1 to 3 m deeper, as the simulator's reflections are), the
+// areas there have no fitting points near the prediction, and the deeper points are tried as lower
+// ground. Scattered in depth, they give planes that hold less than half of them, or spread over
+// the threshold's band, or (one beam's, on the cone of its rays) pass through the sensor: none is
+// kept. Measured: 74 of the 2002 reflections are called ground with the rule as without it (slope
+// following takes them for a falling slope); with only the "half of them" check, 532 were, and 486
+// of the true ground points beyond were lost under the planes taken.
+TEST(GroundSegmenter, ReflectionsUnderTheGroundAreNotLowerGround) {
+  constexpr float kHeight = 1.8f, kPi = 3.14159265f;
+  std::vector<float> xyz;
+  std::vector<bool> reflected;
+  std::uint64_t state = 12345;
+  auto uniform = [&](float lo, float hi) {  // a small LCG: the same cloud on every platform
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<float>(state >> 40) / static_cast<float>(1ull << 24);
+  };
+  for (int beam = 0; beam < 40; ++beam) {
+    const float elevation = (-25.f + 0.6f * static_cast<float>(beam)) * kPi / 180.f;  // to -1.6 deg
+    const float ground_range = kHeight / std::tan(-elevation);
+    for (int step = 0; step < 1800; ++step) {
+      const float azimuth = static_cast<float>(step) * 0.2f * kPi / 180.f;
+      const bool under =
+          azimuth > 0.5f && azimuth < 1.5f && ground_range > 15.f && ground_range < 45.f;
+      // Under the ground, the ray goes on to its reflection's depth.
+      const float depth = under ? uniform(1.1f, 3.f) : 0.f;
+      const float range = ground_range * (kHeight + depth) / kHeight;
+      xyz.insert(xyz.end(),
+                 {range * std::cos(azimuth), range * std::sin(azimuth), -kHeight - depth});
+      reflected.push_back(under);
+    }
+  }
+  PlaneFitParams on, off;
+  on.sensor_height_m = off.sensor_height_m = kHeight;
+  off.enable_lower_ground = false;
+  const PointView view = PointView::packed(xyz.data(), xyz.size() / 3);
+  const auto with = segment_ground(view, on).ground;
+  const auto without = segment_ground(view, off).ground;
+  std::size_t reflections = 0, ground = 0;
+  std::size_t called[2] = {0, 0}, found[2] = {0, 0};  // with, without the rule
+  for (std::size_t i = 0; i < reflected.size(); ++i) {
+    (reflected[i] ? reflections : ground) += 1;
+    (reflected[i] ? called : found)[0] += with[i];
+    (reflected[i] ? called : found)[1] += without[i];
+  }
+  std::printf("  reflections called ground: %zu with lower ground, %zu without, of %zu\n",
+              called[0], called[1], reflections);
+  std::printf("  ground found: %zu with, %zu without, of %zu\n", found[0], found[1], ground);
+  ASSERT_GT(reflections, 2000u);
+  EXPECT_LE(called[0], called[1]);
+  EXPECT_EQ(found[0], found[1]);
+  EXPECT_GT(static_cast<double>(found[0]), 0.99 * static_cast<double>(ground));
 }
 
 // Slope following hands its fronts from ring to ring along azimuth bins: the labels must not

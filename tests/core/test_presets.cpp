@@ -89,8 +89,9 @@ struct PresetFloor {
 // one point under the figure measured (three under it below 90, where a few points move the
 // figure a lot); the measured figure follows each floor. Known gaps, kept visible rather than
 // hidden: the Mid-360, whose ground starts 14 m out, on most scenes; crowded and far_sparse, where
-// obstacles hide the near ground, for the OS0-128; ditch for the VLP-32C, whose
-// areas miss most of the ditch's floor beyond 20 m.
+// obstacles hide the near ground, for the OS0-128. The ditch's floor, behind the slope down to it,
+// is lower ground (enable_lower_ground): without it the VLP-32C's figure was 84.70, the VLP-16's
+// 94.82, the Mid-360's 68.35.
 const PresetFloor kFloors[] = {
     {"hdl64", "urban_flat", 98.2},      // 99.23
     {"hdl64", "hills", 98.2},           // 99.22
@@ -103,14 +104,14 @@ const PresetFloor kFloors[] = {
     {"hdl64", "ditch", 98.7},           // 99.73
     {"hdl64", "road_cut", 98.6},        // 99.56
     {"hdl32", "urban_flat", 98.5},      // 99.51
-    {"hdl32", "hills", 95.7},           // 96.70
+    {"hdl32", "hills", 95.7},           // 97.15
     {"hdl32", "wall_close", 98.4},      // 99.36
-    {"hdl32", "curbs", 98.8},           // 99.75
+    {"hdl32", "curbs", 98.8},           // 99.76
     {"hdl32", "tilted_5deg", 98.2},     // 99.22
     {"hdl32", "crowded", 98.8},         // 99.76
-    {"hdl32", "far_sparse", 92.6},      // 93.59
+    {"hdl32", "far_sparse", 92.6},      // 93.80
     {"hdl32", "embankment", 98.7},      // 99.73
-    {"hdl32", "ditch", 97.2},           // 98.23
+    {"hdl32", "ditch", 98.3},           // 99.28
     {"hdl32", "road_cut", 98.6},        // 99.56
     {"vlp16", "urban_flat", 97.1},      // 98.07
     {"vlp16", "hills", 93.1},           // 94.09
@@ -120,7 +121,7 @@ const PresetFloor kFloors[] = {
     {"vlp16", "crowded", 97.9},         // 98.93
     {"vlp16", "far_sparse", 83.8},      // 86.80
     {"vlp16", "embankment", 98.5},      // 99.48
-    {"vlp16", "ditch", 93.8},           // 94.82
+    {"vlp16", "ditch", 98.4},           // 99.44
     {"vlp16", "road_cut", 97.5},        // 98.51
     {"vlp32c", "urban_flat", 97.2},     // 98.25
     {"vlp32c", "hills", 93.5},          // 94.52
@@ -130,17 +131,17 @@ const PresetFloor kFloors[] = {
     {"vlp32c", "crowded", 98.6},        // 99.58
     {"vlp32c", "far_sparse", 78.6},     // 81.56
     {"vlp32c", "embankment", 98.6},     // 99.59
-    {"vlp32c", "ditch", 81.7},          // 84.70
+    {"vlp32c", "ditch", 98.1},          // 99.15
     {"vlp32c", "road_cut", 98.3},       // 99.33
     {"os64", "urban_flat", 98.3},       // 99.34
-    {"os64", "hills", 95.4},            // 96.42
+    {"os64", "hills", 95.4},            // 96.38
     {"os64", "wall_close", 98.4},       // 99.38
     {"os64", "curbs", 98.5},            // 99.48
     {"os64", "tilted_5deg", 98.1},      // 99.10
     {"os64", "crowded", 97.3},          // 98.33
     {"os64", "far_sparse", 91.1},       // 92.08
     {"os64", "embankment", 98.8},       // 99.84
-    {"os64", "ditch", 97.9},            // 98.91
+    {"os64", "ditch", 97.9},            // 98.99
     {"os64", "road_cut", 98.2},         // 99.25
     {"os128", "urban_flat", 98.5},      // 99.46
     {"os128", "hills", 95.6},           // 96.57
@@ -148,7 +149,7 @@ const PresetFloor kFloors[] = {
     {"os128", "curbs", 98.4},           // 99.45
     {"os128", "tilted_5deg", 98.4},     // 99.36
     {"os128", "crowded", 97.8},         // 98.81
-    {"os128", "far_sparse", 93.4},      // 94.39
+    {"os128", "far_sparse", 93.4},      // 94.41
     {"os128", "embankment", 98.8},      // 99.78
     {"os128", "ditch", 98.7},           // 99.73
     {"os128", "road_cut", 98.5},        // 99.49
@@ -157,40 +158,40 @@ const PresetFloor kFloors[] = {
     {"os0_128", "wall_close", 98.5},    // 99.53
     {"os0_128", "curbs", 98.8},         // 99.80
     {"os0_128", "tilted_5deg", 98.7},   // 99.67
-    {"os0_128", "crowded", 43.4},       // 46.43
+    {"os0_128", "crowded", 43.4},       // 47.75
     {"os0_128", "far_sparse", 95.2},    // 96.17
     {"os0_128", "embankment", 98.9},    // 99.89
     {"os0_128", "ditch", 98.6},         // 99.62
     {"os0_128", "road_cut", 98.8},      // 99.80
     {"pandar64", "urban_flat", 97.8},   // 98.78
-    {"pandar64", "hills", 95.4},        // 96.39
+    {"pandar64", "hills", 95.4},        // 96.40
     {"pandar64", "wall_close", 98.2},   // 99.24
     {"pandar64", "curbs", 98.3},        // 99.31
-    {"pandar64", "tilted_5deg", 98.0},  // 98.98
+    {"pandar64", "tilted_5deg", 98.0},  // 98.99
     {"pandar64", "crowded", 98.5},      // 99.51
-    {"pandar64", "far_sparse", 81.7},   // 84.75
+    {"pandar64", "far_sparse", 81.7},   // 85.39
     {"pandar64", "embankment", 98.6},   // 99.60
     {"pandar64", "ditch", 98.3},        // 99.32
     {"pandar64", "road_cut", 98.3},     // 99.25
-    {"xt32", "urban_flat", 98.1},       // 99.14
-    {"xt32", "hills", 93.2},            // 94.17
+    {"xt32", "urban_flat", 98.1},       // 99.20
+    {"xt32", "hills", 93.2},            // 94.18
     {"xt32", "wall_close", 98.2},       // 99.24
-    {"xt32", "curbs", 98.6},            // 99.55
+    {"xt32", "curbs", 98.6},            // 99.57
     {"xt32", "tilted_5deg", 97.9},      // 98.95
     {"xt32", "crowded", 98.0},          // 99.03
-    {"xt32", "far_sparse", 83.0},       // 86.05
+    {"xt32", "far_sparse", 83.0},       // 86.28
     {"xt32", "embankment", 98.7},       // 99.69
-    {"xt32", "ditch", 97.5},            // 98.51
+    {"xt32", "ditch", 97.5},            // 98.75
     {"xt32", "road_cut", 97.9},         // 98.86
-    {"helios32", "urban_flat", 98.5},   // 99.54
-    {"helios32", "hills", 95.5},        // 96.46
+    {"helios32", "urban_flat", 98.5},   // 99.55
+    {"helios32", "hills", 95.5},        // 96.48
     {"helios32", "wall_close", 97.9},   // 98.90
     {"helios32", "curbs", 98.8},        // 99.78
     {"helios32", "tilted_5deg", 98.5},  // 99.54
     {"helios32", "crowded", 97.9},      // 98.89
-    {"helios32", "far_sparse", 83.7},   // 86.70
+    {"helios32", "far_sparse", 83.7},   // 87.24
     {"helios32", "embankment", 98.7},   // 99.70
-    {"helios32", "ditch", 98.1},        // 99.12
+    {"helios32", "ditch", 98.1},        // 99.50
     {"helios32", "road_cut", 98.7},     // 99.69
     {"avia", "urban_flat", 98.1},       // 99.11
     {"avia", "hills", 86.7},            // 89.67
@@ -200,17 +201,17 @@ const PresetFloor kFloors[] = {
     {"avia", "crowded", 99.0},          // 100.00
     {"avia", "far_sparse", 85.3},       // 88.32
     {"avia", "embankment", 98.5},       // 99.50
-    {"avia", "ditch", 97.8},            // 98.81
+    {"avia", "ditch", 97.8},            // 99.60
     {"avia", "road_cut", 98.2},         // 99.24
     {"mid360", "urban_flat", 84.9},     // 87.93
-    {"mid360", "hills", 55.3},          // 58.33
+    {"mid360", "hills", 55.3},          // 59.10
     {"mid360", "wall_close", 92.2},     // 93.24
     {"mid360", "curbs", 86.0},          // 89.00
     {"mid360", "tilted_5deg", 93.1},    // 94.12
     {"mid360", "crowded", 92.3},        // 93.33
     {"mid360", "far_sparse", 0.0},      // 2.86
     {"mid360", "embankment", 93.5},     // 94.47
-    {"mid360", "ditch", 65.3},          // 68.35
+    {"mid360", "ditch", 82.4},          // 85.39
     {"mid360", "road_cut", 97.1},       // 98.10
 };
 
