@@ -99,7 +99,8 @@ TEST_P(MountCases, EstimateFindsHeightAndTiltAndSegments) {
 // height reach F1 0.99 (urban_flat), 0.99 (wall_close), 0.95 (crowded), 0.98 (hills). The ditch's
 // floor, 1.5 m under the road beyond 16 m on one side, lies under the road's plane; seen on that
 // side only, it is not taken for the ground under the sensor (it was: h 3.23, F1 0.57 for both).
-// What the ditch costs beyond that is the floor's far points, which the areas' fits miss.
+// Beyond that, the floor behind the slope is lower ground (enable_lower_ground; F1 0.9866 with it,
+// 0.8953 without).
 // The Avia, which looks forward only, sees the crowded street's and far_sparse's road mostly
 // beyond the cars in front of it: the plane of their bonnets and roofs scores better, and was
 // taken for the ground (F1 0.01 and 0.25); the configured ground, which the scan shows, is kept
@@ -118,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(
                       MountCase{"wall_beside_told_low", "wall_close", 0.f, 0.f, "", -0.5f, 0.98},
                       MountCase{"crowded_told_high", "crowded", 0.f, 0.f, "", 0.8f, 0.93},
                       MountCase{"slope_told_high", "hills", 0.f, 0.f, "", 0.6f, 0.95},
-                      MountCase{"ditch_vlp32c", "ditch", 0.f, 0.f, "vlp32c", 0.f, 0.88},
+                      MountCase{"ditch_vlp32c", "ditch", 0.f, 0.f, "vlp32c", 0.f, 0.97},
                       MountCase{"ditch_pandar64_told_high", "ditch", 0.f, 0.f, "pandar64", 0.8f,
                                 0.94},
                       MountCase{"crowded_avia", "crowded", 0.f, 0.f, "avia", 0.f, 0.95},
