@@ -87,6 +87,11 @@ std::vector<SensorPreset> build_presets() {
   // sqrt(360 x 59 deg^2 / 20,000 points) = 1.0 deg (for frames accumulated over T seconds, divide
   // by sqrt(T / 0.1 s)).
   mid360.params.beam_spacing_deg = 1.0f;
+  // Its ground height under the sensor is extrapolated from 14 m out and more, and is as much as
+  // 0.5 m off on rolling ground (simulated hills: 2.18 m for 1.70, which then replaced the
+  // configured height: F1 59.10; 75.62 trusting it). A configured height within 0.5 m of the
+  // estimate is kept; a grosser one (a wrong frame or preset) is still replaced.
+  mid360.params.mount_height_tolerance_m = 0.5f;
   presets.push_back(mid360);
   return presets;
 }

@@ -204,7 +204,7 @@ const PresetFloor kFloors[] = {
     {"avia", "ditch", 97.8},            // 99.60
     {"avia", "road_cut", 98.2},         // 99.24
     {"mid360", "urban_flat", 84.9},     // 87.93
-    {"mid360", "hills", 55.3},          // 59.10
+    {"mid360", "hills", 72.6},          // 75.62
     {"mid360", "wall_close", 92.2},     // 93.24
     {"mid360", "curbs", 86.0},          // 89.00
     {"mid360", "tilted_5deg", 93.1},    // 94.12
@@ -242,4 +242,33 @@ TEST(SensorPresets, EachPresetSegmentsItsSimulatedSensorAboveItsFloor) {
     ++checked;
   }
   EXPECT_EQ(checked, sensor_presets().size() * 10) << "a preset x scenario pair without a floor";
+}
+
+// The Mid-360's preset keeps a configured height within 0.5 m of its estimate (its estimate is
+// extrapolated from 14 m out: 0.48 m off on hills, and it replaced the configured height there),
+// but a grossly wrong one (0.8 m high, 1.0 m low: a wrong frame or preset) is still replaced by the
+// scan's, and the scan still segments. Measured on urban_flat: estimate 1.59 m for 1.70.
+TEST(SensorPresets, Mid360PresetStillReplacesAGrosslyWrongHeight) {
+  const SensorPreset& preset = sensor_preset("mid360");
+  EXPECT_FLOAT_EQ(preset.params.mount_height_tolerance_m, 0.5f);
+  sim::Scenario scenario = sim::scenario("urban_flat");
+  scenario.sensor = sim::sensor_model("mid360");
+  scenario.mount.height_m = preset.params.sensor_height_m;
+  const sim::Scan scan = sim::simulate(scenario, 1);
+  const PointView view = PointView::packed(scan.xyz.data(), scan.size());
+  for (const float offset : {0.8f, -1.0f}) {
+    PlaneFitParams params = preset.params;
+    params.sensor_height_m += offset;
+    GroundSegmenter segmenter(params);
+    segmenter.segment(view, IndexSpan{});
+    const ScanDiagnosis& d = segmenter.result().diagnosis;
+    const eval::Confusion c = eval::score_frame(
+        view, segmenter.result().ground, scan.labels, eval::LabelPreset::kSemanticKitti,
+        eval::EvaluationRule::kPatchworkPlusPlus, scenario.mount.height_m);
+    std::printf("told %+.1f m: estimated %.2f, used %.2f, F1 %.2f\n", offset, d.estimated_height_m,
+                d.used_height_m, 100 * c.f1());
+    EXPECT_TRUE(d.height_overridden) << offset;
+    EXPECT_NEAR(d.used_height_m, scenario.mount.height_m, 0.3) << offset;
+    EXPECT_GE(100 * c.f1(), 84.9) << offset;  // the preset's urban_flat floor
+  }
 }
