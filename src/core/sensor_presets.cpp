@@ -84,8 +84,9 @@ std::vector<SensorPreset> build_presets() {
                "200,000 points/s, 70 m at 80% reflectivity");
   mid360.kind = ScanKind::kNonRepetitive;
   // No beams: the column check's spacing is the pattern's mean angular spacing in a 0.1 s frame,
-  // sqrt(360 x 59 deg^2 / 20,000 points) = 1.0 deg (for frames accumulated over T seconds, divide
-  // by sqrt(T / 0.1 s)).
+  // sqrt(360 x 59 deg^2 / 20,000 points) = 1.0 deg. Kept for frames accumulated over longer: a
+  // wall's returns in one column are no closer in a 1 s frame (1 s urban_flat F1 97.78 with 1.0,
+  // 92.03 with the 1 s mean spacing, 0.32; 97.73 to 97.84 from 1.3 to 2.5).
   mid360.params.beam_spacing_deg = 1.0f;
   // Its ground height under the sensor is extrapolated from 14 m out and more, and is as much as
   // 0.5 m off on rolling ground (simulated hills: 2.18 m for 1.70, which then replaced the
