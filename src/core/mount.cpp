@@ -224,7 +224,7 @@ DirectionSum sum_directions(const PointColumns& p, const Eigen::Vector3f& up, Se
     const auto [ax, ay, az] = across(p, k, ux, uy, uz);
     const float length2 = ax * ax + ay * ay + az * az;
     const bool taken = select(k), off_axis = length2 > 0.f;
-    const float w = taken & off_axis ? 1.f / std::sqrt(length2) : 0.f;
+    const float w = (taken & off_axis) ? 1.f / std::sqrt(length2) : 0.f;
     sx[lane] += w * ax, sy[lane] += w * ay, sz[lane] += w * az;
     count[lane] += taken;
     on_axis[lane] += taken & !off_axis;

@@ -116,7 +116,7 @@ CovarianceAccumulator accumulate_near_plane(const PointColumns& points, const Pl
     const float x = points.x[i], y = points.y[i], z = points.z[i];
     const float r2 = x * x + y * y;
     const float distance = nx * x + ny * y + nz * z + d;
-    return (std::fabs(distance) < max_distance_m) & (r2 >= min_r2) & (r2 < max_r2) ? 1.f : 0.f;
+    return ((std::fabs(distance) < max_distance_m) & (r2 >= min_r2) & (r2 < max_r2)) ? 1.f : 0.f;
   });
 }
 

@@ -237,8 +237,9 @@ TEST(SensorPresets, EachPresetSegmentsItsSimulatedSensorAboveItsFloor) {
     // The bar, 98 on urban_flat with each sensor's preset: met by every spinning sensor and
     // the Avia; not yet by the Mid-360 (87.9: its ground starts 14 m out, at the buildings' feet),
     // held to its floor instead.
-    if (std::string(f.scenario) == "urban_flat" && std::string(f.preset) != "mid360")
+    if (std::string(f.scenario) == "urban_flat" && std::string(f.preset) != "mid360") {
       EXPECT_GE(100 * c.f1(), 98.0) << f.preset << " on urban_flat";
+    }
     ++checked;
   }
   EXPECT_EQ(checked, sensor_presets().size() * 10) << "a preset x scenario pair without a floor";

@@ -70,6 +70,8 @@ inline void lookup_areas(const AreaGrid& grid, const RingTable& table, const flo
 #if PLANE_GROUND_HAVE_AVX2_PATHS
   if (table.usable && avx2_kernels_enabled())
     return lookup_areas_avx2(grid, table, range, turns, finite, n, area_ids);
+#else
+  (void)table;  // only the vector path reads it
 #endif
   lookup_areas_portable(grid, range, turns, finite, 0, n, area_ids);
 }
