@@ -93,10 +93,11 @@ struct PlaneFitParams {
   /// (but see enable_lower_ground)
   float reflection_depth_m = 1.0f;
   /// an area with too few fitting points near the predicted ground fits its own plane to the points
-  /// deeper than reflection_depth_m below it, and keeps it where it is level and at least half of
-  /// them lie on it: ground that dropped out of sight (a ditch's floor behind its hidden slope, a
-  /// road beyond a crest), which scattered reflections are not. false: those points stay
-  /// reflections and the area borrows its neighbour's plane
+  /// deeper than reflection_depth_m below it, and keeps it where it is level, holds at least half
+  /// of them, spreads them less than a quarter of distance_threshold_m about it and passes under
+  /// the sensor no higher than the ground already found: ground that dropped out of sight (a
+  /// ditch's floor behind its hidden slope, a road beyond a crest), which reflections are not.
+  /// false: those points stay reflections and the area borrows its neighbour's plane
   bool enable_lower_ground = true;
   /// fewer screened points than this: borrow the neighbour's plane
   std::uint32_t min_fit_points = 8;

@@ -193,11 +193,6 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
     if (plane.fit_point_count < prm.min_fit_points ||
         normal_angle(plane, ctx.reference_normal) > max_angle)
       return borrowed(prior, AreaStatus::kRejectedNormal, entry_count);
-    // A plane much higher or lower than the neighbour predicts here is other ground (a roof, a
-    // platform) or a bad fit, not the continuation of the ground already found.
-    // Lower ground (an embankment, a ditch) cannot be a roof or a platform: only the reflection
-    // depth bounds a step down.
-    const float step = plane.centroid.z() - prior.height_at(plane.centroid.x(), plane.centroid.y());
     if (lower_ground) {
       // Reflections are not lower ground. Carried on along their rays to random depths, they lie
       // scattered under the ground: a plane through some of them holds less than half, or its
@@ -210,8 +205,15 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
       if (2 * static_cast<std::size_t>(plane.fit_point_count) < kept ||
           plane.eigenvalues[0] > max_spread * max_spread || plane.d < prior.d)
         return borrowed(prior, AreaStatus::kRejectedHeight, entry_count);
-    } else if (step > prm.max_height_step_m || step < -prm.reflection_depth_m) {
-      return borrowed(prior, AreaStatus::kRejectedHeight, entry_count);
+    } else {
+      // A plane much higher than the neighbour predicts here is other ground (a roof, a platform)
+      // or a bad fit, not the continuation of the ground already found. Lower ground (an
+      // embankment, a ditch) cannot be a roof or a platform: only the reflection depth bounds a
+      // step down.
+      const float step =
+          plane.centroid.z() - prior.height_at(plane.centroid.x(), plane.centroid.y());
+      if (step > prm.max_height_step_m || step < -prm.reflection_depth_m)
+        return borrowed(prior, AreaStatus::kRejectedHeight, entry_count);
     }
   }
   plane.status = AreaStatus::kFitted;

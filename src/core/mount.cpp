@@ -167,33 +167,34 @@ constexpr float kOffPlane = 0.3f;  // m
 struct Sides {
   std::uint32_t in_band = 0, above = 0, below = 0;
 };
-Sides count_sides(const PointColumns& p, const Eigen::Vector3f& n, float d, float band) {
+// The points `counted(k)` leaves out are still counted in the band, never above or below it.
+template <typename Counted>
+Sides count_sides_where(const PointColumns& p, const Eigen::Vector3f& n, float d, float band,
+                        Counted counted) {
   const float nx = n.x(), ny = n.y(), nz = n.z();
   std::uint32_t in_band = 0, above = 0, below = 0;
   for (std::size_t k = 0; k < p.size; ++k) {
     const float s = nx * p.x[k] + ny * p.y[k] + nz * p.z[k] + d;
+    const bool off_counted = counted(k);
     in_band += std::fabs(s) < band;
-    above += s > kOffPlane;
-    below += s < -kOffPlane;
+    above += off_counted & (s > kOffPlane);
+    below += off_counted & (s < -kOffPlane);
   }
   return {in_band, above, below};
+}
+
+Sides count_sides(const PointColumns& p, const Eigen::Vector3f& n, float d, float band) {
+  return count_sides_where(p, n, d, band, [](std::size_t) { return true; });
 }
 
 // As count_sides, with the points within `band` of a second plane (nb . p + db = 0) counted
 // neither above nor below the first. A vector loop.
 Sides count_sides_beside(const PointColumns& p, const Eigen::Vector3f& n, float d,
                          const Eigen::Vector3f& nb, float db, float band) {
-  const float nx = n.x(), ny = n.y(), nz = n.z();
   const float bx = nb.x(), by = nb.y(), bz = nb.z();
-  std::uint32_t in_band = 0, above = 0, below = 0;
-  for (std::size_t k = 0; k < p.size; ++k) {
-    const float s = nx * p.x[k] + ny * p.y[k] + nz * p.z[k] + d;
-    const bool counted = std::fabs(bx * p.x[k] + by * p.y[k] + bz * p.z[k] + db) >= band;
-    in_band += std::fabs(s) < band;
-    above += counted & (s > kOffPlane);
-    below += counted & (s < -kOffPlane);
-  }
-  return {in_band, above, below};
+  return count_sides_where(p, n, d, band, [&](std::size_t k) {
+    return std::fabs(bx * p.x[k] + by * p.y[k] + bz * p.z[k] + db) >= band;
+  });
 }
 
 // Point k's component at right angles to the unit vector (ux, uy, uz).
