@@ -116,18 +116,27 @@ std::uint32_t AreaGrid::area_at(std::uint32_t ring_index, float azimuth) const {
 void detail::AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n,
                                std::uint32_t area_count, std::uint32_t slices, int threads) {
   cursors.assign(static_cast<std::size_t>(slices) * area_count, 0);
-  // Counted run by run (see place_slice()): a run's length is added once instead of one increment
-  // per entry, each of which would wait for the previous one's store.
+  // Each slice counts into kTables tables of area_count + 1 (the last slot for kNoArea), successive
+  // entries into successive tables, then sums them: successive entries mostly share an area, and
+  // one table's increments would each wait on the store of the one before. Branch-free: an
+  // unpredictable branch per run (where an area's run ends) cost more than the counting.
+  constexpr std::uint32_t kTables = 8;
+  const std::size_t table_size = static_cast<std::size_t>(area_count) + 1;
+  partial_counts.assign(static_cast<std::size_t>(slices) * kTables * table_size, 0);
   detail::parallel_for(slices, threads, [&](std::int64_t s) {
     const auto slice = static_cast<std::uint32_t>(s);
+    std::uint32_t* tables =
+        partial_counts.data() + static_cast<std::size_t>(slice) * kTables * table_size;
+    const std::uint32_t begin = slice_begin(n, slice, slices),
+                        end = slice_begin(n, slice + 1, slices);
+    auto table_index = [&](std::uint32_t e) { return std::min(area_ids[e], area_count); };
+    std::uint32_t e = begin;
+    for (; e + kTables <= end; e += kTables)
+      for (std::uint32_t t = 0; t < kTables; ++t) ++tables[t * table_size + table_index(e + t)];
+    for (; e < end; ++e) ++tables[table_index(e)];
     std::uint32_t* counts = cursors.data() + static_cast<std::size_t>(slice) * area_count;
-    const std::uint32_t end = slice_begin(n, slice + 1, slices);
-    for (std::uint32_t e = slice_begin(n, slice, slices); e < end;) {
-      const std::uint32_t area = area_ids[e];
-      const std::uint32_t stop = area_run_end(area_ids, e, end);
-      if (area != AreaGrid::kNoArea) counts[area] += stop - e;
-      e = stop;
-    }
+    for (std::uint32_t t = 0; t < kTables; ++t)
+      for (std::uint32_t a = 0; a < area_count; ++a) counts[a] += tables[t * table_size + a];
   });
   // Exclusive prefix sums, area by area and within an area slice by slice.
   offsets.resize(static_cast<std::size_t>(area_count) + 1);

@@ -20,6 +20,8 @@ struct AreaGroups {
   std::vector<std::uint32_t> entries;  ///< entry numbers grouped by area
   /// Per slice and area (slice * area_count + area): where the slice's next entry of the area goes.
   std::vector<std::uint32_t> cursors;
+  /// count()'s partial tables (per slice, several per area): kept to reuse their memory.
+  std::vector<std::uint32_t> partial_counts;
 
   /// Groups entries 0..area_ids.size()-1 by their area id; ids equal to AreaGrid::kNoArea are left
   /// out.

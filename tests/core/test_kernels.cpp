@@ -238,26 +238,6 @@ TEST(Kernels, CellBitsAvx2GivesThePortableBits) {
   }
 }
 
-// area_run_end() against a plain scan, with the AVX2 kernel and without: runs of every length from
-// 1 to 40 (across the 8-lane steps), a run reaching the end, and kNoArea ids.
-TEST(Kernels, AreaRunEndFindsTheFirstDifferentId) {
-  std::vector<std::uint32_t> ids;
-  for (std::uint32_t length = 1; length <= 40; ++length)
-    ids.insert(ids.end(), length, length % 7 == 0 ? AreaGrid::kNoArea : length % 5);
-  const auto n = static_cast<std::uint32_t>(ids.size());
-  for (const bool avx2 : {true, false}) {
-    if (detail::use_avx2_kernels(avx2) != avx2) continue;  // no AVX2 here
-    for (std::uint32_t begin = 0; begin < n; ++begin)
-      for (const std::uint32_t end : {n, std::min(n, begin + 9)}) {
-        std::uint32_t expected = begin + 1;
-        while (expected < end && ids[expected] == ids[begin]) ++expected;
-        ASSERT_EQ(detail::area_run_end(ids.data(), begin, end), expected)
-            << "begin " << begin << " end " << end << (avx2 ? ", AVX2" : ", portable");
-      }
-  }
-  detail::use_avx2_kernels(true);
-}
-
 // select_entries() against a plain loop, with the AVX2 kernel and without, on lengths around the
 // vector width, labels of every byte value (any non-zero is ground), arbitrary entry values and
 // no list (entries 0..n-1).

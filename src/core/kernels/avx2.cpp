@@ -146,22 +146,6 @@ __attribute__((target("avx2"))) void cell_bits_avx2(const float* low, const floa
   cell_bits_portable(low, top, c, size, threshold, filled, followable, ground);
 }
 
-// Eight ids at a time: the first lane that differs from the run's id ends it.
-__attribute__((target("avx2"))) std::uint32_t area_run_end_avx2(const std::uint32_t* ids,
-                                                                std::uint32_t begin,
-                                                                std::uint32_t end) {
-  const __m256i id = _mm256_set1_epi32(static_cast<int>(ids[begin]));
-  std::uint32_t e = begin + 1;
-  for (; e + 8 <= end; e += 8) {
-    const __m256i lanes = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ids + e));
-    const auto same = static_cast<unsigned>(
-        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(lanes, id))));
-    if (same != 0xFFu) return e + static_cast<std::uint32_t>(__builtin_ctz(~same));
-  }
-  while (e < end && ids[e] == ids[begin]) ++e;
-  return e;
-}
-
 // The non-zero labels, 32 at a time.
 __attribute__((target("avx2,popcnt"))) std::size_t count_nonzero_avx2(const std::uint8_t* labels,
                                                                       std::size_t n) {

@@ -76,21 +76,6 @@ inline void lookup_areas(const AreaGrid& grid, const RingTable& table, const flo
   lookup_areas_portable(grid, range, turns, finite, 0, n, area_ids);
 }
 
-// ---- Counting sort's runs (step 1, area_grid.cpp) ----
-
-/// The end of the run of ids equal to ids[begin] (begin < end): the first e in (begin, end] with
-/// ids[e] != ids[begin], or end.
-std::uint32_t area_run_end_portable(const std::uint32_t* ids, std::uint32_t begin,
-                                    std::uint32_t end);
-std::uint32_t area_run_end_avx2(const std::uint32_t* ids, std::uint32_t begin, std::uint32_t end);
-inline std::uint32_t area_run_end(const std::uint32_t* ids, std::uint32_t begin,
-                                  std::uint32_t end) {
-#if PLANE_GROUND_HAVE_AVX2_PATHS
-  if (avx2_kernels_enabled()) return area_run_end_avx2(ids, begin, end);
-#endif
-  return area_run_end_portable(ids, begin, end);
-}
-
 // ---- Fitting-point screen (step 2, area_fit.cpp) ----
 
 // The fitting-point screen of one area (fit_area()): a candidate lies inside the fitting range

@@ -57,13 +57,6 @@ void cell_bits_portable(const float* low, const float* top, std::size_t first, s
   }
 }
 
-std::uint32_t area_run_end_portable(const std::uint32_t* ids, std::uint32_t begin,
-                                    std::uint32_t end) {
-  std::uint32_t e = begin + 1;
-  while (e < end && ids[e] == ids[begin]) ++e;
-  return e;
-}
-
 std::size_t count_nonzero_portable(const std::uint8_t* labels, std::size_t n) {
   // In blocks whose count fits a 32-bit lane: the compiler vectorises this, not a 64-bit sum.
   std::size_t count = 0;
