@@ -129,11 +129,16 @@ void detail::AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n,
         partial_counts.data() + static_cast<std::size_t>(slice) * kTables * table_size;
     const std::uint32_t begin = slice_begin(n, slice, slices),
                         end = slice_begin(n, slice + 1, slices);
-    auto table_index = [&](std::uint32_t e) { return std::min(area_ids[e], area_count); };
+    // Copies, not the captured references: the tables' stores could alias those, and every
+    // increment would reload them.
+    const std::uint32_t* const ids = area_ids;
+    const std::uint32_t no_area_slot = area_count;
+    const std::size_t stride = table_size;
     std::uint32_t e = begin;
     for (; e + kTables <= end; e += kTables)
-      for (std::uint32_t t = 0; t < kTables; ++t) ++tables[t * table_size + table_index(e + t)];
-    for (; e < end; ++e) ++tables[table_index(e)];
+      for (std::uint32_t t = 0; t < kTables; ++t)
+        ++tables[t * stride + std::min(ids[e + t], no_area_slot)];
+    for (; e < end; ++e) ++tables[std::min(ids[e], no_area_slot)];
     std::uint32_t* counts = cursors.data() + static_cast<std::size_t>(slice) * area_count;
     for (std::uint32_t t = 0; t < kTables; ++t)
       for (std::uint32_t a = 0; a < area_count; ++a) counts[a] += tables[t * table_size + a];
