@@ -445,8 +445,13 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   // evenly over half the circle, 2 / pi.
   constexpr float kOneSided = static_cast<float>(2.0 / M_PI);
   // (A scan whose points all lie within a narrow field, a forward-looking sensor's, has no plane
-  // seen all around: not counted again.)
-  if (spread_around(points, best_up, best_d, kBand, configured_up) > kOneSided &&
+  // seen all around: not counted again.) Nor is a plane of the lowest points: they were tried
+  // because no plane, ground or terrain, scored enough, so one that outscores them only with
+  // their points set aside stands on them, and the ground under a tilted sensor is seen on one
+  // side (the simulator's Mid-360 tilted 5 degrees, 1 s frames, seed 7: the lowest points' plane
+  // 1.59 m under the sensor for 1.70 was replaced by one the fit below took to 1.21 m, too far from
+  // the configured height to be trusted, and no ground was found).
+  if (!from_lowest && spread_around(points, best_up, best_d, kBand, configured_up) > kOneSided &&
       !(least_cosine_to_mean(points, configured_up) > kOneSided)) {
     const Eigen::Vector3f lower_up = best_up;
     const float lower_d = best_d;

@@ -273,3 +273,45 @@ TEST(SensorPresets, Mid360PresetStillReplacesAGrosslyWrongHeight) {
     EXPECT_GE(100 * c.f1(), 84.9) << offset;  // the preset's urban_flat floor
   }
 }
+
+// A Mid-360 tilted 5 degrees (pitch 4, roll 3: the tilted_5deg scenario) sees its ground beyond
+// 14 m, mostly on the side it leans to. Its mount estimate comes from the lowest points of the
+// azimuth sectors; a plane above them that scored better only with their points set aside (the
+// lower terrain's test) replaced it, and no ground was found: F1 6.31, 5.20 and 7.47 on these
+// frames (as --simulate-dataset --seed S writes them: seed S + frame, the pattern from frame x
+// frame time); 95.43, 95.17 and 98.19 since.
+TEST(SensorPresets, TiltedMid360FindsItsGroundOnFramesItMissedBefore) {
+  struct Frame {
+    float frame_time_s;
+    std::uint64_t seed_base;
+    int frame;
+  };
+  const SensorPreset& preset = sensor_preset("mid360");
+  for (const Frame& f : {Frame{0.1f, 7, 4}, Frame{0.1f, 11, 4}, Frame{1.f, 7, 0}}) {
+    sim::Scenario scenario = sim::scenario("tilted_5deg");
+    scenario.sensor = sim::sensor_model("mid360");
+    scenario.sensor.organized = false;
+    scenario.sensor.frame_time_s = f.frame_time_s;
+    scenario.sensor.frame_start_s = f.frame * static_cast<double>(f.frame_time_s);
+    scenario.mount.height_m = preset.params.sensor_height_m;
+    const sim::Scan scan =
+        sim::simulate(scenario, f.seed_base + static_cast<std::uint64_t>(f.frame));
+    const PointView view = PointView::packed(scan.xyz.data(), scan.size());
+    GroundSegmenter segmenter(preset.params);
+    segmenter.segment(view, IndexSpan{});
+    const ScanDiagnosis& d = segmenter.result().diagnosis;
+    const eval::Confusion c = eval::score_frame(
+        view, segmenter.result().ground, scan.labels, eval::LabelPreset::kSemanticKitti,
+        eval::EvaluationRule::kPatchworkPlusPlus, scenario.mount.height_m);
+    std::printf("%.1f s frames, seed %llu frame %d: estimated %.2f m, tilt %.1f deg, F1 %.2f\n",
+                f.frame_time_s, static_cast<unsigned long long>(f.seed_base), f.frame,
+                d.estimated_height_m, d.estimated_tilt_deg, 100 * c.f1());
+    SCOPED_TRACE(::testing::Message()
+                 << f.frame_time_s << " s, seed " << f.seed_base << " frame " << f.frame);
+    ASSERT_TRUE(d.estimate_found);
+    EXPECT_NEAR(d.estimated_height_m, scenario.mount.height_m, 0.3);
+    EXPECT_NEAR(d.estimated_tilt_deg, 5.0, 1.0);  // acos(cos 4 cos 3) = 5.0
+    EXPECT_TRUE(d.levelled);
+    EXPECT_GE(100 * c.f1(), 90.0);
+  }
+}
