@@ -285,12 +285,11 @@ float least_cosine_to_mean(const PointColumns& p, const Eigen::Vector3f& up) {
 }  // namespace
 
 MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& configured_up,
-                             float prior_height_m, int threads) {
+                             float prior_height_m, std::uint32_t min_inliers, int threads) {
   MountEstimate estimate;
   const std::size_t n = points.size;
   // Fewer points than this fix no plane worth trusting.
-  constexpr std::uint32_t kMinInliers = 20;
-  if (n < kMinInliers) return estimate;
+  if (n < min_inliers) return estimate;
   constexpr int kHypotheses = 256;
   constexpr float kBand = 0.2f;  // m: ground noise and a little slope, not a kerb step's worth more
   // The cloud's origin is above the ground by a positive prior (below it by a negative one). A
@@ -353,7 +352,7 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
     const std::uint32_t here = heights[b];
     const std::uint32_t left = b > 0 ? heights[b - 1] : 0,
                         right = b + 1 < kHeightBins ? heights[b + 1] : 0;
-    if (here < kMinInliers / 4 || here < left || here <= right) continue;
+    if (here < min_inliers / 4 || here < left || here <= right) continue;
     const float h = kLowestHeight + (static_cast<float>(b) + 0.5f) * kHeightBin;
     consider(configured_up, -h);
   }
@@ -384,7 +383,7 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   };
   score_from(0);
   bool from_lowest = false;  // the best plane is one of the lowest points' (below)
-  if (best < kMinInliers) {
+  if (best < min_inliers) {
     // None of those fits: then triples of the lowest points of azimuth sectors about the configured
     // up axis. The ground lies under what stands on it, so they are mostly ground even where it is
     // a small share of the scan and not level (a Mid-360 tilted 5 degrees, whose ground starts 14 m
@@ -431,7 +430,8 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
     score_from(first_low);
     from_lowest = best > best_before;
   }
-  if (best < kMinInliers) return estimate;
+  estimate.best_score = best;
+  if (best < min_inliers) return estimate;
   // The ground under the sensor surrounds it. A best plane seen on one side of the sensor only
   // may be lower terrain beside that ground, beyond a drop (the floor of a ditch beside the road,
   // a field below an embankment): its points lie under the ground's plane there and count against
@@ -494,7 +494,7 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   const Sides configured = count_sides(points, configured_up, prior_height_m, kBand);
   const std::int64_t configured_score = static_cast<std::int64_t>(configured.in_band) -
                                         kUnderWeight * static_cast<std::int64_t>(configured.below);
-  if (configured_score >= kMinInliers &&
+  if (configured_score >= min_inliers &&
       static_cast<float>(configured_score) >= kConfiguredShare * static_cast<float>(best) &&
       origin_side_ok(configured_up, prior_height_m))
     best_up = configured_up, best_d = prior_height_m;
@@ -505,7 +505,7 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   plane.d = best_d;
   for (const float band : {kBand, 0.12f, 0.08f}) {
     const CovarianceAccumulator inliers = accumulate_near_plane(points, plane, band);
-    if (inliers.count() < kMinInliers) break;
+    if (inliers.count() < min_inliers) break;
     Plane fitted = fit_plane(inliers);  // oriented +z: back to the chosen side
     if (fitted.normal.dot(best_up) < 0.f) fitted.normal = -fitted.normal, fitted.d = -fitted.d;
     if (std::fabs(fitted.normal.dot(configured_up)) < min_cos) break;

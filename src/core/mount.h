@@ -16,6 +16,9 @@ struct MountEstimate {
   Eigen::Vector3f up{0.f, 0.f, 1.f};  ///< the ground's unit normal, pointing to where obstacles are
   float height_m = 0.f;               ///< the sensor origin's height above the plane along `up` (m)
   std::uint32_t inliers = 0;          ///< sample points within the band of the plane
+  /// The best hypothesis' score (sample points in its band less twice those beyond it), before
+  /// the lower terrain's test and the configured ground's preference; 0 for a sample too small.
+  std::int64_t best_score = 0;
 };
 
 /// The ground plane of `points` (sensor frame, metres; a few hundred of the scan's), within
@@ -32,9 +35,16 @@ struct MountEstimate {
 /// Deterministic and allocation-free.
 /// @param configured_up the cloud frame's z axis in the sensor frame
 /// @param prior_height_m sensor_height_m, for which side of the ground the origin may be on
+/// @param min_inliers fewest sample points a plane is trusted on (kMountMinInliers per
+///        kMountSample points of the sample: a plane through noise gathers more of more)
 /// @param threads the hypotheses' scoring runs on this many threads (same result on any number)
 MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& configured_up,
-                             float prior_height_m, int threads);
+                             float prior_height_m, std::uint32_t min_inliers, int threads);
+
+/// The mount estimate's sample size (points, sample_mount_points()'s target) and the fewest of
+/// them a plane is trusted on.
+constexpr std::size_t kMountSample = 512;
+constexpr std::uint32_t kMountMinInliers = 20;
 
 /// Largest tilt of a ground plane from the sensor's z axis (or from -z) the estimate considers.
 constexpr float kMaxTiltDeg = 40.f;

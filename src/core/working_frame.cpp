@@ -9,13 +9,13 @@ namespace plane_ground::detail {
 
 std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
                                 const SensorFrame& sensor, float min_range_m, float max_range_m,
-                                WorkspaceData& ws) {
-  constexpr std::size_t kMountPoints = 512;
+                                std::size_t target, WorkspaceData& ws) {
   // Every `every`-th entry of the beam spacing's sample (ElevationBins): its stride is odd, so the
   // points do not all come from every other beam of a cloud stored firing by firing.
   const std::size_t sample_stride = ElevationBins::stride(map.entry_count);
   const std::size_t sampled = (map.entry_count + sample_stride - 1) / sample_stride;
-  const std::size_t stride = sample_stride * std::max<std::size_t>(1, sampled / kMountPoints);
+  const std::size_t stride =
+      sample_stride * std::max<std::size_t>(1, sampled / std::max<std::size_t>(1, target));
   ws.mount_points.resize(map.entry_count / stride + 1);
   float *mx = ws.mount_points.x.data(), *my = ws.mount_points.y.data(),
         *mz = ws.mount_points.z.data();

@@ -24,12 +24,12 @@ struct SensorFrame {
 };
 
 /// The points the mount estimate fits (ws.mount_points), in the sensor frame (about the sensor,
-/// whatever frame the cloud is in): about 512 entries
-/// evenly spread through the entry list, those between min_range_m and max_range_m of the sensor.
-/// Returns their number.
+/// whatever frame the cloud is in): about `target` entries (fewer where the beam spacing's sample,
+/// ElevationBins, holds fewer) evenly spread through the entry list, those between min_range_m and
+/// max_range_m of the sensor. Returns their number.
 std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
                                 const SensorFrame& sensor, float min_range_m, float max_range_m,
-                                WorkspaceData& ws);
+                                std::size_t target, WorkspaceData& ws);
 
 /// Every entry's point in the working frame (p_working = rotation p + shift), packed 3 floats per
 /// entry into `out`.

@@ -88,8 +88,8 @@ struct PresetFloor {
 // (what `plane_ground_segment --simulate-dataset DIR` writes and `plane_ground_eval DIR` scores),
 // one point under the figure measured (three under it below 90, where a few points move the
 // figure a lot); the measured figure follows each floor. Known gaps, kept visible rather than
-// hidden: the Mid-360, whose ground starts 14 m out, on most scenes; crowded and far_sparse, where
-// obstacles hide the near ground, for the OS0-128. The ditch's floor, behind the slope down to it,
+// hidden: the Mid-360, whose ground starts 14 m out, on most scenes; far_sparse, where obstacles
+// hide the near ground, for the OS0-128. The ditch's floor, behind the slope down to it,
 // is lower ground (enable_lower_ground): without it the VLP-32C's figure was 84.70, the VLP-16's
 // 94.82, the Mid-360's 68.35.
 const PresetFloor kFloors[] = {
@@ -158,7 +158,7 @@ const PresetFloor kFloors[] = {
     {"os0_128", "wall_close", 98.5},    // 99.53
     {"os0_128", "curbs", 98.8},         // 99.80
     {"os0_128", "tilted_5deg", 98.7},   // 99.67
-    {"os0_128", "crowded", 43.4},       // 47.75
+    {"os0_128", "crowded", 96.6},       // 97.64
     {"os0_128", "far_sparse", 95.2},    // 96.17
     {"os0_128", "embankment", 98.9},    // 99.89
     {"os0_128", "ditch", 98.6},         // 99.62
@@ -207,7 +207,7 @@ const PresetFloor kFloors[] = {
     {"mid360", "hills", 72.6},          // 75.62
     {"mid360", "wall_close", 92.2},     // 93.24
     {"mid360", "curbs", 86.0},          // 89.00
-    {"mid360", "tilted_5deg", 93.1},    // 94.12
+    {"mid360", "tilted_5deg", 93.1},    // 94.18
     {"mid360", "crowded", 92.3},        // 93.33
     {"mid360", "far_sparse", 0.0},      // 2.86
     {"mid360", "embankment", 93.5},     // 94.47
@@ -313,5 +313,50 @@ TEST(SensorPresets, TiltedMid360FindsItsGroundOnFramesItMissedBefore) {
     EXPECT_NEAR(d.estimated_tilt_deg, 5.0, 1.0);  // acos(cos 4 cos 3) = 5.0
     EXPECT_TRUE(d.levelled);
     EXPECT_GE(100 * c.f1(), 90.0);
+  }
+}
+
+// Where a Mid-360's 1 s frame shows its ground to few of the mount estimate's 512 sample points (it
+// starts 14 m out, behind cars), a plane of a few dozen of them won: the cars' roofs (crowded, 0.24
+// m under the sensor), a plane 9.72 m under it (hills), the ditch's floor (2.22 m): each replaced
+// the configured 1.70 m, F1 28.85, 41.00 and 63.52. The estimate is redone on 2048 points where the
+// best plane scores an eighth of the sample or less: the roofs no longer score enough (no plane
+// found, the configured height used), the hills' and the ditch's ground is found; 98.43, 97.13
+// and 99.59.
+TEST(SensorPresets, Mid360OneSecondFramesKeepTheirGroundWhereTheSampleShowsLittleOfIt) {
+  struct Frame {
+    const char* scenario;
+    std::uint64_t seed_base;
+    int frame;
+  };
+  const SensorPreset& preset = sensor_preset("mid360");
+  for (const Frame& f : {Frame{"crowded", 11, 2}, Frame{"hills", 11, 2}, Frame{"ditch", 21, 2}}) {
+    sim::Scenario scenario = sim::scenario(f.scenario);
+    scenario.sensor = sim::sensor_model("mid360");
+    scenario.sensor.organized = false;
+    scenario.sensor.frame_time_s = 1.f;
+    scenario.sensor.frame_start_s = f.frame;
+    scenario.mount.height_m = preset.params.sensor_height_m;
+    const sim::Scan scan =
+        sim::simulate(scenario, f.seed_base + static_cast<std::uint64_t>(f.frame));
+    const PointView view = PointView::packed(scan.xyz.data(), scan.size());
+    for (const int threads : {1, 2}) {
+      PlaneFitParams params = preset.params;
+      params.num_threads = threads;
+      GroundSegmenter segmenter(params);
+      segmenter.segment(view, IndexSpan{});
+      const ScanDiagnosis& d = segmenter.result().diagnosis;
+      const eval::Confusion c = eval::score_frame(
+          view, segmenter.result().ground, scan.labels, eval::LabelPreset::kSemanticKitti,
+          eval::EvaluationRule::kPatchworkPlusPlus, scenario.mount.height_m);
+      std::printf("%s, seed %llu frame %d, %d thread(s): used %.2f m (estimate %.2f), F1 %.2f\n",
+                  f.scenario, static_cast<unsigned long long>(f.seed_base), f.frame, threads,
+                  d.used_height_m, d.estimated_height_m, 100 * c.f1());
+      SCOPED_TRACE(::testing::Message() << f.scenario << " seed " << f.seed_base << " frame "
+                                        << f.frame << ", " << threads << " thread(s)");
+      EXPECT_FALSE(d.height_overridden);
+      EXPECT_FLOAT_EQ(d.used_height_m, preset.params.sensor_height_m);
+      EXPECT_GE(100 * c.f1(), 96.0);
+    }
   }
 }
