@@ -327,11 +327,13 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   // 512 points fix the ground of a spinning sensor's scan (the dev scans' best planes score 147
   // or more of them). Where the best scores an eighth of the sample or less (a Mid-360's ground,
   // from 14 m out, behind cars) or nothing scores enough, a plane of a few dozen points is as
-  // likely the layer of car roofs or a valley beside the ground: the estimate is redone on four
-  // times the points. Other scans pay nothing for it.
+  // likely the layer of car roofs or a valley beside the ground; where the configured ground lost
+  // to the best plane by a share the sample's counts cannot tell (configured_close), either may be
+  // right. Then the estimate is redone on four times the points. Other scans pay nothing for it.
   constexpr std::int64_t kWeakGroundShare = 8;
   detail::MountEstimate estimate = estimate_from_sample(1);
-  if (kWeakGroundShare * estimate.best_score < static_cast<std::int64_t>(mount_count))
+  if (kWeakGroundShare * estimate.best_score < static_cast<std::int64_t>(mount_count) ||
+      estimate.configured_close)
     estimate = estimate_from_sample(4);  // the same sample if the scan has no more points
   ScanDiagnosis& d = result.diagnosis;
   d = ScanDiagnosis{};

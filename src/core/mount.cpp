@@ -494,10 +494,14 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   const Sides configured = count_sides(points, configured_up, prior_height_m, kBand);
   const std::int64_t configured_score = static_cast<std::int64_t>(configured.in_band) -
                                         kUnderWeight * static_cast<std::int64_t>(configured.below);
-  if (configured_score >= min_inliers &&
-      static_cast<float>(configured_score) >= kConfiguredShare * static_cast<float>(best) &&
-      origin_side_ok(configured_up, prior_height_m))
+  const bool configured_shown =
+      configured_score >= min_inliers && origin_side_ok(configured_up, prior_height_m);
+  if (configured_shown &&
+      static_cast<float>(configured_score) >= kConfiguredShare * static_cast<float>(best))
     best_up = configured_up, best_d = prior_height_m;
+  else if (configured_shown && static_cast<float>(configured_score) >=
+                                   0.5f * kConfiguredShare * static_cast<float>(best))
+    estimate.configured_close = true;
   // Least squares on the inliers, in a narrowing band: the last fit sees little of the grass and
   // kerbs that lie within the first.
   Plane plane;

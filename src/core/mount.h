@@ -19,6 +19,9 @@ struct MountEstimate {
   /// The best hypothesis' score (sample points in its band less twice those beyond it), before
   /// the lower terrain's test and the configured ground's preference; 0 for a sample too small.
   std::int64_t best_score = 0;
+  /// The configured ground lost to the best plane, scoring at least half the share it needed: a
+  /// sample too small to tell them apart (its counts vary by their square roots).
+  bool configured_close = false;
 };
 
 /// The ground plane of `points` (sensor frame, metres; a few hundred of the scan's), within

@@ -316,23 +316,27 @@ TEST(SensorPresets, TiltedMid360FindsItsGroundOnFramesItMissedBefore) {
   }
 }
 
-// Where a Mid-360's 1 s frame shows its ground to few of the mount estimate's 512 sample points (it
-// starts 14 m out, behind cars), a plane of a few dozen of them won: the cars' roofs (crowded, 0.24
-// m under the sensor), a plane 9.72 m under it (hills), the ditch's floor (2.22 m): each replaced
-// the configured 1.70 m, F1 28.85, 41.00 and 63.52. The estimate is redone on 2048 points where the
-// best plane scores an eighth of the sample or less: the roofs no longer score enough (no plane
-// found, the configured height used), the hills' and the ditch's ground is found; 98.43, 97.13
-// and 99.59.
-TEST(SensorPresets, Mid360OneSecondFramesKeepTheirGroundWhereTheSampleShowsLittleOfIt) {
+// Where a Livox 1 s frame shows its ground to few of the mount estimate's 512 sample points (the
+// Mid-360's starts 14 m out, behind cars), a plane of a few dozen of them won: the cars' roofs
+// (crowded, 0.24 m under the sensor), a plane 9.72 m under it (hills), the ditch's floor (2.22 m):
+// each replaced the configured 1.70 m, F1 28.85, 41.00 and 63.52. The estimate is redone on 2048
+// points where the best plane scores an eighth of the sample or less: the roofs no longer score
+// enough (no plane found, the configured height used), the hills' and the ditch's ground is found;
+// 98.43, 97.13 and 99.59. It is redone too where the configured ground lost to the best plane with
+// at least half the share it needed: the Avia's road in front of the crowded street's cars, 24
+// points against their roofs' 144 (0.13 m under the sensor, F1 51.01); with 2048 points, 100.00.
+TEST(SensorPresets, LivoxOneSecondFramesKeepTheirGroundWhereTheSampleShowsLittleOfIt) {
   struct Frame {
+    const char* sensor;
     const char* scenario;
     std::uint64_t seed_base;
     int frame;
   };
-  const SensorPreset& preset = sensor_preset("mid360");
-  for (const Frame& f : {Frame{"crowded", 11, 2}, Frame{"hills", 11, 2}, Frame{"ditch", 21, 2}}) {
+  for (const Frame& f : {Frame{"mid360", "crowded", 11, 2}, Frame{"mid360", "hills", 11, 2},
+                         Frame{"mid360", "ditch", 21, 2}, Frame{"avia", "crowded", 21, 0}}) {
+    const SensorPreset& preset = sensor_preset(f.sensor);
     sim::Scenario scenario = sim::scenario(f.scenario);
-    scenario.sensor = sim::sensor_model("mid360");
+    scenario.sensor = sim::sensor_model(f.sensor);
     scenario.sensor.organized = false;
     scenario.sensor.frame_time_s = 1.f;
     scenario.sensor.frame_start_s = f.frame;
@@ -349,11 +353,11 @@ TEST(SensorPresets, Mid360OneSecondFramesKeepTheirGroundWhereTheSampleShowsLittl
       const eval::Confusion c = eval::score_frame(
           view, segmenter.result().ground, scan.labels, eval::LabelPreset::kSemanticKitti,
           eval::EvaluationRule::kPatchworkPlusPlus, scenario.mount.height_m);
-      std::printf("%s, seed %llu frame %d, %d thread(s): used %.2f m (estimate %.2f), F1 %.2f\n",
-                  f.scenario, static_cast<unsigned long long>(f.seed_base), f.frame, threads,
-                  d.used_height_m, d.estimated_height_m, 100 * c.f1());
-      SCOPED_TRACE(::testing::Message() << f.scenario << " seed " << f.seed_base << " frame "
-                                        << f.frame << ", " << threads << " thread(s)");
+      std::printf("%s %s, seed %llu frame %d, %d thread(s): used %.2f m (estimate %.2f), F1 %.2f\n",
+                  f.sensor, f.scenario, static_cast<unsigned long long>(f.seed_base), f.frame,
+                  threads, d.used_height_m, d.estimated_height_m, 100 * c.f1());
+      SCOPED_TRACE(::testing::Message() << f.sensor << " " << f.scenario << " seed " << f.seed_base
+                                        << " frame " << f.frame << ", " << threads << " thread(s)");
       EXPECT_FALSE(d.height_overridden);
       EXPECT_FLOAT_EQ(d.used_height_m, preset.params.sensor_height_m);
       EXPECT_GE(100 * c.f1(), 96.0);
