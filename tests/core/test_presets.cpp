@@ -274,45 +274,67 @@ TEST(SensorPresets, Mid360PresetStillReplacesAGrosslyWrongHeight) {
   }
 }
 
+namespace {
+
+// Frame `frame` of a sensor's simulated scenario as `plane_ground_segment --simulate-dataset DIR
+// --seed SEED_BASE --frame-time FRAME_TIME_S` writes it: seed seed_base + frame, the pattern from
+// frame x frame_time_s, the sensor at its preset's mount height.
+sim::Scan dataset_frame(const char* sensor, const char* scenario_name, float frame_time_s,
+                        std::uint64_t seed_base, int frame) {
+  sim::Scenario scenario = sim::scenario(scenario_name);
+  scenario.sensor = sim::sensor_model(sensor);
+  scenario.sensor.organized = false;
+  scenario.sensor.frame_time_s = frame_time_s;
+  scenario.sensor.frame_start_s = frame * static_cast<double>(frame_time_s);
+  scenario.mount.height_m = sensor_preset(sensor).params.sensor_height_m;
+  return sim::simulate(scenario, seed_base + static_cast<std::uint64_t>(frame));
+}
+
+struct Segmented {
+  ScanDiagnosis diagnosis;
+  double f1_percent;
+};
+
+// The scan segmented with `params`, scored against its labels (Patchwork++'s rule).
+Segmented segment_and_score(const PlaneFitParams& params, const sim::Scan& scan) {
+  const PointView view = PointView::packed(scan.xyz.data(), scan.size());
+  GroundSegmenter segmenter(params);
+  segmenter.segment(view, IndexSpan{});
+  const eval::Confusion c = eval::score_frame(
+      view, segmenter.result().ground, scan.labels, eval::LabelPreset::kSemanticKitti,
+      eval::EvaluationRule::kPatchworkPlusPlus, params.sensor_height_m);
+  return {segmenter.result().diagnosis, 100 * c.f1()};
+}
+
+}  // namespace
+
 // A Mid-360 tilted 5 degrees (pitch 4, roll 3: the tilted_5deg scenario) sees its ground beyond
 // 14 m, mostly on the side it leans to. Its mount estimate comes from the lowest points of the
 // azimuth sectors; a plane above them that scored better only with their points set aside (the
 // lower terrain's test) replaced it, and no ground was found: F1 6.31, 5.20 and 7.47 on these
 // frames (as --simulate-dataset --seed S writes them: seed S + frame, the pattern from frame x
-// frame time); 95.43, 95.17 and 98.19 since.
+// frame time); 95.61, 95.23 and 98.23 since (with the larger sample below).
 TEST(SensorPresets, TiltedMid360FindsItsGroundOnFramesItMissedBefore) {
   struct Frame {
     float frame_time_s;
     std::uint64_t seed_base;
     int frame;
   };
-  const SensorPreset& preset = sensor_preset("mid360");
+  const PlaneFitParams& params = sensor_preset("mid360").params;
   for (const Frame& f : {Frame{0.1f, 7, 4}, Frame{0.1f, 11, 4}, Frame{1.f, 7, 0}}) {
-    sim::Scenario scenario = sim::scenario("tilted_5deg");
-    scenario.sensor = sim::sensor_model("mid360");
-    scenario.sensor.organized = false;
-    scenario.sensor.frame_time_s = f.frame_time_s;
-    scenario.sensor.frame_start_s = f.frame * static_cast<double>(f.frame_time_s);
-    scenario.mount.height_m = preset.params.sensor_height_m;
-    const sim::Scan scan =
-        sim::simulate(scenario, f.seed_base + static_cast<std::uint64_t>(f.frame));
-    const PointView view = PointView::packed(scan.xyz.data(), scan.size());
-    GroundSegmenter segmenter(preset.params);
-    segmenter.segment(view, IndexSpan{});
-    const ScanDiagnosis& d = segmenter.result().diagnosis;
-    const eval::Confusion c = eval::score_frame(
-        view, segmenter.result().ground, scan.labels, eval::LabelPreset::kSemanticKitti,
-        eval::EvaluationRule::kPatchworkPlusPlus, scenario.mount.height_m);
+    const Segmented r = segment_and_score(
+        params, dataset_frame("mid360", "tilted_5deg", f.frame_time_s, f.seed_base, f.frame));
+    const ScanDiagnosis& d = r.diagnosis;
     std::printf("%.1f s frames, seed %llu frame %d: estimated %.2f m, tilt %.1f deg, F1 %.2f\n",
                 f.frame_time_s, static_cast<unsigned long long>(f.seed_base), f.frame,
-                d.estimated_height_m, d.estimated_tilt_deg, 100 * c.f1());
+                d.estimated_height_m, d.estimated_tilt_deg, r.f1_percent);
     SCOPED_TRACE(::testing::Message()
                  << f.frame_time_s << " s, seed " << f.seed_base << " frame " << f.frame);
     ASSERT_TRUE(d.estimate_found);
-    EXPECT_NEAR(d.estimated_height_m, scenario.mount.height_m, 0.3);
+    EXPECT_NEAR(d.estimated_height_m, params.sensor_height_m, 0.3);
     EXPECT_NEAR(d.estimated_tilt_deg, 5.0, 1.0);  // acos(cos 4 cos 3) = 5.0
     EXPECT_TRUE(d.levelled);
-    EXPECT_GE(100 * c.f1(), 90.0);
+    EXPECT_GE(r.f1_percent, 90.0);
   }
 }
 
@@ -334,33 +356,20 @@ TEST(SensorPresets, LivoxOneSecondFramesKeepTheirGroundWhereTheSampleShowsLittle
   };
   for (const Frame& f : {Frame{"mid360", "crowded", 11, 2}, Frame{"mid360", "hills", 11, 2},
                          Frame{"mid360", "ditch", 21, 2}, Frame{"avia", "crowded", 21, 0}}) {
-    const SensorPreset& preset = sensor_preset(f.sensor);
-    sim::Scenario scenario = sim::scenario(f.scenario);
-    scenario.sensor = sim::sensor_model(f.sensor);
-    scenario.sensor.organized = false;
-    scenario.sensor.frame_time_s = 1.f;
-    scenario.sensor.frame_start_s = f.frame;
-    scenario.mount.height_m = preset.params.sensor_height_m;
-    const sim::Scan scan =
-        sim::simulate(scenario, f.seed_base + static_cast<std::uint64_t>(f.frame));
-    const PointView view = PointView::packed(scan.xyz.data(), scan.size());
+    const sim::Scan scan = dataset_frame(f.sensor, f.scenario, 1.f, f.seed_base, f.frame);
     for (const int threads : {1, 2}) {
-      PlaneFitParams params = preset.params;
+      PlaneFitParams params = sensor_preset(f.sensor).params;
       params.num_threads = threads;
-      GroundSegmenter segmenter(params);
-      segmenter.segment(view, IndexSpan{});
-      const ScanDiagnosis& d = segmenter.result().diagnosis;
-      const eval::Confusion c = eval::score_frame(
-          view, segmenter.result().ground, scan.labels, eval::LabelPreset::kSemanticKitti,
-          eval::EvaluationRule::kPatchworkPlusPlus, scenario.mount.height_m);
+      const Segmented r = segment_and_score(params, scan);
+      const ScanDiagnosis& d = r.diagnosis;
       std::printf("%s %s, seed %llu frame %d, %d thread(s): used %.2f m (estimate %.2f), F1 %.2f\n",
                   f.sensor, f.scenario, static_cast<unsigned long long>(f.seed_base), f.frame,
-                  threads, d.used_height_m, d.estimated_height_m, 100 * c.f1());
+                  threads, d.used_height_m, d.estimated_height_m, r.f1_percent);
       SCOPED_TRACE(::testing::Message() << f.sensor << " " << f.scenario << " seed " << f.seed_base
                                         << " frame " << f.frame << ", " << threads << " thread(s)");
       EXPECT_FALSE(d.height_overridden);
-      EXPECT_FLOAT_EQ(d.used_height_m, preset.params.sensor_height_m);
-      EXPECT_GE(100 * c.f1(), 96.0);
+      EXPECT_FLOAT_EQ(d.used_height_m, params.sensor_height_m);
+      EXPECT_GE(r.f1_percent, 96.0);
     }
   }
 }
