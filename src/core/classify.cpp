@@ -103,6 +103,25 @@ void label_area(const AreaContext& ctx, const PointColumns& area, const CellBox&
     lower_floor(k), lower_floor(quarter + k), lower_floor(2 * quarter + k),
         lower_floor(3 * quarter + k);
   for (std::uint32_t k = 4 * quarter; k < n; ++k) lower_floor(k);
+  // On a sparse scan a candidate's column spans its cell and ctx.column_window_bins azimuth bins
+  // on either side (within the area's box): the least floor over them, a row at a time.
+  const std::uint32_t window = std::min(ctx.column_window_bins, box.width - 1);
+  if (window > 0) {
+    if (scratch.window_floor.size() < size) scratch.window_floor.resize(size);
+    float* wide = scratch.window_floor.data();
+    const std::uint32_t rows = box.rows;
+    for (std::uint32_t bin = 0; bin < box.width; ++bin) {
+      const std::uint32_t first = bin > window ? bin - window : 0;
+      const std::uint32_t last = std::min(box.width - 1, bin + window);
+      float* out = wide + static_cast<std::size_t>(bin) * rows;
+      std::copy_n(floor + static_cast<std::size_t>(first) * rows, rows, out);
+      for (std::uint32_t other = first + 1; other <= last; ++other) {
+        const float* in = floor + static_cast<std::size_t>(other) * rows;
+        for (std::uint32_t row = 0; row < rows; ++row) out[row] = std::min(out[row], in[row]);
+      }
+    }
+    floor = wide;
+  }
   // The lowest non-ground return of the column right above the candidate: a surface rising from
   // it (a wall, a tyre), not an overhang with a gap beneath (a car body, a canopy). The gap a
   // rising surface leaves grows with range: successive beams hit it range x beam spacing apart.

@@ -200,6 +200,23 @@ void for_each_area_outwards(const AreaPass& pass, int threads) {
   }
 }
 
+// The column check's window (AreaContext::column_window_bins). A wall's returns stack in the
+// candidate's column only if the next beam up has a return over it. Where a beam's successive
+// returns lie two columns apart or more (a sparse scan: a Livox Mid-360's 0.1 s frame, about 1.8
+// degrees against 0.5; a scan thinned out), the column takes in one azimuth bin on either side per
+// two columns of that spacing, so that its window is never more than a column narrower than the
+// spacing. Denser scans keep their cell (the dev scans: 0.15 to 0.45 degrees), their returns in the
+// cell or the next: a window of three wherever the spacing passed one column cost more than it
+// found (the simulated HDL-32E's crowded street, 99.76 to 99.57).
+std::uint32_t column_window_bins(const PlaneFitParams& params, float beam_spacing_deg,
+                                 const WorkspaceData& ws) {
+  const float spacing_deg = detail::azimuth_return_spacing_deg(
+      ws.mount_points.view(0, ws.mount_sample_size), ws.mount_sample_stride, beam_spacing_deg);
+  constexpr float kMostBins = 16.f;  // a few hundred points spread over the whole field
+  const float bins = std::floor(std::min(spacing_deg / params.column_azimuth_deg / 2.f, kMostBins));
+  return bins > 0.f ? static_cast<std::uint32_t>(bins) : 0u;
+}
+
 // Steps 1-5 on the cloud in the working frame (sensor at the origin, the ground roughly level
 // ground_height_m below it). `beam_spacing()` gives the beam spacing once the polar pass is done
 // (which fills the elevation histogram when `histogram_in_polar_pass`).
@@ -229,7 +246,8 @@ void segment_in_working_frame(const PointView& points, const EntryMap& map,
                         grid.min_range_m(),
                         grid.max_range_m(),
                         ground_height_m,
-                        std::tan(params.max_slope_deg * kDegToRad)};
+                        std::tan(params.max_slope_deg * kDegToRad),
+                        column_window_bins(params, result.beam_spacing_deg, ws)};
   const Plane prior = detail::estimate_ground_prior(ctx, grid, points, map, ws, threads);
   step_ms.prior_ms = since(mark);
   if (params.estimate_reference_normal && prior.status == AreaStatus::kFitted)

@@ -1,6 +1,9 @@
 #include "working_frame.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include "fast_math.h"
 
 #include "parallel.h"
 #include "polar_pass.h"
@@ -31,7 +34,60 @@ std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
     const float r2 = x * x + y * y + z * z;  // false for NaN and infinity below
     if (r2 >= min_r2 && r2 <= max_r2) mx[kept] = x, my[kept] = y, mz[kept++] = z;
   }
+  ws.mount_sample_size = kept, ws.mount_sample_stride = stride;
   return kept;
+}
+
+float azimuth_return_spacing_deg(const PointColumns& sample, std::size_t sample_stride,
+                                 float beam_spacing_deg) {
+  const std::size_t n = sample.size;
+  constexpr std::size_t kFewest = 50;  // fewer fix no span worth trusting
+  if (n < kFewest) return 0.f;
+  // The azimuths the returns reach, in 5-degree bins, and the 2nd and 98th percentiles of their
+  // elevations (a stray return far above or below does not widen the span), from a histogram of
+  // their slopes z / r (in the elevations' order) over +-4 (76 degrees; beyond, the last bins),
+  // in steps of 1/64 (0.9 degrees at the horizon). The bins first, as a vector loop per chunk.
+  constexpr int kAzimuthBins = 72, kSlopeBins = 512;
+  constexpr float kAzimuthBinDeg = 5.f, kSlopeLimit = 4.f,
+                  kSlopeStep = 2.f * kSlopeLimit / kSlopeBins;
+  bool azimuth_seen[kAzimuthBins] = {};
+  std::uint32_t slopes[kSlopeBins] = {};
+  constexpr std::size_t kChunk = 256;
+  int azimuth_bin[kChunk], slope_bin[kChunk];
+  for (std::size_t first = 0; first < n; first += kChunk) {
+    const std::size_t m = std::min(kChunk, n - first);
+    for (std::size_t k = 0; k < m; ++k) {
+      const float x = sample.x[first + k], y = sample.y[first + k], z = sample.z[first + k];
+      const float r = std::sqrt(x * x + y * y);
+      // Clamped before the cast: straight up or down the slope is infinite.
+      const float slope = std::clamp(z / std::max(r, 1e-6f), -kSlopeLimit, kSlopeLimit);
+      slope_bin[k] = std::min(static_cast<int>((slope + kSlopeLimit) / kSlopeStep), kSlopeBins - 1);
+      azimuth_bin[k] =
+          std::min(static_cast<int>(azimuth_turns(x, y) * kAzimuthBins), kAzimuthBins - 1);
+    }
+    for (std::size_t k = 0; k < m; ++k) azimuth_seen[azimuth_bin[k]] = true, ++slopes[slope_bin[k]];
+  }
+  const std::size_t trim = n / 50;
+  int low = 0, high = kSlopeBins - 1;
+  for (std::size_t below = slopes[0]; below <= trim; below += slopes[++low]) {
+  }
+  for (std::size_t above = slopes[high]; above <= trim; above += slopes[--high]) {
+  }
+  auto slope_at = [&](int bin, float within) {
+    return -kSlopeLimit + (static_cast<float>(bin) + within) * kSlopeStep;
+  };
+  const double elevation_span_deg = (std::atan(static_cast<double>(slope_at(high, 1.f))) -
+                                     std::atan(static_cast<double>(slope_at(low, 0.f)))) *
+                                    180.0 / M_PI;
+  const double azimuth_span_deg =
+      kAzimuthBinDeg *
+      static_cast<double>(std::count(azimuth_seen, azimuth_seen + kAzimuthBins, true));
+  const double returns = static_cast<double>(n) * static_cast<double>(sample_stride);
+  const double square_degrees_per_return = azimuth_span_deg * elevation_span_deg / returns;
+  // A beam's row is its spacing high; without beams, the pattern's mean spacing is the row.
+  const double row_deg = beam_spacing_deg > 0.f ? static_cast<double>(beam_spacing_deg)
+                                                : std::sqrt(square_degrees_per_return);
+  return row_deg > 0.0 ? static_cast<float>(square_degrees_per_return / row_deg) : 0.f;
 }
 
 void transform_entries(const PointView& points, const EntryMap& map,

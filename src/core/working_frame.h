@@ -31,6 +31,15 @@ std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
                                 const SensorFrame& sensor, float min_range_m, float max_range_m,
                                 std::size_t target, WorkspaceData& ws);
 
+/// The mean azimuth spacing (degrees) of successive returns along a beam, from the mount sample
+/// (`sample`, one entry in `sample_stride`): the solid angle its returns span (the 5-degree
+/// azimuth bins they reach times the 2nd to 98th percentile of their elevations) per return, over
+/// the height of a beam's row, `beam_spacing_deg` (without one, 0: the pattern's mean spacing).
+/// 0 for a sample of fewer than 50 points. The dev scans: 0.15 to 0.45; a 0.1 s Livox Mid-360
+/// frame: about 1.8.
+float azimuth_return_spacing_deg(const PointColumns& sample, std::size_t sample_stride,
+                                 float beam_spacing_deg);
+
 /// Every entry's point in the working frame (p_working = rotation p + shift), packed 3 floats per
 /// entry into `out`.
 void transform_entries(const PointView& points, const EntryMap& map,

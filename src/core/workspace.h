@@ -41,6 +41,7 @@ struct AreaScratch {
                                ///< a first-ring sector's sample for the ground prior
   std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
+  std::vector<float> window_floor;  ///< column_floor's least over each cell's azimuth window (m)
   std::vector<std::uint32_t> point_cell;  ///< per point of the area: its cell in the area's grid
   std::vector<float> point_floor;         ///< per point of the area: its column's floor (m)
   std::vector<std::uint8_t> point_label;  ///< per point of the area: its label
@@ -91,8 +92,10 @@ struct WorkspaceData {
   std::vector<AreaScratch> scratch;                  ///< per-thread buffers of the area fits
   std::vector<std::uint32_t> elevation_histogram;    ///< beam spacing estimate (a row per thread)
   std::vector<CovarianceAccumulator> prior_inliers;  ///< per first-ring sector: its inliers' sums
-  CoordinateColumns mount_points;      ///< the mount estimate's sample, sensor frame (m)
-  CoordinateColumns elevation_sample;  ///< the beam spacing's sample, sensor frame (m)
+  CoordinateColumns mount_points;       ///< the mount estimate's sample, sensor frame (m)
+  std::size_t mount_sample_size = 0;    ///< its points (those in range)
+  std::size_t mount_sample_stride = 1;  ///< one entry of every this many was sampled
+  CoordinateColumns elevation_sample;   ///< the beam spacing's sample, sensor frame (m)
   std::size_t elevation_sample_size = 0;
   std::vector<SlopeFront> slope_fronts;  ///< slope following: per ring and azimuth bin
   std::vector<float> frame_points;  ///< per entry, its point in the working frame (3 floats, m),

@@ -22,7 +22,8 @@
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/sim/simulator.h>
 
-#include "core/kernels/cpu.h"  // detail::use_avx2_kernels
+#include "core/kernels/cpu.h"    // detail::use_avx2_kernels
+#include "core/working_frame.h"  // detail::azimuth_return_spacing_deg
 #include "test_helpers.h"
 
 // ---- a counting allocator: every heap allocation of this test binary goes through here ----------
@@ -818,6 +819,48 @@ TEST(GroundSegmenter, AllPointsInOneAreaOrOutOfRange) {
   params.classify_out_of_range = false;
   const SegmentationResult far_off = segment_ground(PointView::packed(xyz.data(), 500), params);
   EXPECT_EQ(far_off.ground, std::vector<std::uint8_t>(500, 0));
+}
+
+// The column check's window rests on this estimate of how far apart in azimuth a beam's returns
+// lie, from the mount sample (every `stride`-th return): 64 beams 0.4 degrees apart from -24
+// degrees, M returns per beam evenly around the sensor, 20 m out, sampled every 7th; then a
+// pattern without beams (uniform over 360 x 59 degrees). Within 15 %: the elevation span is
+// trimmed to its 2nd-98th percentiles and read off 0.9-degree bins.
+TEST(ColumnWindow, AzimuthSpacingOfReturnsMatchesTheScansLayout) {
+  for (const int per_beam : {2000, 400, 200}) {
+    std::vector<float> x, y, z;
+    constexpr int kStride = 7;
+    for (int i = 0, beam = 0; beam < 64; ++beam)
+      for (int k = 0; k < per_beam; ++k, ++i) {
+        if (i % kStride != 0) continue;
+        const double elevation = (-24.0 + 0.4 * beam) * M_PI / 180.0;
+        const double azimuth = 2.0 * M_PI * (k + 0.5) / per_beam;
+        x.push_back(static_cast<float>(20.0 * std::cos(azimuth)));
+        y.push_back(static_cast<float>(20.0 * std::sin(azimuth)));
+        z.push_back(static_cast<float>(20.0 * std::tan(elevation)));
+      }
+    const PointColumns sample{x.data(), y.data(), z.data(), x.size()};
+    const double expected = 360.0 / per_beam;
+    EXPECT_NEAR(detail::azimuth_return_spacing_deg(sample, kStride, 0.4f), expected,
+                0.15 * expected)
+        << per_beam << " returns per beam";
+  }
+  test::Rng rng(3);
+  std::vector<float> x, y, z;
+  constexpr int kStride = 10, kReturns = 20000;
+  for (int k = 0; k < kReturns / kStride; ++k) {
+    const double azimuth = 2.0 * M_PI * rng.uniform();
+    const double elevation = (-7.0 + 59.0 * rng.uniform()) * M_PI / 180.0;
+    x.push_back(static_cast<float>(20.0 * std::cos(azimuth)));
+    y.push_back(static_cast<float>(20.0 * std::sin(azimuth)));
+    z.push_back(static_cast<float>(20.0 * std::tan(elevation)));
+  }
+  const PointColumns pattern{x.data(), y.data(), z.data(), x.size()};
+  const double even = std::sqrt(360.0 * 59.0 / kReturns);  // 1.03 degrees
+  EXPECT_NEAR(detail::azimuth_return_spacing_deg(pattern, kStride, 0.f), even, 0.15 * even);
+  // Too few points to say: 0, no window.
+  const PointColumns few{x.data(), y.data(), z.data(), 49};
+  EXPECT_EQ(detail::azimuth_return_spacing_deg(few, kStride, 0.f), 0.f);
 }
 
 }  // namespace

@@ -203,16 +203,16 @@ const PresetFloor kFloors[] = {
     {"avia", "embankment", 98.5},       // 99.50
     {"avia", "ditch", 97.8},            // 99.60
     {"avia", "road_cut", 98.2},         // 99.24
-    {"mid360", "urban_flat", 84.9},     // 87.93
-    {"mid360", "hills", 72.6},          // 75.62
-    {"mid360", "wall_close", 92.2},     // 93.24
-    {"mid360", "curbs", 86.0},          // 89.00
-    {"mid360", "tilted_5deg", 93.1},    // 94.18
-    {"mid360", "crowded", 92.3},        // 93.33
-    {"mid360", "far_sparse", 0.0},      // 2.86
-    {"mid360", "embankment", 93.5},     // 94.47
-    {"mid360", "ditch", 82.4},          // 85.39
-    {"mid360", "road_cut", 97.1},       // 98.10
+    {"mid360", "urban_flat", 90.3},     // 91.39
+    {"mid360", "hills", 72.1},          // 75.14
+    {"mid360", "wall_close", 92.7},     // 93.77
+    {"mid360", "curbs", 90.3},          // 91.35
+    {"mid360", "tilted_5deg", 94.8},    // 95.85
+    {"mid360", "crowded", 95.5},        // 96.53
+    {"mid360", "far_sparse", 0.0},      // 3.48
+    {"mid360", "embankment", 94.5},     // 95.57
+    {"mid360", "ditch", 83.8},          // 86.82
+    {"mid360", "road_cut", 97.1},       // 98.15
 };
 
 }  // namespace
@@ -235,7 +235,7 @@ TEST(SensorPresets, EachPresetSegmentsItsSimulatedSensorAboveItsFloor) {
     std::printf("%-9s %-12s F1 %6.2f (floor %5.1f)\n", f.preset, f.scenario, 100 * c.f1(), f.f1);
     EXPECT_GE(100 * c.f1(), f.f1) << f.preset << " on " << f.scenario;
     // The bar, 98 on urban_flat with each sensor's preset: met by every spinning sensor and
-    // the Avia; not yet by the Mid-360 (87.9: its ground starts 14 m out, at the buildings' feet),
+    // the Avia; not yet by the Mid-360 (91.4: its ground starts 14 m out, at the buildings' feet),
     // held to its floor instead.
     if (std::string(f.scenario) == "urban_flat" && std::string(f.preset) != "mid360") {
       EXPECT_GE(100 * c.f1(), 98.0) << f.preset << " on urban_flat";
@@ -270,7 +270,7 @@ TEST(SensorPresets, Mid360PresetStillReplacesAGrosslyWrongHeight) {
                 d.used_height_m, 100 * c.f1());
     EXPECT_TRUE(d.height_overridden) << offset;
     EXPECT_NEAR(d.used_height_m, scenario.mount.height_m, 0.3) << offset;
-    EXPECT_GE(100 * c.f1(), 84.9) << offset;  // the preset's urban_flat floor
+    EXPECT_GE(100 * c.f1(), 90.3) << offset;  // the preset's urban_flat floor
   }
 }
 
