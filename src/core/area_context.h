@@ -21,7 +21,7 @@ struct AreaContext {
   float ground_height_m;  // the sensor's height above the ground in use: the prior or the estimate
   float rise_per_metre;   // slope following's steepest rise: tan(max_slope_deg), once per scan
   // The column check's window: a candidate's column is its cell and this many azimuth bins on
-  // either side (0 unless a beam's returns lie further apart than a column is wide).
+  // either side (0 unless a beam's successive returns lie two columns apart or more).
   std::uint32_t column_window_bins = 0;
 };
 
