@@ -141,7 +141,7 @@ void detail::AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n,
     for (; e < end; ++e) ++tables[std::min(ids[e], no_area_slot)];
     std::uint32_t* counts = cursors.data() + static_cast<std::size_t>(slice) * area_count;
     for (std::uint32_t t = 0; t < kTables; ++t)
-      for (std::uint32_t a = 0; a < area_count; ++a) counts[a] += tables[t * table_size + a];
+      for (std::uint32_t a = 0; a < no_area_slot; ++a) counts[a] += tables[t * stride + a];
   });
   // Exclusive prefix sums, area by area and within an area slice by slice.
   offsets.resize(static_cast<std::size_t>(area_count) + 1);

@@ -210,6 +210,7 @@ void for_each_area_outwards(const AreaPass& pass, int threads) {
 // found (the simulated HDL-32E's crowded street, 99.76 to 99.57).
 std::uint32_t column_window_bins(const PlaneFitParams& params, float beam_spacing_deg,
                                  const WorkspaceData& ws) {
+  if (!params.enable_column_check) return 0;
   const float spacing_deg = detail::azimuth_return_spacing_deg(
       ws.mount_points.view(0, ws.mount_sample_size), ws.mount_sample_stride, beam_spacing_deg);
   constexpr float kMostBins = 16.f;  // a few hundred points spread over the whole field
@@ -334,25 +335,9 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   const SensorFrame sensor{pose.is_identity(), pose_rotation.transpose(), pose.translation()};
   // The up axis the configuration implies, in the sensor frame: the cloud frame's z.
   const Eigen::Vector3f configured_up = sensor.to_sensor.col(2);
-  std::size_t mount_count = 0;
-  auto estimate_from_sample = [&](std::size_t scale) {
-    mount_count = detail::sample_mount_points(points, map, sensor, grid.min_range_m(),
-                                              grid.max_range_m(), scale * detail::kMountSample, ws);
-    return detail::estimate_mount(
-        ws.mount_points.view(0, mount_count), configured_up, params.sensor_height_m,
-        static_cast<std::uint32_t>(scale) * detail::kMountMinInliers, threads);
-  };
-  // 512 points fix the ground of a spinning sensor's scan (the dev scans' best planes score 147
-  // or more of them). Where the best scores an eighth of the sample or less (a Mid-360's ground,
-  // from 14 m out, behind cars) or nothing scores enough, a plane of a few dozen points is as
-  // likely the layer of car roofs or a valley beside the ground; where the configured ground lost
-  // to the best plane by a share the sample's counts cannot tell (configured_close), either may be
-  // right. Then the estimate is redone on four times the points. Other scans pay nothing for it.
-  constexpr std::int64_t kWeakGroundShare = 8;
-  detail::MountEstimate estimate = estimate_from_sample(1);
-  if (kWeakGroundShare * estimate.best_score < static_cast<std::int64_t>(mount_count) ||
-      estimate.configured_close)
-    estimate = estimate_from_sample(4);  // the same sample if the scan has no more points
+  const detail::MountEstimate estimate =
+      detail::sample_and_estimate_mount(points, map, sensor, grid.min_range_m(), grid.max_range_m(),
+                                        configured_up, params.sensor_height_m, threads, ws);
   ScanDiagnosis& d = result.diagnosis;
   d = ScanDiagnosis{};
   d.configured_height_m = params.sensor_height_m;

@@ -10,9 +10,9 @@
 
 namespace plane_ground::detail {
 
-std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
-                                const SensorFrame& sensor, float min_range_m, float max_range_m,
-                                std::size_t target, WorkspaceData& ws) {
+void sample_mount_points(const PointView& points, const EntryMap& map, const SensorFrame& sensor,
+                         float min_range_m, float max_range_m, std::size_t target,
+                         WorkspaceData& ws) {
   // Every `every`-th entry of the beam spacing's sample (ElevationBins): its stride is odd, so the
   // points do not all come from every other beam of a cloud stored firing by firing.
   const std::size_t sample_stride = ElevationBins::stride(map.entry_count);
@@ -35,7 +35,30 @@ std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
     if (r2 >= min_r2 && r2 <= max_r2) mx[kept] = x, my[kept] = y, mz[kept++] = z;
   }
   ws.mount_sample_size = kept, ws.mount_sample_stride = stride;
-  return kept;
+}
+
+MountEstimate sample_and_estimate_mount(const PointView& points, const EntryMap& map,
+                                        const SensorFrame& sensor, float min_range_m,
+                                        float max_range_m, const Eigen::Vector3f& configured_up,
+                                        float prior_height_m, int threads, WorkspaceData& ws) {
+  auto estimate_from_sample = [&](std::size_t scale) {
+    sample_mount_points(points, map, sensor, min_range_m, max_range_m, scale * kMountSample, ws);
+    return estimate_mount(ws.mount_points.view(0, ws.mount_sample_size), configured_up,
+                          prior_height_m, static_cast<std::uint32_t>(scale) * kMountMinInliers,
+                          threads);
+  };
+  // 512 points fix the ground of a spinning sensor's scan (the dev scans' best planes score 147
+  // or more of them). Where the best scores an eighth of the sample or less (a Mid-360's ground,
+  // from 14 m out, behind cars) or nothing scores enough, a plane of a few dozen points is as
+  // likely the layer of car roofs or a valley beside the ground; where the configured ground lost
+  // to the best plane by a share the sample's counts cannot tell (configured_close), either may be
+  // right. Then the estimate is redone on four times the points. Other scans pay nothing for it.
+  constexpr std::int64_t kWeakGroundShare = 8;
+  const MountEstimate estimate = estimate_from_sample(1);
+  const bool weak =
+      kWeakGroundShare * estimate.best_score < static_cast<std::int64_t>(ws.mount_sample_size);
+  // The same sample again if the scan has no more points.
+  return weak || estimate.configured_close ? estimate_from_sample(4) : estimate;
 }
 
 float azimuth_return_spacing_deg(const PointColumns& sample, std::size_t sample_stride,

@@ -12,6 +12,7 @@
 #include <plane_ground/point_view.h>
 
 #include "core_support.h"
+#include "mount.h"
 #include "workspace.h"
 
 namespace plane_ground::detail {
@@ -23,13 +24,21 @@ struct SensorFrame {
   Eigen::Vector3f origin;
 };
 
-/// The points the mount estimate fits (ws.mount_points), in the sensor frame (about the sensor,
-/// whatever frame the cloud is in): about `target` entries (fewer where the beam spacing's sample,
-/// ElevationBins, holds fewer) evenly spread through the entry list, those between min_range_m and
-/// max_range_m of the sensor. Returns their number.
-std::size_t sample_mount_points(const PointView& points, const EntryMap& map,
-                                const SensorFrame& sensor, float min_range_m, float max_range_m,
-                                std::size_t target, WorkspaceData& ws);
+/// The points the mount estimate fits (ws.mount_points, their number ws.mount_sample_size), in
+/// the sensor frame (about the sensor, whatever frame the cloud is in): about `target` entries
+/// (fewer where the beam spacing's sample, ElevationBins, holds fewer) evenly spread through the
+/// entry list, those between min_range_m and max_range_m of the sensor.
+void sample_mount_points(const PointView& points, const EntryMap& map, const SensorFrame& sensor,
+                         float min_range_m, float max_range_m, std::size_t target,
+                         WorkspaceData& ws);
+
+/// The mount estimate (estimate_mount()) of a sample of kMountSample points, redone on four times
+/// as many where that sample cannot tell (see the definition). Leaves the sample used in
+/// ws.mount_points.
+MountEstimate sample_and_estimate_mount(const PointView& points, const EntryMap& map,
+                                        const SensorFrame& sensor, float min_range_m,
+                                        float max_range_m, const Eigen::Vector3f& configured_up,
+                                        float prior_height_m, int threads, WorkspaceData& ws);
 
 /// The mean azimuth spacing (degrees) of successive returns along a beam, from the mount sample
 /// (`sample`, one entry in `sample_stride`): the solid angle its returns span (the 5-degree
