@@ -285,7 +285,8 @@ float least_cosine_to_mean(const PointColumns& p, const Eigen::Vector3f& up) {
 }  // namespace
 
 MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& configured_up,
-                             float prior_height_m, std::uint32_t min_inliers, int threads) {
+                             float prior_height_m, std::uint32_t min_inliers, int threads,
+                             const MountEstimate* earlier) {
   MountEstimate estimate;
   const std::size_t n = points.size;
   // Fewer points than this fix no plane worth trusting.
@@ -316,7 +317,7 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   // Level planes at the heights' peaks, planes through random triples, and planes through triples
   // of the lowest points around the sensor (below).
   constexpr int kLowHypotheses = 128;
-  constexpr int kMaxHypotheses = kHeightBins + kHypotheses + kLowHypotheses;
+  constexpr int kMaxHypotheses = kHeightBins + kHypotheses + 1 + kLowHypotheses;
   Eigen::Vector3f normals[kMaxHypotheses];
   float offsets[kMaxHypotheses];
   Sides scores[kMaxHypotheses];
@@ -327,15 +328,18 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   std::int64_t best = 0;
   Eigen::Vector3f best_up = configured_up;
   float best_d = 0.f;
-  auto compare = [&](const Eigen::Vector3f& normal, float d, const Sides& sides) {
+  int best_hypothesis = -1;
+  auto compare = [&](int h, const Sides& sides) {
+    const Eigen::Vector3f& normal = normals[h];
+    const float d = offsets[h];
     const std::int64_t facing_normal = static_cast<std::int64_t>(sides.in_band) -
                                        kUnderWeight * static_cast<std::int64_t>(sides.below);
     const std::int64_t facing_away = static_cast<std::int64_t>(sides.in_band) -
                                      kUnderWeight * static_cast<std::int64_t>(sides.above);
     if (facing_normal > best && origin_side_ok(normal, d))
-      best = facing_normal, best_up = normal, best_d = d;
+      best = facing_normal, best_up = normal, best_d = d, best_hypothesis = h;
     if (facing_away > best && origin_side_ok(-normal, -d))
-      best = facing_away, best_up = -normal, best_d = -d;
+      best = facing_away, best_up = -normal, best_d = -d, best_hypothesis = h;
   };
   // Level hypotheses first: a plane square to the configured up axis at each peak of the points'
   // heights along it. They find the ground of a level mount however little of the scan it is
@@ -375,14 +379,23 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
     const std::uint32_t i = random.below(size), j = random.below(size), k = random.below(size);
     consider_triple(i, j, k);
   }
+  // The plane a smaller sample of the scan found, last: the larger sample's triples may miss a
+  // ground that is a small share of it (a Mid-360 tilted 5 degrees, 1 s frames, seeds 31 and 41:
+  // the 512 points' plane of the lowest points, 1.61 m under the sensor for 1.70, lost to a plane
+  // 1.22 m under it through none of the 2048 points' random triples on the ground, so no ground
+  // was found).
+  const int earlier_hypothesis = earlier != nullptr && earlier->found ? listed : -1;
+  if (earlier_hypothesis >= 0) consider(earlier->up, earlier->height_m);
   auto score_from = [&](int first) {
     parallel_for(listed - first, threads, [&](std::int64_t h) {
       scores[first + h] = count_sides(points, normals[first + h], offsets[first + h], kBand);
     });
-    for (int h = first; h < listed; ++h) compare(normals[h], offsets[h], scores[h]);
+    for (int h = first; h < listed; ++h) compare(h, scores[h]);
   };
   score_from(0);
-  bool from_lowest = false;  // the best plane is one of the lowest points' (below)
+  // The best plane is one of the lowest points' (below, or the earlier sample's).
+  bool from_lowest =
+      best_hypothesis >= 0 && best_hypothesis == earlier_hypothesis && earlier->from_lowest_points;
   if (best < min_inliers) {
     // None of those fits: then triples of the lowest points of azimuth sectors about the configured
     // up axis. The ground lies under what stands on it, so they are mostly ground even where it is
@@ -428,7 +441,7 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
     }
     const std::int64_t best_before = best;
     score_from(first_low);
-    from_lowest = best > best_before;
+    from_lowest = from_lowest || best > best_before;
   }
   estimate.best_score = best;
   if (best < min_inliers) return estimate;
@@ -521,6 +534,7 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   constexpr float kLowestPlaneSlack = 0.3f;  // m: the mount's default height tolerance
   if (from_lowest && std::fabs(plane.d - prior_height_m) > kLowestPlaneSlack) return estimate;
   estimate.found = true;
+  estimate.from_lowest_points = from_lowest;
   estimate.up = plane.normal.normalized();
   estimate.height_m = plane.d;
   estimate.inliers = count_sides(points, estimate.up, plane.d, kBand).in_band;

@@ -22,6 +22,8 @@ struct MountEstimate {
   /// The configured ground lost to the best plane, scoring at least half the share it needed: a
   /// sample too small to tell them apart (its counts vary by their square roots).
   bool configured_close = false;
+  /// The plane is one of the lowest points' (tried only when no other plane scored enough).
+  bool from_lowest_points = false;
 };
 
 /// The ground plane of `points` (sensor frame, metres; a few hundred of the scan's), within
@@ -41,8 +43,12 @@ struct MountEstimate {
 /// @param min_inliers fewest sample points a plane is trusted on (kMountMinInliers per
 ///        kMountSample points of the sample: a plane through noise gathers more of more)
 /// @param threads the hypotheses' scoring runs on this many threads (same result on any number)
+/// @param earlier a plane found in a smaller sample of the same scan (or null): scored with the
+///        other hypotheses (after them, so it wins only by scoring more), and, if it wins, taken
+///        as what it was (one of the lowest points' or not)
 MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& configured_up,
-                             float prior_height_m, std::uint32_t min_inliers, int threads);
+                             float prior_height_m, std::uint32_t min_inliers, int threads,
+                             const MountEstimate* earlier = nullptr);
 
 /// The mount estimate's sample size (points, sample_mount_points()'s target) and the fewest of
 /// them a plane is trusted on.

@@ -41,11 +41,11 @@ MountEstimate sample_and_estimate_mount(const PointView& points, const EntryMap&
                                         const SensorFrame& sensor, float min_range_m,
                                         float max_range_m, const Eigen::Vector3f& configured_up,
                                         float prior_height_m, int threads, WorkspaceData& ws) {
-  auto estimate_from_sample = [&](std::size_t scale) {
+  auto estimate_from_sample = [&](std::size_t scale, const MountEstimate* earlier) {
     sample_mount_points(points, map, sensor, min_range_m, max_range_m, scale * kMountSample, ws);
     return estimate_mount(ws.mount_points.view(0, ws.mount_sample_size), configured_up,
                           prior_height_m, static_cast<std::uint32_t>(scale) * kMountMinInliers,
-                          threads);
+                          threads, earlier);
   };
   // 512 points fix the ground of a spinning sensor's scan (the dev scans' best planes score 147
   // or more of them). Where the best scores an eighth of the sample or less (a Mid-360's ground,
@@ -54,11 +54,18 @@ MountEstimate sample_and_estimate_mount(const PointView& points, const EntryMap&
   // to the best plane by a share the sample's counts cannot tell (configured_close), either may be
   // right. Then the estimate is redone on four times the points. Other scans pay nothing for it.
   constexpr std::int64_t kWeakGroundShare = 8;
-  const MountEstimate estimate = estimate_from_sample(1);
+  const MountEstimate estimate = estimate_from_sample(1, nullptr);
   const bool weak =
       kWeakGroundShare * estimate.best_score < static_cast<std::int64_t>(ws.mount_sample_size);
   // The same sample again if the scan has no more points.
-  return weak || estimate.configured_close ? estimate_from_sample(4) : estimate;
+  // The larger sample scores the smaller one's plane too (estimate_mount()'s `earlier`) when it is
+  // one of the lowest points': those are tried only when no other plane scores enough, so the
+  // larger sample, whose own hypotheses may score enough, can miss it. Its own level planes and
+  // triples cover the smaller one's others (a ditch's floor seen with part of the road, 2.24 m
+  // under the sensor for 1.70, tilted 2.5 degrees: carried, it outscored the floor whose
+  // lower-terrain test finds the road; the Mid-360's 1 s ditch, seed 21, F1 99.50 to 87.48).
+  const MountEstimate* earlier = estimate.from_lowest_points ? &estimate : nullptr;
+  return weak || estimate.configured_close ? estimate_from_sample(4, earlier) : estimate;
 }
 
 float azimuth_return_spacing_deg(const PointColumns& sample, std::size_t sample_stride,

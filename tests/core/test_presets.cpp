@@ -338,6 +338,29 @@ TEST(SensorPresets, TiltedMid360FindsItsGroundOnFramesItMissedBefore) {
   }
 }
 
+// The redone estimate (2048 points) scores the 512 points' plane too: its random triples may miss a
+// ground that is a small share of the sample, and a worse plane found among them won. The tilted
+// Mid-360's 1 s frames, seeds 31 and 41, frame 1: the lowest points' plane of the 512 (1.61 m
+// under the sensor for 1.70) lost to one 1.22 m under it, tilted 2.4 degrees for 5, through none
+// of the 2048 points' triples on the ground: F1 about 6 (500 of 7,800 ground points found).
+TEST(SensorPresets, TiltedMid360KeepsTheSmallerSamplesGroundWhereTheLargerMissesIt) {
+  const PlaneFitParams& params = sensor_preset("mid360").params;
+  for (const std::uint64_t seed_base : {31u, 41u}) {
+    const Segmented r = segment_and_score(
+        params, dataset_frame("mid360", "tilted_5deg", 1.f, seed_base, /*frame=*/1));
+    const ScanDiagnosis& d = r.diagnosis;
+    std::printf("seed %llu frame 1: estimated %.2f m, tilt %.1f deg, F1 %.2f\n",
+                static_cast<unsigned long long>(seed_base), d.estimated_height_m,
+                d.estimated_tilt_deg, r.f1_percent);
+    SCOPED_TRACE(::testing::Message() << "seed " << seed_base);
+    ASSERT_TRUE(d.estimate_found);
+    EXPECT_NEAR(d.estimated_height_m, params.sensor_height_m, 0.3);
+    EXPECT_NEAR(d.estimated_tilt_deg, 5.0, 1.0);
+    EXPECT_TRUE(d.levelled);
+    EXPECT_GE(r.f1_percent, 90.0);
+  }
+}
+
 // Where a Livox 1 s frame shows its ground to few of the mount estimate's 512 sample points (the
 // Mid-360's starts 14 m out, behind cars), a plane of a few dozen of them won: the cars' roofs
 // (crowded, 0.24 m under the sensor), a plane 9.72 m under it (hills), the ditch's floor (2.22 m):
