@@ -32,24 +32,35 @@ void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t
   const std::uint32_t* column_of = ws.column_of.data();
   if (copy_points) ws.area_points.resize(total);
   float *sx = ws.area_points.x.data(), *sy = ws.area_points.y.data(), *sz = ws.area_points.z.data();
-  // `copy` is a compile-time flag, so the placement loop carries no test of it.
-  auto place_all = [&](auto copy) {
+  // `copy` and `indexed` are compile-time flags, so the placement loop carries no test of them.
+  // The placement's state is copied into the lambda (by value): captured by reference, every
+  // pointer was reloaded from the stack at each entry, beside the entry's own loads and stores.
+  auto place_all = [&](auto copy, auto indexed) {
     detail::parallel_for(slices, threads, [&](std::int64_t slice) {
+      const PointView cloud = points;
+      const int* const indices = map.indices.data;
       groups.place_slice(area_ids, n, area_count, static_cast<std::uint32_t>(slice), slices,
-                         [&](std::uint32_t e, std::uint32_t position) {
+                         [=](std::uint32_t e, std::uint32_t position) {
                            entries[position] = e;
                            sorted_column[position] = column_of[e];
                            if constexpr (decltype(copy)::value) {
-                             const float* p = points.xyz(map.point(e));
+                             const float* p;
+                             if constexpr (decltype(indexed)::value)
+                               p = cloud.xyz(static_cast<std::size_t>(indices[e]));
+                             else
+                               p = cloud.xyz(e);
                              sx[position] = p[0], sy[position] = p[1], sz[position] = p[2];
                            }
                          });
     });
   };
-  if (copy_points)
-    place_all(std::true_type{});
+  const bool indexed = map.indices.data != nullptr;
+  if (copy_points && indexed)
+    place_all(std::true_type{}, std::true_type{});
+  else if (copy_points)
+    place_all(std::true_type{}, std::false_type{});
   else
-    place_all(std::false_type{});
+    place_all(std::false_type{}, std::false_type{});
 }
 
 void gather_area(const PointView& points, const EntryMap& map, const std::uint32_t* entries,

@@ -91,12 +91,19 @@ void label_area(const AreaContext& ctx, const PointColumns& area, const CellBox&
   // entries often share a column, so one pass in order would wait on each update's store before
   // the next load; the area's four quarters are taken in turn instead (a minimum in any order is
   // the same; docs/ARCHITECTURE.md, "Measured choices").
+  // Each point's contribution first, as a vector loop: in the scatter the compiler turned the
+  // select into branches, mispredicted wherever ground and non-ground points alternate.
   const float cap = prm.column_cap_m;
-  auto lower_floor = [&](std::uint32_t k) {
+  if (scratch.point_floor.size() < n) scratch.point_floor.resize(n);
+  float* __restrict floor_candidate = scratch.point_floor.data();
+  for (std::uint32_t k = 0; k < n; ++k) {
     const float height = heights[k];
     const bool counts = (height >= threshold) & (height < cap);  // false for NaN
+    floor_candidate[k] = counts ? height : kNone;
+  }
+  auto lower_floor = [&](std::uint32_t k) {
     float& lowest = floor[local[k]];
-    lowest = std::min(lowest, counts ? height : kNone);
+    lowest = std::min(lowest, floor_candidate[k]);
   };
   const std::uint32_t quarter = n / 4;
   for (std::uint32_t k = 0; k < quarter; ++k)
@@ -130,8 +137,7 @@ void label_area(const AreaContext& ctx, const PointColumns& area, const CellBox&
   // written to the area's entries; one loop doing all three ran a point at a time.
   const float *x = area.x, *y = area.y;
   const float min_gap = prm.column_gap_m;
-  if (scratch.point_floor.size() < n) scratch.point_floor.resize(n);
-  float* column_floor = scratch.point_floor.data();
+  float* column_floor = scratch.point_floor.data();  // the candidates' values are spent
   for (std::uint32_t k = 0; k < n; ++k) column_floor[k] = floor[local[k]];
   for (std::uint32_t k = 0; k < n; ++k) {
     const float height = heights[k];
