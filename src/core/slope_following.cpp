@@ -5,6 +5,10 @@
 #include <cstring>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "kernels/cpu.h"
 #include "kernels/kernels.h"
 
@@ -37,6 +41,22 @@ std::uint64_t bits_at(const std::uint8_t* bits, std::size_t offset, std::uint32_
   word >>= shift;
   if (count + shift > 64) word |= static_cast<std::uint64_t>(bits[offset / 8 + 8]) << (64 - shift);
   return count == 64 ? word : word & ((std::uint64_t{1} << count) - 1);
+}
+
+// pair[0] = std::min(pair[0], first), pair[1] = std::min(pair[1], second), as one 8-byte
+// minimum where the CPU has one (min_ps(b, a) picks as std::min(a, b) does: b only where b < a).
+inline void lower_pair(float* pair, float first, float second) {
+#if defined(__SSE2__)
+  std::uint64_t bits;
+  std::memcpy(&bits, pair, sizeof bits);
+  const __m128 held = _mm_castsi128_ps(_mm_cvtsi64_si128(static_cast<long long>(bits)));
+  const __m128 lowest = _mm_min_ps(_mm_unpacklo_ps(_mm_set_ss(first), _mm_set_ss(second)), held);
+  bits = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_castps_si128(lowest)));
+  std::memcpy(pair, &bits, sizeof bits);
+#else
+  pair[0] = std::min(pair[0], first);
+  pair[1] = std::min(pair[1], second);
+#endif
 }
 
 // The set bits of one column of a bit array, rows [from, end) in ascending order, a word of 64
@@ -96,17 +116,18 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   const std::uint32_t radial_min = box.radial_min, azimuth_min = box.azimuth_min;
   const std::uint32_t azimuth_max = azimuth_min + width - 1;
   const std::size_t size = box.size();
-  if (scratch.cell_low.size() < size)
-    scratch.cell_low.resize(size), scratch.cell_top.resize(size), scratch.cell_limit.resize(size);
-  // Per cell, all floats (a byte store may alias anything and keeps the loops below scalar): its
-  // lowest z (empty: +infinity); its highest z, +infinity when its area's plane labelled any of
-  // its points ground (empty: -infinity); the highest z of a point made ground by following
-  // (none: -infinity; filled only once a cell is followed).
-  float* __restrict low = scratch.cell_low.data();
-  float* __restrict top = scratch.cell_top.data();
+  if (scratch.cell_limit.size() < size)
+    scratch.cell_low_top.resize(2 * size), scratch.cell_limit.resize(size);
+  // Per cell, all floats (a byte store may alias anything and keeps the loops below scalar), as
+  // pairs side by side: its lowest z (empty: +infinity), and minus its highest z, minus +infinity
+  // when its area's plane labelled any of its points ground (empty: +infinity), so that one
+  // 8-byte minimum updates both (CellPairs); then the highest z of a point made ground by
+  // following (none: -infinity; filled only once a cell is followed).
+  float* __restrict low_top = scratch.cell_low_top.data();
   float* __restrict limit = scratch.cell_limit.data();
-  std::fill(low, low + size, kNone);
-  std::fill(top, top + size, -kNone);
+  std::fill(low_top, low_top + 2 * size, kNone);
+  auto low_of = [&](std::size_t cell) { return low_top[2 * cell]; };
+  auto top_of = [&](std::size_t cell) { return -low_top[2 * cell + 1]; };
   const std::uint32_t* local = scratch.point_cell.data();
   const float* z = area.z;
   // Each point's contribution first, as vector loops (selects the compiler would otherwise turn
@@ -116,29 +137,30 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   if (scratch.slope_point_z.size() < 2 * static_cast<std::size_t>(n))
     scratch.slope_point_z.resize(2 * static_cast<std::size_t>(n));
   float* __restrict low_z = scratch.slope_point_z.data();
-  float* __restrict top_z = low_z + n;
+  float* __restrict minus_top_z = low_z + n;
   const float* lowest_z = z;
   if (!prm.classify_out_of_range) {
     for (std::uint32_t k = 0; k < n; ++k) low_z[k] = heights[k] == heights[k] ? z[k] : kNone;
     lowest_z = low_z;
   }
-  // As bit operations: a select on the label became a branch, mispredicted half the time.
+  // As bit operations: a select on the label became a branch, mispredicted half the time. Minus
+  // the highest (the sign bit flipped: negation is exact), as the cells hold it.
   std::uint32_t none_bits, below_bits;
   std::memcpy(&none_bits, &kNone, sizeof none_bits);
   const float below = -kNone;
   std::memcpy(&below_bits, &below, sizeof below_bits);
+  constexpr std::uint32_t kSign = 0x80000000u;
   for (std::uint32_t k = 0; k < n; ++k) {
     const std::uint32_t ground = 0u - static_cast<std::uint32_t>(point_label[k] & 1);  // all ones
     const std::uint32_t classified = 0u - static_cast<std::uint32_t>(heights[k] == heights[k]);
     std::uint32_t bits;
     std::memcpy(&bits, z + k, sizeof bits);
     bits = (((bits & ~ground) | (none_bits & ground)) & classified) | (below_bits & ~classified);
-    std::memcpy(top_z + k, &bits, sizeof bits);
+    bits ^= kSign;
+    std::memcpy(minus_top_z + k, &bits, sizeof bits);
   }
   auto add_point = [&](std::uint32_t k) {
-    const std::uint32_t cell = local[k];
-    low[cell] = std::min(low[cell], lowest_z[k]);
-    top[cell] = std::max(top[cell], top_z[k]);
+    lower_pair(low_top + 2 * static_cast<std::size_t>(local[k]), lowest_z[k], minus_top_z[k]);
   };
   // Neighbouring points often share a cell: the area's quarters in turn, so that an update does
   // not wait on the store of the one before (as in label_area()).
@@ -152,7 +174,7 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   std::uint8_t* filled_bits = scratch.cell_bits.data();
   std::uint8_t* followable_bits = filled_bits + bytes + 8;
   std::uint8_t* ground_bits = followable_bits + bytes + 8;
-  cell_bits(low, top, size, threshold, filled_bits, followable_bits, ground_bits);
+  cell_bits(low_top, size, threshold, filled_bits, followable_bits, ground_bits);
   const float rise_per_metre = ctx.rise_per_metre;
   constexpr std::uint32_t kLookAhead = 5;  // cells
   bool followed_any = false;
@@ -195,7 +217,8 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
     if (row < 0) return;
     const std::size_t cell = first_cell + static_cast<std::uint32_t>(row);
     const float range = range_of(static_cast<std::uint32_t>(row));
-    front = top[cell] == kNone ? SlopeFront{range, low[cell], range, low[cell]} : SlopeFront{};
+    front =
+        top_of(cell) == kNone ? SlopeFront{range, low_of(cell), range, low_of(cell)} : SlopeFront{};
   };
   // The owned bins' fronts as if nothing were followed; the walks below redo theirs, and use
   // the last row with returns found here.
@@ -225,8 +248,8 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
     const std::uint32_t bin = azimuth_min + column;
     const std::size_t first_cell = static_cast<std::size_t>(column) * rows;
     cell = first_cell + rows;  // the next bin
-    const float* column_low = low + first_cell;
-    const float* column_top = top + first_cell;
+    auto column_low = [&](std::uint32_t row) { return low_of(first_cell + row); };
+    auto column_top = [&](std::uint32_t row) { return top_of(first_cell + row); };
     float* column_limit = limit + first_cell;
     const auto first_followable = static_cast<std::uint32_t>(first - first_cell);
     const auto last_followable =
@@ -248,9 +271,9 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
     SetRows filled_rows(filled_bits, first_cell, start + 1, rows);
     for (std::uint32_t row = start, ahead; row <= last_followable; row = ahead) {
       ahead = filled_rows.next();
-      const float cell_z = column_low[row];
+      const float cell_z = column_low(row);
       const float range = range_of(row);
-      if (column_top[row] == kNone) {  // labelled ground
+      if (column_top(row) == kNone) {  // labelled ground
         front = {range, cell_z, range, cell_z};
         continue;
       }
@@ -266,12 +289,12 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
           std::fabs(cell_z - front.z_m) <= step && std::fabs(cell_z - front.anchor_z_m) <= climb;
       // Returns spread over more than the threshold in height: a surface rising from the cell (a
       // wall, a car side) or one over it (a car body); either way not a slope to follow.
-      const bool stacked = column_top[row] - cell_z > threshold;
+      const bool stacked = column_top(row) - cell_z > threshold;
       // The foot of a surface rising steeply from the cell (a car's sill, a wall's plinth) is not
       // ground either: the next cell out along the bin would climb too fast.
       const bool climbs =
           ahead <= row + kLookAhead && ahead < rows &&
-          column_low[ahead] - cell_z >
+          column_low(ahead) - cell_z >
               rise_per_metre * static_cast<float>(ahead - row) * columns.radial_m + threshold;
       if (continues && !stacked && !climbs) {
         if (!followed_any) std::fill(limit, limit + size, -kNone), followed_any = true;

@@ -45,9 +45,9 @@ struct AreaScratch {
   std::vector<std::uint32_t> point_cell;  ///< per point of the area: its cell in the area's grid
   std::vector<float> point_floor;         ///< per point of the area: its column's floor (m)
   std::vector<std::uint8_t> point_label;  ///< per point of the area: its label
-  std::vector<float> cell_low;            ///< slope following: lowest z per cell of the area (m)
-  std::vector<float> cell_top;    ///< slope following: highest z per cell (m), +inf: plane ground
-  std::vector<float> cell_limit;  ///< slope following: highest z followed per cell (m)
+  std::vector<float> cell_low_top;   ///< slope following: per cell of the area, its lowest z and
+                                     ///< minus its highest (m; -inf: plane ground), side by side
+  std::vector<float> cell_limit;     ///< slope following: highest z followed per cell (m)
   std::vector<float> slope_point_z;  ///< slope following: per point, its z for each statistic (m)
   std::vector<std::int32_t> bin_last_filled;  ///< slope following: per bin of the area, its last
                                               ///< row with returns (-1: none)

@@ -226,7 +226,10 @@ TEST(Kernels, CellBitsAvx2GivesThePortableBits) {
     for (const bool avx2 : {true, false}) {
       if (detail::use_avx2_kernels(avx2) != avx2) continue;  // no AVX2 here
       std::vector<std::uint8_t> bits(3 * bytes, 0);
-      detail::cell_bits(low.data(), top.data(), n, threshold, bits.data(), bits.data() + bytes,
+      // As slope following lays the cells out: lowest z and minus highest z side by side.
+      std::vector<float> low_top(2 * n);
+      for (std::size_t c = 0; c < n; ++c) low_top[2 * c] = low[c], low_top[2 * c + 1] = -top[c];
+      detail::cell_bits(low_top.data(), n, threshold, bits.data(), bits.data() + bytes,
                         bits.data() + 2 * bytes);
       // Bytes wholly past the last cell are not written.
       const std::size_t written = (n + 7) / 8;

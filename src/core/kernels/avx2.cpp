@@ -127,15 +127,27 @@ __attribute__((target("avx2,popcnt"))) std::size_t screen_candidates_avx2(const 
   return screen_candidates_portable(screen, area, k, kept, out);
 }
 
-__attribute__((target("avx2"))) void cell_bits_avx2(const float* low, const float* top,
-                                                    std::size_t size, float threshold,
-                                                    std::uint8_t* filled, std::uint8_t* followable,
+// Cells 0 1 4 5 | 2 3 6 7 (a shuffle's order, per 128-bit lane) put back in order 0-7.
+__attribute__((target("avx2"))) static inline __m256 cells_in_order(__m256 v) {
+  return _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(v), _MM_SHUFFLE(3, 1, 2, 0)));
+}
+
+// Eight cells at a time: their 16 floats deinterleaved into the lowest and minus the highest z
+// (the pairs' even and odd lanes, put back in cell order by a 64-bit lane permutation).
+__attribute__((target("avx2"))) void cell_bits_avx2(const float* low_top, std::size_t size,
+                                                    float threshold, std::uint8_t* filled,
+                                                    std::uint8_t* followable,
                                                     std::uint8_t* ground) {
   const __m256 none = _mm256_set1_ps(std::numeric_limits<float>::infinity());
   const __m256 limit = _mm256_set1_ps(threshold);
+  const __m256 sign = _mm256_set1_ps(-0.f);
   std::size_t c = 0;
   for (; c + 8 <= size; c += 8) {
-    const __m256 lowest = _mm256_loadu_ps(low + c), highest = _mm256_loadu_ps(top + c);
+    const __m256 first = _mm256_loadu_ps(low_top + 2 * c);
+    const __m256 second = _mm256_loadu_ps(low_top + 2 * c + 8);
+    const __m256 lowest = cells_in_order(_mm256_shuffle_ps(first, second, _MM_SHUFFLE(2, 0, 2, 0)));
+    const __m256 highest = _mm256_xor_ps(
+        cells_in_order(_mm256_shuffle_ps(first, second, _MM_SHUFFLE(3, 1, 3, 1))), sign);
     const __m256 returns = _mm256_cmp_ps(lowest, none, _CMP_NEQ_OQ);
     const __m256 flat = _mm256_cmp_ps(_mm256_sub_ps(highest, lowest), limit, _CMP_LE_OQ);
     filled[c / 8] = static_cast<std::uint8_t>(_mm256_movemask_ps(returns));
@@ -143,7 +155,7 @@ __attribute__((target("avx2"))) void cell_bits_avx2(const float* low, const floa
     ground[c / 8] =
         static_cast<std::uint8_t>(_mm256_movemask_ps(_mm256_cmp_ps(highest, none, _CMP_EQ_OQ)));
   }
-  cell_bits_portable(low, top, c, size, threshold, filled, followable, ground);
+  cell_bits_portable(low_top, c, size, threshold, filled, followable, ground);
 }
 
 // The non-zero labels, 32 at a time.

@@ -133,21 +133,21 @@ inline std::size_t keep_at_most(const float* values, std::size_t size, float bou
 // ---- Slope following's cells (step 5, slope_following.cpp) ----
 
 /// Slope following's cells as bits (bit c of byte c / 8, from the lowest), from cell `first` (a
-/// multiple of 8) on, the bytes written whole: `filled`, cells with returns (lowest z `low`
-/// finite); `followable`, those whose highest z `top` lies within `threshold` (m) of the lowest;
-/// `ground`, cells labelled ground (`top` +infinity).
-void cell_bits_portable(const float* low, const float* top, std::size_t first, std::size_t size,
-                        float threshold, std::uint8_t* filled, std::uint8_t* followable,
-                        std::uint8_t* ground);
-void cell_bits_avx2(const float* low, const float* top, std::size_t size, float threshold,
-                    std::uint8_t* filled, std::uint8_t* followable, std::uint8_t* ground);
-inline void cell_bits(const float* low, const float* top, std::size_t size, float threshold,
-                      std::uint8_t* filled, std::uint8_t* followable, std::uint8_t* ground) {
+/// multiple of 8) on, the bytes written whole. Cell c's lowest z is low_top[2 c], minus its
+/// highest z low_top[2 c + 1] (m): `filled`, cells with returns (lowest z finite); `followable`,
+/// those whose highest z lies within `threshold` (m) of the lowest; `ground`, cells labelled
+/// ground (highest z +infinity).
+void cell_bits_portable(const float* low_top, std::size_t first, std::size_t size, float threshold,
+                        std::uint8_t* filled, std::uint8_t* followable, std::uint8_t* ground);
+void cell_bits_avx2(const float* low_top, std::size_t size, float threshold, std::uint8_t* filled,
+                    std::uint8_t* followable, std::uint8_t* ground);
+inline void cell_bits(const float* low_top, std::size_t size, float threshold, std::uint8_t* filled,
+                      std::uint8_t* followable, std::uint8_t* ground) {
 #if PLANE_GROUND_HAVE_AVX2_PATHS
   if (avx2_kernels_enabled())
-    return cell_bits_avx2(low, top, size, threshold, filled, followable, ground);
+    return cell_bits_avx2(low_top, size, threshold, filled, followable, ground);
 #endif
-  cell_bits_portable(low, top, 0, size, threshold, filled, followable, ground);
+  cell_bits_portable(low_top, 0, size, threshold, filled, followable, ground);
 }
 
 // ---- Labels' count and index lists (the diagnosis; the filters' output, labels.cpp) ----

@@ -39,17 +39,17 @@ std::size_t screen_candidates_portable(const Screen& screen, const PointColumns&
 
 // As bits, a bin's rows are found with a few word operations rather than a
 // branch per row, most of them mispredicted; and the AVX2 kernel takes 8 cells per comparison.
-void cell_bits_portable(const float* low, const float* top, std::size_t first, std::size_t size,
-                        float threshold, std::uint8_t* filled, std::uint8_t* followable,
-                        std::uint8_t* ground) {
+void cell_bits_portable(const float* low_top, std::size_t first, std::size_t size, float threshold,
+                        std::uint8_t* filled, std::uint8_t* followable, std::uint8_t* ground) {
   constexpr float kNone = std::numeric_limits<float>::infinity();
   for (std::size_t byte = first / 8; byte * 8 < size; ++byte) {
     unsigned has_returns = 0, could_follow = 0, labelled = 0;
     for (std::size_t c = byte * 8; c < std::min(size, byte * 8 + 8); ++c) {
-      const bool returns = low[c] != kNone;
+      const float low = low_top[2 * c], top = -low_top[2 * c + 1];
+      const bool returns = low != kNone;
       has_returns |= static_cast<unsigned>(returns) << (c % 8);
-      could_follow |= static_cast<unsigned>(returns & (top[c] - low[c] <= threshold)) << (c % 8);
-      labelled |= static_cast<unsigned>(top[c] == kNone) << (c % 8);
+      could_follow |= static_cast<unsigned>(returns & (top - low <= threshold)) << (c % 8);
+      labelled |= static_cast<unsigned>(top == kNone) << (c % 8);
     }
     filled[byte] = static_cast<std::uint8_t>(has_returns);
     followable[byte] = static_cast<std::uint8_t>(could_follow);
