@@ -38,8 +38,10 @@ std::uint64_t bits_at(const std::uint8_t* bits, std::size_t offset, std::uint32_
   std::uint64_t word;
   std::memcpy(&word, bits + offset / 8, sizeof word);
   const auto shift = static_cast<std::uint32_t>(offset % 8);
-  word >>= shift;
-  if (count + shift > 64) word |= static_cast<std::uint64_t>(bits[offset / 8 + 8]) << (64 - shift);
+  // The ninth byte's bits go above the word's 64 - shift: shifted in two steps, so that with no
+  // shift they all leave it. Without a branch: whether it is needed varies bin by bin.
+  const std::uint64_t ninth = bits[offset / 8 + 8];
+  word = (word >> shift) | ((ninth << 1) << (63 - shift));
   return count == 64 ? word : word & ((std::uint64_t{1} << count) - 1);
 }
 
