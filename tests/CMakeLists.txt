@@ -140,3 +140,18 @@ endif()
 if(PLANE_GROUND_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# bench/compare_builds.py end to end: one benchmark binary on both sides, two short rounds; the
+# report must carry the benchmark's row (times and ratios). No speed is asserted.
+if(PLANE_GROUND_BUILD_BENCHMARKS)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME bench_compare_builds
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/compare_builds.py
+                     $<TARGET_FILE:plane_ground_bench> $<TARGET_FILE:plane_ground_bench>
+                     --filter planefit_filter/sim_30k/threads:1 --rounds 2 --repetitions 1
+                     --min-time 0.05)
+    set_tests_properties(bench_compare_builds PROPERTIES PASS_REGULAR_EXPRESSION
+      "planefit_filter/sim_30k/threads:1/real_time +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+")
+  endif()
+endif()
