@@ -13,7 +13,7 @@ sensor_pose:  # the sensor's pose in the cloud's frame, p_cloud = R p_sensor + t
   pitch_deg: 0.0  # deg: rotation about the cloud frame's y axis
   yaw_deg: 0.0  # deg: rotation about the cloud frame's z axis; R = Rz(yaw) Ry(pitch) Rx(roll)
 mount_estimation: estimate  # estimate (the scan's ground height and tilt win where they contradict sensor_height_m and the pose) or fixed (those are taken as true; the estimate only warns)
-mount_height_tolerance_m: 0.5  # m: an estimated ground height further than this from sensor_height_m contradicts it
+mount_height_tolerance_m: 0.7  # m: an estimated ground height further than this from sensor_height_m contradicts it
 mount_level_tilt_deg: 3.0  # deg: an estimated ground tilt beyond this is levelled (points rotated about the sensor)
 layout:  # area division (step 1)
   min_range_m: 2.7  # m: inner edge of the first zone; nearer points are the ego vehicle or use the first ring's plane

@@ -89,10 +89,12 @@ std::vector<SensorPreset> build_presets() {
   // 92.03 with the 1 s mean spacing, 0.32; 97.73 to 97.84 from 1.3 to 2.5).
   mid360.params.beam_spacing_deg = 1.0f;
   // Its ground height under the sensor is extrapolated from 14 m out and more, and is as much as
-  // 0.5 m off on rolling ground (simulated hills: 2.18 m for 1.70, which then replaced the
-  // configured height: F1 59.10; 75.62 trusting it). A configured height within 0.5 m of the
-  // estimate is kept; a grosser one (a wrong frame or preset) is still replaced.
-  mid360.params.mount_height_tolerance_m = 0.5f;
+  // 0.6 m off where the ground rolls or drops beside the road, the configured height being right
+  // (simulated hills: 2.18 m for 1.70, which then replaced it: F1 59.10; 75.62 keeping it; over
+  // seeds 1-4, 7, 11, 21, 31, 41 and 51, 440 frames: hills and ditch up to 0.60 m off, curbs
+  // 0.30). A configured height within 0.7 m of the estimate is kept; a grosser one (a wrong frame
+  // or preset: 0.8 m high, 1.0 m low) is still replaced.
+  mid360.params.mount_height_tolerance_m = 0.7f;
   presets.push_back(mid360);
   return presets;
 }

@@ -245,13 +245,14 @@ TEST(SensorPresets, EachPresetSegmentsItsSimulatedSensorAboveItsFloor) {
   EXPECT_EQ(checked, sensor_presets().size() * 10) << "a preset x scenario pair without a floor";
 }
 
-// The Mid-360's preset keeps a configured height within 0.5 m of its estimate (its estimate is
-// extrapolated from 14 m out: 0.48 m off on hills, and it replaced the configured height there),
+// The Mid-360's preset keeps a configured height within 0.7 m of its estimate (its estimate is
+// extrapolated from 14 m out: up to 0.60 m off on hills and beside a ditch, and it replaced the
+// configured height there),
 // but a grossly wrong one (0.8 m high, 1.0 m low: a wrong frame or preset) is still replaced by the
 // scan's, and the scan still segments. Measured on urban_flat: estimate 1.59 m for 1.70.
 TEST(SensorPresets, Mid360PresetStillReplacesAGrosslyWrongHeight) {
   const SensorPreset& preset = sensor_preset("mid360");
-  EXPECT_FLOAT_EQ(preset.params.mount_height_tolerance_m, 0.5f);
+  EXPECT_FLOAT_EQ(preset.params.mount_height_tolerance_m, 0.7f);
   sim::Scenario scenario = sim::scenario("urban_flat");
   scenario.sensor = sim::sensor_model("mid360");
   scenario.mount.height_m = preset.params.sensor_height_m;
@@ -358,6 +359,45 @@ TEST(SensorPresets, TiltedMid360KeepsTheSmallerSamplesGroundWhereTheLargerMisses
     EXPECT_NEAR(d.estimated_tilt_deg, 5.0, 1.0);
     EXPECT_TRUE(d.levelled);
     EXPECT_GE(r.f1_percent, 90.0);
+  }
+}
+
+// The Mid-360's height estimate, extrapolated from 14 m out, came out 0.53-0.60 m off the right
+// configured height on unseen seeds, beside the ditch (a plane through its floor and part of the
+// road) and on hills, and replaced it under the preset's former 0.5 m tolerance: these frames' F1
+// 41.65, 63.56 and 45.72 then. With 0.7 the configured height is kept: 86.64, 99.50, 69.61.
+TEST(SensorPresets, Mid360KeepsItsHeightWhereItsEstimateIsLessThan07mOff) {
+  struct Frame {
+    const char* scenario;
+    float frame_time_s;
+    std::uint64_t seed_base;
+    int frame;
+    double floor;
+  };
+  const PlaneFitParams& params = sensor_preset("mid360").params;
+  PlaneFitParams before = params;
+  before.mount_height_tolerance_m = 0.5f;
+  for (const Frame& f : {Frame{"ditch", 0.1f, 31, 2, 85.0}, Frame{"ditch", 1.f, 31, 0, 99.0},
+                         Frame{"hills", 0.1f, 41, 1, 68.0}}) {
+    const sim::Scan scan =
+        dataset_frame("mid360", f.scenario, f.frame_time_s, f.seed_base, f.frame);
+    const Segmented r = segment_and_score(params, scan);
+    const Segmented old = segment_and_score(before, scan);
+    const ScanDiagnosis& d = r.diagnosis;
+    std::printf(
+        "%s %.1f s, seed %llu frame %d: estimated %.2f m, used %.2f m, F1 %.2f (before: "
+        "used %.2f m, F1 %.2f)\n",
+        f.scenario, f.frame_time_s, static_cast<unsigned long long>(f.seed_base), f.frame,
+        d.estimated_height_m, d.used_height_m, r.f1_percent, old.diagnosis.used_height_m,
+        old.f1_percent);
+    EXPECT_TRUE(old.diagnosis.height_overridden);  // the case the tolerance is for
+    SCOPED_TRACE(::testing::Message() << f.scenario << " " << f.frame_time_s << " s, seed "
+                                      << f.seed_base << " frame " << f.frame);
+    ASSERT_TRUE(d.estimate_found);
+    EXPECT_GT(std::fabs(d.estimated_height_m - params.sensor_height_m), 0.5f);  // the case
+    EXPECT_FALSE(d.height_overridden);
+    EXPECT_FLOAT_EQ(d.used_height_m, params.sensor_height_m);
+    EXPECT_GE(r.f1_percent, f.floor);
   }
 }
 
