@@ -123,7 +123,7 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   // Per cell, all floats (a byte store may alias anything and keeps the loops below scalar), as
   // pairs side by side: its lowest z (empty: +infinity), and minus its highest z, minus +infinity
   // when its area's plane labelled any of its points ground (empty: +infinity), so that one
-  // 8-byte minimum updates both (CellPairs); then the highest z of a point made ground by
+  // 8-byte minimum updates both (lower_pair()); then the highest z of a point made ground by
   // following (none: -infinity; filled only once a cell is followed).
   float* __restrict low_top = scratch.cell_low_top.data();
   float* __restrict limit = scratch.cell_limit.data();

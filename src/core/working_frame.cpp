@@ -57,7 +57,6 @@ MountEstimate sample_and_estimate_mount(const PointView& points, const EntryMap&
   const MountEstimate estimate = estimate_from_sample(1, nullptr);
   const bool weak =
       kWeakGroundShare * estimate.best_score < static_cast<std::int64_t>(ws.mount_sample_size);
-  // The same sample again if the scan has no more points.
   // The larger sample scores the smaller one's plane too (estimate_mount()'s `earlier`) when it is
   // one of the lowest points': those are tried only when no other plane scores enough, so the
   // larger sample, whose own hypotheses may score enough, can miss it. Its own level planes and
@@ -65,6 +64,7 @@ MountEstimate sample_and_estimate_mount(const PointView& points, const EntryMap&
   // under the sensor for 1.70, tilted 2.5 degrees: carried, it outscored the floor whose
   // lower-terrain test finds the road; the Mid-360's 1 s ditch, seed 21, F1 99.50 to 87.48).
   const MountEstimate* earlier = estimate.from_lowest_points ? &estimate : nullptr;
+  // The same sample again if the scan has no more points.
   return weak || estimate.configured_close ? estimate_from_sample(4, earlier) : estimate;
 }
 

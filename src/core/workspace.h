@@ -43,7 +43,8 @@ struct AreaScratch {
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
   std::vector<float> window_floor;  ///< column_floor's least over each cell's azimuth window (m)
   std::vector<std::uint32_t> point_cell;  ///< per point of the area: its cell in the area's grid
-  std::vector<float> point_floor;         ///< per point of the area: its column's floor (m)
+  std::vector<float> point_floor;         ///< per point of the area: its floor candidate, then
+                                          ///< its column's floor (m; label_area())
   std::vector<std::uint8_t> point_label;  ///< per point of the area: its label
   std::vector<float> cell_low_top;   ///< slope following: per cell of the area, its lowest z and
                                      ///< minus its highest (m; -inf: plane ground), side by side

@@ -315,6 +315,11 @@ Segmented segment_and_score(const PlaneFitParams& params, const sim::Scan& scan)
 // lower terrain's test) replaced it, and no ground was found: F1 6.31, 5.20 and 7.47 on these
 // frames (as --simulate-dataset --seed S writes them: seed S + frame, the pattern from frame x
 // frame time); 95.61, 95.23 and 98.23 since (with the larger sample below).
+// And the redone estimate (2048 points) scores the 512 points' plane too: its random triples may
+// miss a ground that is a small share of the sample, and a worse plane found among them won. The
+// 1 s frames 1 of seeds 31 and 41: the lowest points' plane of the 512 (1.61 m under the sensor for
+// 1.70) lost to one 1.22 m under it, tilted 2.4 degrees for 5, through none of the 2048 points'
+// triples on the ground: F1 about 6 (500 of 7,800 ground points found); 98.09 and 98.17 since.
 TEST(SensorPresets, TiltedMid360FindsItsGroundOnFramesItMissedBefore) {
   struct Frame {
     float frame_time_s;
@@ -322,7 +327,8 @@ TEST(SensorPresets, TiltedMid360FindsItsGroundOnFramesItMissedBefore) {
     int frame;
   };
   const PlaneFitParams& params = sensor_preset("mid360").params;
-  for (const Frame& f : {Frame{0.1f, 7, 4}, Frame{0.1f, 11, 4}, Frame{1.f, 7, 0}}) {
+  for (const Frame& f : {Frame{0.1f, 7, 4}, Frame{0.1f, 11, 4}, Frame{1.f, 7, 0}, Frame{1.f, 31, 1},
+                         Frame{1.f, 41, 1}}) {
     const Segmented r = segment_and_score(
         params, dataset_frame("mid360", "tilted_5deg", f.frame_time_s, f.seed_base, f.frame));
     const ScanDiagnosis& d = r.diagnosis;
@@ -334,29 +340,6 @@ TEST(SensorPresets, TiltedMid360FindsItsGroundOnFramesItMissedBefore) {
     ASSERT_TRUE(d.estimate_found);
     EXPECT_NEAR(d.estimated_height_m, params.sensor_height_m, 0.3);
     EXPECT_NEAR(d.estimated_tilt_deg, 5.0, 1.0);  // acos(cos 4 cos 3) = 5.0
-    EXPECT_TRUE(d.levelled);
-    EXPECT_GE(r.f1_percent, 90.0);
-  }
-}
-
-// The redone estimate (2048 points) scores the 512 points' plane too: its random triples may miss a
-// ground that is a small share of the sample, and a worse plane found among them won. The tilted
-// Mid-360's 1 s frames, seeds 31 and 41, frame 1: the lowest points' plane of the 512 (1.61 m
-// under the sensor for 1.70) lost to one 1.22 m under it, tilted 2.4 degrees for 5, through none
-// of the 2048 points' triples on the ground: F1 about 6 (500 of 7,800 ground points found).
-TEST(SensorPresets, TiltedMid360KeepsTheSmallerSamplesGroundWhereTheLargerMissesIt) {
-  const PlaneFitParams& params = sensor_preset("mid360").params;
-  for (const std::uint64_t seed_base : {31u, 41u}) {
-    const Segmented r = segment_and_score(
-        params, dataset_frame("mid360", "tilted_5deg", 1.f, seed_base, /*frame=*/1));
-    const ScanDiagnosis& d = r.diagnosis;
-    std::printf("seed %llu frame 1: estimated %.2f m, tilt %.1f deg, F1 %.2f\n",
-                static_cast<unsigned long long>(seed_base), d.estimated_height_m,
-                d.estimated_tilt_deg, r.f1_percent);
-    SCOPED_TRACE(::testing::Message() << "seed " << seed_base);
-    ASSERT_TRUE(d.estimate_found);
-    EXPECT_NEAR(d.estimated_height_m, params.sensor_height_m, 0.3);
-    EXPECT_NEAR(d.estimated_tilt_deg, 5.0, 1.0);
     EXPECT_TRUE(d.levelled);
     EXPECT_GE(r.f1_percent, 90.0);
   }
