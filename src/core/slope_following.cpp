@@ -45,19 +45,17 @@ std::uint64_t bits_at(const std::uint8_t* bits, std::size_t offset, std::uint32_
   return count == 64 ? word : word & ((std::uint64_t{1} << count) - 1);
 }
 
-// pair[0] = std::min(pair[0], first), pair[1] = std::min(pair[1], second), as one 8-byte
+// pair[0] = std::min(pair[0], other[0]), pair[1] = std::min(pair[1], other[1]), as one 8-byte
 // minimum where the CPU has one (min_ps(b, a) picks as std::min(a, b) does: b only where b < a).
-inline void lower_pair(float* pair, float first, float second) {
+inline void lower_pair(float* pair, const float* other) {
 #if defined(__SSE2__)
-  std::uint64_t bits;
-  std::memcpy(&bits, pair, sizeof bits);
-  const __m128 held = _mm_castsi128_ps(_mm_cvtsi64_si128(static_cast<long long>(bits)));
-  const __m128 lowest = _mm_min_ps(_mm_unpacklo_ps(_mm_set_ss(first), _mm_set_ss(second)), held);
-  bits = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_castps_si128(lowest)));
-  std::memcpy(pair, &bits, sizeof bits);
+  // loadl/storel_epi64 take __m128i pointers, which may alias anything.
+  const __m128 held = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(pair)));
+  const __m128 mine = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(other)));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(pair), _mm_castps_si128(_mm_min_ps(mine, held)));
 #else
-  pair[0] = std::min(pair[0], first);
-  pair[1] = std::min(pair[1], second);
+  pair[0] = std::min(pair[0], other[0]);
+  pair[1] = std::min(pair[1], other[1]);
 #endif
 }
 
@@ -132,19 +130,14 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   auto top_of = [&](std::size_t cell) { return -low_top[2 * cell + 1]; };
   const std::uint32_t* local = scratch.point_cell.data();
   const float* z = area.z;
-  // Each point's contribution first, as vector loops (selects the compiler would otherwise turn
-  // into branches in the scatter): its z for its cell's lowest and highest (+-infinity when not
-  // classified; +infinity for the highest when labelled ground). Every point is classified when
-  // classify_out_of_range is on (the default): then the lowest takes z itself.
+  // Each point's contribution first, as a vector loop (selects the compiler would otherwise turn
+  // into branches in the scatter), as pairs like the cells': its z for its cell's lowest
+  // (+infinity when not classified; every point is classified when classify_out_of_range is on,
+  // the default) and minus its z for the highest (-infinity when labelled ground, +infinity when
+  // not classified).
   if (scratch.slope_point_z.size() < 2 * static_cast<std::size_t>(n))
     scratch.slope_point_z.resize(2 * static_cast<std::size_t>(n));
-  float* __restrict low_z = scratch.slope_point_z.data();
-  float* __restrict minus_top_z = low_z + n;
-  const float* lowest_z = z;
-  if (!prm.classify_out_of_range) {
-    for (std::uint32_t k = 0; k < n; ++k) low_z[k] = heights[k] == heights[k] ? z[k] : kNone;
-    lowest_z = low_z;
-  }
+  float* __restrict point_pair = scratch.slope_point_z.data();
   // As bit operations: a select on the label became a branch, mispredicted half the time. Minus
   // the highest (the sign bit flipped: negation is exact), as the cells hold it.
   std::uint32_t none_bits, below_bits;
@@ -157,12 +150,15 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
     const std::uint32_t classified = 0u - static_cast<std::uint32_t>(heights[k] == heights[k]);
     std::uint32_t bits;
     std::memcpy(&bits, z + k, sizeof bits);
+    const std::uint32_t low_bits = (bits & classified) | (none_bits & ~classified);
     bits = (((bits & ~ground) | (none_bits & ground)) & classified) | (below_bits & ~classified);
     bits ^= kSign;
-    std::memcpy(minus_top_z + k, &bits, sizeof bits);
+    std::memcpy(point_pair + 2 * static_cast<std::size_t>(k), &low_bits, sizeof low_bits);
+    std::memcpy(point_pair + 2 * static_cast<std::size_t>(k) + 1, &bits, sizeof bits);
   }
   auto add_point = [&](std::uint32_t k) {
-    lower_pair(low_top + 2 * static_cast<std::size_t>(local[k]), lowest_z[k], minus_top_z[k]);
+    lower_pair(low_top + 2 * static_cast<std::size_t>(local[k]),
+               point_pair + 2 * static_cast<std::size_t>(k));
   };
   // Neighbouring points often share a cell: the area's quarters in turn, so that an update does
   // not wait on the store of the one before (as in label_area()).
