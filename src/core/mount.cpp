@@ -13,6 +13,7 @@
 #include <plane_ground/plane_fit_params.h>
 
 #include "fast_math.h"
+#include "kernels/cpu.h"
 #include "mount.h"
 #include "parallel.h"
 
@@ -183,12 +184,16 @@ Sides count_sides_where(const PointColumns& p, const Eigen::Vector3f& n, float d
   return {in_band, above, below};
 }
 
+// With AVX2 where the CPU has it: the hypotheses' scoring is most of the mount estimate's time,
+// and the counts are the same at any vector width (no FMA: each lane rounds as a scalar would).
+PLANE_GROUND_VECTOR_CLONES
 Sides count_sides(const PointColumns& p, const Eigen::Vector3f& n, float d, float band) {
   return count_sides_where(p, n, d, band, [](std::size_t) { return true; });
 }
 
 // As count_sides, with the points within `band` of a second plane (nb . p + db = 0) counted
 // neither above nor below the first. A vector loop.
+PLANE_GROUND_VECTOR_CLONES
 Sides count_sides_beside(const PointColumns& p, const Eigen::Vector3f& n, float d,
                          const Eigen::Vector3f& nb, float db, float band) {
   const float bx = nb.x(), by = nb.y(), bz = nb.z();
