@@ -314,9 +314,13 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   for (std::uint32_t bin = std::max(owned.first, azimuth_max + 1); bin < owned.second; ++bin)
     front_out[bin] = front_in[bin];
   if (!followed_any) return;
+  // In two loops, as in label_area(): each point's cell limit (loads only), then its label (a
+  // vector loop); in one they ran a point at a time.
+  float* __restrict point_limit = point_pair;  // the pairs are spent
+  for (std::uint32_t k = 0; k < n; ++k) point_limit[k] = limit[local[k]];
   for (std::uint32_t k = 0; k < n; ++k) {
     const bool classified = heights[k] == heights[k];
-    point_label[k] |= static_cast<std::uint8_t>(classified & (z[k] <= limit[local[k]]));
+    point_label[k] |= static_cast<std::uint8_t>(classified & (z[k] <= point_limit[k]));
   }
 }
 
