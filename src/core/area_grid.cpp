@@ -113,36 +113,51 @@ std::uint32_t AreaGrid::area_at(std::uint32_t ring_index, float azimuth) const {
   return ring.first_area + sector;
 }
 
+std::uint32_t* detail::AreaGroups::start_count(std::uint32_t area_count, std::uint32_t slices) {
+  cursors.assign(static_cast<std::size_t>(slices) * area_count, 0);
+  partial_counts.assign(static_cast<std::size_t>(slices) * kTables * (area_count + std::size_t{1}),
+                        0);
+  return partial_counts.data();
+}
+
+// Successive entries into successive tables, summed at the end: successive entries mostly share
+// an area, and one table's increments would each wait on the store of the one before.
+// Branch-free: an unpredictable branch per run (where an area's run ends) cost more than the
+// counting.
+void detail::AreaGroups::add_to_count(const std::uint32_t* area_ids, std::uint32_t n,
+                                      std::uint32_t area_count, std::uint32_t* tables) {
+  // Copies of the arguments only: the tables' stores could alias anything else, and every
+  // increment would reload it.
+  const std::uint32_t no_area_slot = area_count;
+  const std::size_t stride = static_cast<std::size_t>(area_count) + 1;
+  std::uint32_t e = 0;
+  for (; e + kTables <= n; e += kTables)
+    for (std::uint32_t t = 0; t < kTables; ++t)
+      ++tables[t * stride + std::min(area_ids[e + t], no_area_slot)];
+  for (; e < n; ++e) ++tables[std::min(area_ids[e], no_area_slot)];
+}
+
 void detail::AreaGroups::count(const std::uint32_t* area_ids, std::uint32_t n,
                                std::uint32_t area_count, std::uint32_t slices, int threads) {
-  cursors.assign(static_cast<std::size_t>(slices) * area_count, 0);
-  // Each slice counts into kTables tables of area_count + 1 (the last slot for kNoArea), successive
-  // entries into successive tables, then sums them: successive entries mostly share an area, and
-  // one table's increments would each wait on the store of the one before. Branch-free: an
-  // unpredictable branch per run (where an area's run ends) cost more than the counting.
-  constexpr std::uint32_t kTables = 8;
-  const std::size_t table_size = static_cast<std::size_t>(area_count) + 1;
-  partial_counts.assign(static_cast<std::size_t>(slices) * kTables * table_size, 0);
+  std::uint32_t* tables = start_count(area_count, slices);
+  const std::size_t slice_tables = kTables * (area_count + std::size_t{1});
   detail::parallel_for(slices, threads, [&](std::int64_t s) {
     const auto slice = static_cast<std::uint32_t>(s);
-    std::uint32_t* tables =
-        partial_counts.data() + static_cast<std::size_t>(slice) * kTables * table_size;
     const std::uint32_t begin = slice_begin(n, slice, slices),
                         end = slice_begin(n, slice + 1, slices);
-    // Copies, not the captured references: the tables' stores could alias those, and every
-    // increment would reload them.
-    const std::uint32_t* const ids = area_ids;
-    const std::uint32_t no_area_slot = area_count;
-    const std::size_t stride = table_size;
-    std::uint32_t e = begin;
-    for (; e + kTables <= end; e += kTables)
-      for (std::uint32_t t = 0; t < kTables; ++t)
-        ++tables[t * stride + std::min(ids[e + t], no_area_slot)];
-    for (; e < end; ++e) ++tables[std::min(ids[e], no_area_slot)];
+    add_to_count(area_ids + begin, end - begin, area_count, tables + slice * slice_tables);
+  });
+  finish_count(area_count, slices);
+}
+
+void detail::AreaGroups::finish_count(std::uint32_t area_count, std::uint32_t slices) {
+  const std::size_t table_size = static_cast<std::size_t>(area_count) + 1;
+  for (std::uint32_t slice = 0; slice < slices; ++slice) {
+    const std::uint32_t* tables = partial_counts.data() + slice * kTables * table_size;
     std::uint32_t* counts = cursors.data() + static_cast<std::size_t>(slice) * area_count;
     for (std::uint32_t t = 0; t < kTables; ++t)
-      for (std::uint32_t a = 0; a < no_area_slot; ++a) counts[a] += tables[t * stride + a];
-  });
+      for (std::uint32_t a = 0; a < area_count; ++a) counts[a] += tables[t * table_size + a];
+  }
   // Exclusive prefix sums, area by area and within an area slice by slice.
   offsets.resize(static_cast<std::size_t>(area_count) + 1);
   std::uint32_t total = 0;

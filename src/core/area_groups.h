@@ -36,6 +36,14 @@ struct AreaGroups {
   /// entries of an area follow those of the slices before it.
   void count(const std::uint32_t* area_ids, std::uint32_t n, std::uint32_t area_count,
              std::uint32_t slices, int threads);
+  /// count() in three parts, for a caller that counts the entries while it finds their areas (the
+  /// polar pass on one thread, while the ids are in cache): start_count() zeroes and returns the
+  /// tables of one slice, add_to_count() adds entries to them (in any order and in any number of
+  /// calls: the counts are integers), finish_count() turns them into count()'s result.
+  std::uint32_t* start_count(std::uint32_t area_count, std::uint32_t slices);
+  static void add_to_count(const std::uint32_t* area_ids, std::uint32_t n, std::uint32_t area_count,
+                           std::uint32_t* tables);
+  void finish_count(std::uint32_t area_count, std::uint32_t slices);
   /// The placement pass for one slice, after count(): place(entry, position) for each of its
   /// entries in an area, in entry order. Scans come beam by beam in azimuth order, so successive
   /// entries mostly share an area: the cursor of the current run stays in a register.
@@ -64,6 +72,8 @@ struct AreaGroups {
 
  private:
   static constexpr std::uint32_t kNoGroup = 0xFFFFFFFFu;  // AreaGrid::kNoArea
+  // Each slice counts into kTables tables of area_count + 1 (the last slot for kNoArea).
+  static constexpr std::uint32_t kTables = 8;
 };
 
 }  // namespace plane_ground::detail

@@ -24,7 +24,11 @@ void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t
   const std::uint32_t* area_ids = ws.area_ids.data();
   const auto n = static_cast<std::uint32_t>(ws.area_ids.size());
   const auto slices = static_cast<std::uint32_t>(std::max(1, threads));
-  groups.count(area_ids, n, area_count, slices, threads);
+  // On one thread assign_areas() counted the entries already.
+  if (threads <= 1)
+    groups.finish_count(area_count, 1);
+  else
+    groups.count(area_ids, n, area_count, slices, threads);
   const std::uint32_t total = groups.offsets[area_count];
   if (ws.area_column.size() < total) ws.area_column.resize(total);
   std::uint32_t* entries = groups.entries.data();

@@ -14,7 +14,8 @@ namespace plane_ground::detail {
 
 /// The entries grouped by area into ws.groups (a stable counting sort: ascending within an area),
 /// with their columns into ws.area_column and, with `copy_points`, their coordinates into
-/// ws.area_points, all in area order. The same order on any number of threads.
+/// ws.area_points, all in area order. The same order on any number of threads. After
+/// assign_areas() on the same number of threads (on one, it has counted the entries).
 void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t area_count,
                      bool copy_points, int threads, WorkspaceData& ws);
 

@@ -52,7 +52,7 @@ PLANE_GROUND_VECTOR_CLONES
 void polar_block(const PointView& points, const EntryMap& map, std::size_t first, std::size_t n,
                  const AreaGrid& grid, const RingTable& rings, const ColumnGrid& columns,
                  std::uint32_t* area_ids, std::uint32_t* column_of, std::size_t stride,
-                 std::uint32_t* histogram) {
+                 std::uint32_t* histogram, std::uint32_t* count_tables) {
   float x[kBlock], y[kBlock], z[kBlock];
   for (std::size_t i = 0; i < n; ++i) {
     const float* p = points.xyz(map.point(first + i));
@@ -73,6 +73,9 @@ void polar_block(const PointView& points, const EntryMap& map, std::size_t first
     column_of[i] = columns.cell(r, t);
   }
   lookup_areas(grid, rings, range, turns, finite, n, area_ids);
+  if (count_tables != nullptr)
+    AreaGroups::add_to_count(area_ids, static_cast<std::uint32_t>(n), grid.area_count(),
+                             count_tables);
   if (histogram == nullptr) return;
   // The sampled entries (non-finite ones as NaN, which no bin takes), then their elevations.
   float sampled_x[kBlock], sampled_y[kBlock], sampled_z[kBlock];
@@ -88,6 +91,11 @@ void polar_block(const PointView& points, const EntryMap& map, std::size_t first
 
 void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
                   const ColumnGrid& columns, bool with_histogram, int threads, WorkspaceData& ws) {
+  // On one thread the blocks count their areas too, while the ids are in cache (the sort's
+  // counting pass, AreaGroups::count(), then only sums the tables). On several, the blocks are
+  // not the sort's slices.
+  std::uint32_t* count_tables =
+      threads <= 1 ? ws.groups.start_count(grid.area_count(), 1) : nullptr;
   ws.area_ids.resize(map.entry_count);
   ws.column_of.resize(map.entry_count);
   const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
@@ -106,7 +114,7 @@ void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& 
     std::uint32_t* histogram =
         with_histogram ? ws.elevation_histogram.data() + row * kBins : nullptr;
     polar_block(points, map, first, n, grid, rings, columns, area_ids + first, column_of + first,
-                stride, histogram);
+                stride, histogram, count_tables);
   });
   for (std::size_t row = 1; with_histogram && row < rows; ++row)
     for (std::size_t bin = 0; bin < kBins; ++bin)

@@ -282,6 +282,34 @@ TEST(AreaGroups, CountingSortGroupsEveryEntryExactlyOnceInAscendingOrder) {
     EXPECT_EQ(seen[e], ids[e] == AreaGrid::kNoArea ? 0 : 1) << "entry " << e;
 }
 
+// The polar pass on one thread counts block by block (start_count(), add_to_count() per block,
+// finish_count()): the offsets and cursors must be count()'s, whatever the blocks' lengths, and
+// a count started again must not keep the last one's.
+TEST(AreaGroups, CountingInPiecesGivesCountsResult) {
+  test::Rng rng(11);
+  const std::uint32_t area_count = 23;
+  std::vector<std::uint32_t> ids(3001);
+  for (auto& id : ids)
+    id = rng.uniform() < 0.05 ? AreaGrid::kNoArea
+                              : static_cast<std::uint32_t>(rng.next() % area_count);
+  AreaGroups whole;
+  whole.count(ids.data(), static_cast<std::uint32_t>(ids.size()), area_count, 1, 1);
+  AreaGroups pieces;
+  for (int again = 0; again < 2; ++again) {
+    std::uint32_t* tables = pieces.start_count(area_count, 1);
+    for (std::uint32_t first = 0; first < ids.size();) {
+      const auto length = std::min<std::uint32_t>(1 + static_cast<std::uint32_t>(rng.next() % 300),
+                                                  static_cast<std::uint32_t>(ids.size()) - first);
+      AreaGroups::add_to_count(ids.data() + first, length, area_count, tables);
+      first += length;
+    }
+    pieces.finish_count(area_count, 1);
+    EXPECT_EQ(pieces.offsets, whole.offsets) << "count " << again;
+    EXPECT_EQ(pieces.cursors, whole.cursors) << "count " << again;
+    EXPECT_EQ(pieces.entries.size(), whole.entries.size()) << "count " << again;
+  }
+}
+
 TEST(AreaGroups, RebuildWithOtherIdsResetsTheGrouping) {
   AreaGroups groups;
   groups.build({2, 2, 0, 1, 2}, 3);
