@@ -126,8 +126,6 @@ std::uint32_t* detail::AreaGroups::start_count(std::uint32_t area_count, std::ui
 // counting.
 void detail::AreaGroups::add_to_count(const std::uint32_t* area_ids, std::uint32_t n,
                                       std::uint32_t area_count, std::uint32_t* tables) {
-  // Copies of the arguments only: the tables' stores could alias anything else, and every
-  // increment would reload it.
   const std::uint32_t no_area_slot = area_count;
   const std::size_t stride = static_cast<std::size_t>(area_count) + 1;
   std::uint32_t e = 0;

@@ -19,14 +19,14 @@ namespace plane_ground::detail {
 // second core of these machines, and its lines would have to move from one core's cache to the
 // other's (docs/ARCHITECTURE.md, "Measured choices").
 void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t area_count,
-                     bool copy_points, int threads, WorkspaceData& ws) {
+                     bool counted, bool copy_points, int threads, WorkspaceData& ws) {
   AreaGroups& groups = ws.groups;
   const std::uint32_t* area_ids = ws.area_ids.data();
   const auto n = static_cast<std::uint32_t>(ws.area_ids.size());
-  const auto slices = static_cast<std::uint32_t>(std::max(1, threads));
-  // On one thread assign_areas() counted the entries already.
-  if (threads <= 1)
-    groups.finish_count(area_count, 1);
+  // Counted by assign_areas(), the entries are one slice.
+  const auto slices = counted ? 1u : static_cast<std::uint32_t>(std::max(1, threads));
+  if (counted)
+    groups.finish_count(area_count, slices);
   else
     groups.count(area_ids, n, area_count, slices, threads);
   const std::uint32_t total = groups.offsets[area_count];

@@ -15,9 +15,10 @@ namespace plane_ground::detail {
 /// The entries grouped by area into ws.groups (a stable counting sort: ascending within an area),
 /// with their columns into ws.area_column and, with `copy_points`, their coordinates into
 /// ws.area_points, all in area order. The same order on any number of threads. After
-/// assign_areas() on the same number of threads (on one, it has counted the entries).
+/// assign_areas(); `counted`: what it returned (the entries' areas counted into ws.groups, on one
+/// thread).
 void sort_into_areas(const PointView& points, const EntryMap& map, std::uint32_t area_count,
-                     bool copy_points, int threads, WorkspaceData& ws);
+                     bool counted, bool copy_points, int threads, WorkspaceData& ws);
 
 /// The points of area positions begin, begin + stride, ... (< end) gathered from the cloud into
 /// `out` (x, y, z columns, from `at` on). An area's entries ascend, so the reads run through the

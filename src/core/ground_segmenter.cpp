@@ -231,10 +231,11 @@ void segment_in_working_frame(const PointView& points, const EntryMap& map,
   Clock::time_point mark = Clock::now();
   // Step 1: each entry's area and column cell, then a counting sort by area.
   const ColumnGrid columns = ColumnGrid::make(params, grid.max_range_m());
-  detail::assign_areas(points, map, grid, columns, histogram_in_polar_pass, threads, ws);
+  const bool counted =
+      detail::assign_areas(points, map, grid, columns, histogram_in_polar_pass, threads, ws);
   step_ms.areas_ms = since(mark);
   const bool copy_points = threads <= 1;
-  detail::sort_into_areas(points, map, grid.area_count(), copy_points, threads, ws);
+  detail::sort_into_areas(points, map, grid.area_count(), counted, copy_points, threads, ws);
   step_ms.sort_ms = since(mark);
   result.non_finite_count = static_cast<std::uint32_t>(map.entry_count - ws.groups.entries.size());
   // The column check's gap (step 5) needs the beam spacing before the first area is labelled, and

@@ -89,7 +89,7 @@ void polar_block(const PointView& points, const EntryMap& map, std::size_t first
 
 }  // namespace
 
-void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
+bool assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
                   const ColumnGrid& columns, bool with_histogram, int threads, WorkspaceData& ws) {
   // On one thread the blocks count their areas too, while the ids are in cache (the sort's
   // counting pass, AreaGroups::count(), then only sums the tables). On several, the blocks are
@@ -119,6 +119,7 @@ void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& 
   for (std::size_t row = 1; with_histogram && row < rows; ++row)
     for (std::size_t bin = 0; bin < kBins; ++bin)
       ws.elevation_histogram[bin] += ws.elevation_histogram[row * kBins + bin];
+  return count_tables != nullptr;
 }
 
 }  // namespace plane_ground::detail

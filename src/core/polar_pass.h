@@ -74,8 +74,9 @@ void add_elevations(const float* x, const float* y, const float* z, std::size_t 
 /// Step 1 over every entry: ws.area_ids and ws.column_of; with `with_histogram`, the beam
 /// spacing's elevation histogram into ws.elevation_histogram too (one row per thread, summed in
 /// thread order: integers, exact). On one thread the entries' areas are counted into ws.groups
-/// as well (AreaGroups::start_count(), add_to_count()): sort_into_areas() finishes the count.
-void assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
+/// as well (AreaGroups::start_count(), add_to_count()). Returns whether they were: then
+/// sort_into_areas() only finishes the count.
+bool assign_areas(const PointView& points, const EntryMap& map, const AreaGrid& grid,
                   const ColumnGrid& columns, bool with_histogram, int threads, WorkspaceData& ws);
 
 }  // namespace plane_ground::detail

@@ -46,11 +46,10 @@ struct AreaScratch {
   std::vector<float> point_floor;         ///< per point of the area: its floor candidate, then
                                           ///< its column's floor (m; label_area())
   std::vector<std::uint8_t> point_label;  ///< per point of the area: its label
-  std::vector<float> cell_low_top;  ///< slope following: per cell of the area, its lowest z and
-                                    ///< minus its highest (m; -inf: plane ground), side by side
-  std::vector<float> cell_limit;    ///< slope following: highest z followed per cell (m)
-  std::vector<float>
-      slope_point_z;  ///< slope following: per point, its pair as the cells hold it (m)
+  std::vector<float> cell_low_top;   ///< slope following: per cell of the area, its lowest z and
+                                     ///< minus its highest (m; -inf: plane ground), side by side
+  std::vector<float> cell_limit;     ///< slope following: highest z followed per cell (m)
+  std::vector<float> slope_point_z;  ///< slope following: per point, its pair for its cell (m)
   std::vector<std::int32_t> bin_last_filled;  ///< slope following: per bin of the area, its last
                                               ///< row with returns (-1: none)
   std::vector<std::uint8_t> cell_bits;        ///< slope following: cells with returns, followable

@@ -245,13 +245,20 @@ TEST(AreaGrid, CustomLayoutMatchesReference) {
   }
 }
 
+// `n` area ids below `area_count`, a share `no_area` of them kNoArea.
+std::vector<std::uint32_t> random_area_ids(test::Rng& rng, std::size_t n, std::uint32_t area_count,
+                                           double no_area) {
+  std::vector<std::uint32_t> ids(n);
+  for (auto& id : ids)
+    id = rng.uniform() < no_area ? AreaGrid::kNoArea
+                                 : static_cast<std::uint32_t>(rng.next() % area_count);
+  return ids;
+}
+
 TEST(AreaGroups, CountingSortGroupsEveryEntryExactlyOnceInAscendingOrder) {
   test::Rng rng(5);
   const std::uint32_t area_count = 37;
-  std::vector<std::uint32_t> ids(5000);
-  for (auto& id : ids)
-    id = rng.uniform() < 0.1 ? AreaGrid::kNoArea
-                             : static_cast<std::uint32_t>(rng.next() % area_count);
+  std::vector<std::uint32_t> ids = random_area_ids(rng, 5000, area_count, 0.1);
   ids[0] = area_count - 1;  // the last area is not empty
   AreaGroups groups;
   groups.build(ids, area_count);
@@ -288,10 +295,7 @@ TEST(AreaGroups, CountingSortGroupsEveryEntryExactlyOnceInAscendingOrder) {
 TEST(AreaGroups, CountingInPiecesGivesCountsResult) {
   test::Rng rng(11);
   const std::uint32_t area_count = 23;
-  std::vector<std::uint32_t> ids(3001);
-  for (auto& id : ids)
-    id = rng.uniform() < 0.05 ? AreaGrid::kNoArea
-                              : static_cast<std::uint32_t>(rng.next() % area_count);
+  const std::vector<std::uint32_t> ids = random_area_ids(rng, 3001, area_count, 0.05);
   AreaGroups whole;
   whole.count(ids.data(), static_cast<std::uint32_t>(ids.size()), area_count, 1, 1);
   AreaGroups pieces;
