@@ -96,7 +96,9 @@ struct SegmentationResult {
   float beam_spacing_deg = 0.f;
   Eigen::Matrix3f working_rotation = Eigen::Matrix3f::Identity();
   Eigen::Vector3f working_translation = Eigen::Vector3f::Zero();  ///< metres
-  /// Entries whose coordinates were not finite (never ground).
+  /// Entries whose coordinates were not finite (never ground). A finite point so far out that it
+  /// overflows when turned or shifted into the working frame (coordinates of the order of 1e38 m,
+  /// near the float range's end) is never ground either, but is not counted here.
   std::uint32_t non_finite_count = 0;
   /// The scan's diagnosis: area counts, the mount estimate, ground fraction, warnings.
   ScanDiagnosis diagnosis;

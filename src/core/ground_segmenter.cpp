@@ -368,8 +368,10 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
   result.working_rotation = rotation;
   result.working_translation = shift;
   const bool transformed = d.levelled || !shift.isZero(0.f);
-  if (transformed)
-    detail::transform_entries(points, map, rotation, shift, threads, ws.frame_points);
+  const std::size_t non_finite_in_cloud =
+      transformed
+          ? detail::transform_entries(points, map, rotation, shift, threads, ws.frame_points)
+          : 0;
   result.step_ms.mount_ms = since(mark);
 
   // The beam spacing, from the elevations about the sensor. In the sensor frame the polar pass
@@ -421,6 +423,8 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
     segment_in_working_frame(working, EntryMap{IndexSpan{}, map.entry_count}, params,
                              d.used_height_m, histogram_in_polar_pass, beam_spacing, threads, ws,
                              result);
+    // The entries in no area there include any finite point that overflowed in the turn.
+    result.non_finite_count = static_cast<std::uint32_t>(non_finite_in_cloud);
   } else {
     segment_in_working_frame(points, map, params, d.used_height_m, histogram_in_polar_pass,
                              beam_spacing, threads, ws, result);

@@ -1,7 +1,9 @@
 #include "working_frame.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
 
 #include "fast_math.h"
 
@@ -120,9 +122,9 @@ float azimuth_return_spacing_deg(const PointColumns& sample, std::size_t sample_
   return row_deg > 0.0 ? static_cast<float>(square_degrees_per_return / row_deg) : 0.f;
 }
 
-void transform_entries(const PointView& points, const EntryMap& map,
-                       const Eigen::Matrix3f& rotation, const Eigen::Vector3f& shift, int threads,
-                       std::vector<float>& out) {
+std::size_t transform_entries(const PointView& points, const EntryMap& map,
+                              const Eigen::Matrix3f& rotation, const Eigen::Vector3f& shift,
+                              int threads, std::vector<float>& out) {
   if (out.size() < 3 * map.entry_count) out.resize(3 * map.entry_count);
   float* o = out.data();
   const float r00 = rotation(0, 0), r01 = rotation(0, 1), r02 = rotation(0, 2);
@@ -130,17 +132,25 @@ void transform_entries(const PointView& points, const EntryMap& map,
   const float r20 = rotation(2, 0), r21 = rotation(2, 1), r22 = rotation(2, 2);
   const float sx = shift.x(), sy = shift.y(), sz = shift.z();
   const auto blocks = static_cast<std::int64_t>((map.entry_count + kBlock - 1) / kBlock);
+  // An integer sum, in any order the same on any number of threads; one addition per block.
+  std::atomic<std::size_t> non_finite{0};
   detail::parallel_for(blocks, threads, [&](std::int64_t block) {
     const std::size_t first = static_cast<std::size_t>(block * kBlock);
     const std::size_t end = std::min<std::size_t>(first + kBlock, map.entry_count);
+    std::uint32_t count = 0;
     for (std::size_t e = first; e < end; ++e) {
       const float* p = points.xyz(map.point(e));
       const float x = p[0], y = p[1], z = p[2];
+      // |v| <= max finds NaN and infinity in one comparison per coordinate.
+      constexpr float kMax = std::numeric_limits<float>::max();
+      count += !((std::fabs(x) <= kMax) & (std::fabs(y) <= kMax) & (std::fabs(z) <= kMax));
       o[3 * e] = r00 * x + r01 * y + r02 * z + sx;
       o[3 * e + 1] = r10 * x + r11 * y + r12 * z + sy;
       o[3 * e + 2] = r20 * x + r21 * y + r22 * z + sz;
     }
+    non_finite.fetch_add(count, std::memory_order_relaxed);
   });
+  return non_finite.load();
 }
 
 }  // namespace plane_ground::detail

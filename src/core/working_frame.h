@@ -50,9 +50,11 @@ float azimuth_return_spacing_deg(const PointColumns& sample, std::size_t sample_
                                  float beam_spacing_deg);
 
 /// Every entry's point in the working frame (p_working = rotation p + shift), packed 3 floats per
-/// entry into `out`.
-void transform_entries(const PointView& points, const EntryMap& map,
-                       const Eigen::Matrix3f& rotation, const Eigen::Vector3f& shift, int threads,
-                       std::vector<float>& out);
+/// entry into `out`. Returns how many entries have a non-finite coordinate in the cloud: a finite
+/// point near the float range's end (about 3.4e38 m) may overflow in the working frame, and is
+/// then in no area like them, but is not one of them (SegmentationResult::non_finite_count).
+std::size_t transform_entries(const PointView& points, const EntryMap& map,
+                              const Eigen::Matrix3f& rotation, const Eigen::Vector3f& shift,
+                              int threads, std::vector<float>& out);
 
 }  // namespace plane_ground::detail

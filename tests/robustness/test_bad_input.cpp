@@ -315,6 +315,38 @@ TEST(BadInputCore, AllNaNCountedAsNonFinite) {
   EXPECT_EQ(g.non_finite_count, 100u);
 }
 
+// A cloud in a turned and shifted frame is segmented in the working frame (transform_entries()),
+// where a finite point near the float range's end overflows: it is in no area, never ground, and
+// still not counted as non-finite, which only the NaN is (fuzz_core found the miscount).
+TEST(BadInputCore, OverflowInTheWorkingFrameIsNotCountedAsNonFinite) {
+  plane_ground::test::Rng rng(41);
+  PlaneFitParams params;
+  params.sensor_pose.roll_deg = 30.f;
+  params.sensor_pose.z_m = 2.f;
+  const Eigen::Matrix3f rotation = params.sensor_pose.rotation();
+  const Eigen::Vector3f translation = params.sensor_pose.translation();
+  std::vector<float> xyz;
+  for (int i = 0; i < 4000; ++i) {
+    const double r = rng.uniform(3.0, 40.0), a = rng.uniform(0.0, 2.0 * M_PI);
+    const Eigen::Vector3f in_sensor(static_cast<float>(r * std::cos(a)),
+                                    static_cast<float>(r * std::sin(a)), -kSensorHeight);
+    const Eigen::Vector3f in_cloud = rotation * in_sensor + translation;
+    xyz.insert(xyz.end(), {in_cloud.x(), in_cloud.y(), in_cloud.z()});
+  }
+  const std::size_t first_extra = xyz.size() / 3;
+  const float big = 3e38f;  // finite; a 30-degree turn of (big, big) is not
+  xyz.insert(xyz.end(), {1.f, big, big, 1.f, -big, -big, kNaN, 1.f, 1.f});
+  const auto view = plane_ground::PointView::packed(xyz.data(), xyz.size() / 3);
+  const auto r = plane_ground::segment_ground(view, params);
+  ASSERT_FALSE(r.working_translation.isZero(0.f));  // the transformed path, where it overflows
+  EXPECT_EQ(r.non_finite_count, 1u);
+  EXPECT_EQ(r.diagnosis.finite_count, first_extra + 2);
+  for (std::size_t i = first_extra; i < first_extra + 3; ++i) EXPECT_EQ(r.ground[i], 0) << i;
+  std::size_t ground = 0;
+  for (std::size_t i = 0; i < first_extra; ++i) ground += r.ground[i];
+  EXPECT_GT(ground, 3800u);  // the plane is still found
+}
+
 // Flat ground at -h nearer than min_range / beyond max_range: no area has fitting points, so every
 // area borrows the horizontal prior; classify_out_of_range decides whether it is used.
 TEST(BadInputCore, EveryPointOutsideTheRange) {
