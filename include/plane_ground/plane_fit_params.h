@@ -127,7 +127,10 @@ struct PlaneFitParams {
   float max_depth_below_m = 0.2f;
   /// a ground candidate is not ground when the lowest non-ground return of its column (a thin polar
   /// cell) is less than column_gap_m above it: the foot of a wall, a tyre, a pole lies near the
-  /// ground plane too
+  /// ground plane too. On a sparse scan (a beam's returns two columns apart or more: a 0.1 s Livox
+  /// Mid-360 frame, a thinned scan) the column widens in azimuth, and the areas' fits (with
+  /// enable_fitting_point_screening) also leave out the feet it finds: points at their column's
+  /// lowest level with a return column_gap_m to column_cap_m over them
   bool enable_column_check = true;
   /// column width in azimuth (degrees)
   float column_azimuth_deg = 0.5f;

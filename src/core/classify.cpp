@@ -58,6 +58,58 @@ CellBox area_cells(const std::uint32_t* cells, std::uint32_t n, AreaScratch& scr
   return box;
 }
 
+// On a sparse scan (ctx.column_window_bins > 0) an area holds a few ground returns and, where a
+// wall or a car stands, its lowest returns: these lie within the distance threshold of the ground
+// but, fitted with it, tip the plane, which the areas beyond then borrow (a simulated Mid-360's
+// 0.1 s street: over half of its fits tilted 2 to 16 degrees, on level ground). The column check
+// cannot take them out of the fit, its heights being above the plane yet to be fitted; their
+// column can: a point is a foot when a column cell of its window holds it at its lowest level
+// (within column_gap_m of the cell's lowest return) and a return rising column_gap_m to
+// column_cap_m above it, the first return the cell holds that far over its lowest. A canopy higher
+// up, or no return above, leaves it a fitting point. Needs area_cells(); the area's other points
+// are copied into `out`, in order.
+std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& area,
+                                   const CellBox& box, AreaScratch& scratch,
+                                   CoordinateColumns& out) {
+  const PlaneFitParams& prm = ctx.params;
+  const float rise = prm.column_gap_m, reach = prm.column_cap_m;
+  const auto n = static_cast<std::uint32_t>(area.size);
+  const std::size_t size = box.size();
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  const std::uint32_t* local = scratch.point_cell.data();
+  const float* z = area.z;
+  if (scratch.cell_lowest.size() < size) scratch.cell_lowest.resize(size);
+  if (scratch.cell_next_up.size() < size) scratch.cell_next_up.resize(size);
+  float* lowest = scratch.cell_lowest.data();
+  float* next_up = scratch.cell_next_up.data();
+  std::fill(lowest, lowest + size, kNone);
+  std::fill(next_up, next_up + size, kNone);
+  for (std::uint32_t k = 0; k < n; ++k) lowest[local[k]] = std::min(lowest[local[k]], z[k]);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t cell = local[k];
+    if (z[k] >= lowest[cell] + rise) next_up[cell] = std::min(next_up[cell], z[k]);
+  }
+  const std::uint32_t window = std::min(ctx.column_window_bins, box.width - 1);
+  const std::uint32_t rows = box.rows;
+  out.resize(n);
+  std::uint32_t kept = 0;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t bin = local[k] / rows, row = local[k] % rows;
+    const std::uint32_t first = bin > window ? bin - window : 0;
+    const std::uint32_t last = std::min(box.width - 1, bin + window);
+    bool foot = false;
+    for (std::uint32_t other = first; other <= last; ++other) {
+      const std::size_t cell = static_cast<std::size_t>(other) * rows + row;
+      const float over = next_up[cell] - z[k];
+      foot |= (z[k] < lowest[cell] + rise) & (over >= rise) & (over < reach);
+    }
+    // Written whether kept or not: a branch-free compaction.
+    out.x[kept] = area.x[k], out.y[kept] = area.y[k], out.z[kept] = z[k];
+    kept += !foot;
+  }
+  return kept;
+}
+
 // Step 5 for one area, right after its fit and heights: a point is ground when it lies within the
 // distance threshold above the area's plane, not deeper below it than max_depth_below_m, and
 // (column check) not at the foot of a vertical structure: a wall's or a tyre's lowest returns lie

@@ -33,6 +33,13 @@ struct CellBox {
 /// scratch.point_cell.
 CellBox area_cells(const std::uint32_t* cells, std::uint32_t n, AreaScratch& scratch);
 
+/// A sparse scan's fitting points (ctx.column_window_bins > 0): the area's points less the feet
+/// of vertical structures (a point at its column's lowest level with a return column_gap_m to
+/// column_cap_m above it), copied into `out`. Needs area_cells(). Returns their number.
+std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& area,
+                                   const CellBox& box, AreaScratch& scratch,
+                                   CoordinateColumns& out);
+
 /// Step 5 for one area, after area_heights() (and area_cells() with `check_columns`): each point's
 /// label into scratch.point_label.
 void label_area(const AreaContext& ctx, const PointColumns& area, const CellBox& box,

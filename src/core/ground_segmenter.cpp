@@ -146,17 +146,31 @@ struct AreaPass {
       detail::gather_area(points, map, ws.groups.entries.data(), begin, end, 1, scratch.area, 0);
       points_of_area = scratch.area.view(0, end - begin);
     }
-    // Steps 2-4.
-    result.planes[area] = detail::fit_area(ctx, points_of_area, neighbour, scratch, true);
+    // Steps 2-4. On a sparse scan the fit leaves out the feet of walls and cars, found by their
+    // columns (points_clear_of_feet()).
+    const bool clear_feet = params.enable_fitting_point_screening && params.enable_column_check &&
+                            ctx.column_window_bins > 0;
+    CellBox box;
+    bool have_box = false;
+    if (clear_feet) {
+      box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
+      have_box = true;
+      const std::uint32_t clear =
+          detail::points_clear_of_feet(ctx, points_of_area, box, scratch, scratch.fit_points);
+      result.planes[area] =
+          detail::fit_area(ctx, scratch.fit_points.view(0, clear), neighbour, scratch, true);
+      result.planes[area].area_point_count = end - begin;
+    } else {
+      result.planes[area] = detail::fit_area(ctx, points_of_area, neighbour, scratch, true);
+    }
     // Step 5.
     const std::uint32_t heights_above =
         detail::area_heights(ctx, result.planes[area], points_of_area, scratch);
     const bool check_columns = params.enable_column_check && heights_above > 0;
-    CellBox box;
     // Not in the first ring: its planes start from the scan's ground prior, and where vehicles
     // crowd the sensor they may lie on them (follow_slopes()).
     const bool follow_here = follow && ring > 0;
-    if (check_columns || follow_here)
+    if ((check_columns || follow_here) && !have_box)
       box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
     detail::label_area(ctx, points_of_area, box, check_columns, gap_per_metre, scratch);
     if (follow && !follow_here) pass_fronts_on(ring, area);

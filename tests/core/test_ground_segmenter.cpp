@@ -22,6 +22,7 @@
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/sim/simulator.h>
 
+#include "core/classify.h"       // detail::points_clear_of_feet
 #include "core/kernels/cpu.h"    // detail::use_avx2_kernels
 #include "core/working_frame.h"  // detail::azimuth_return_spacing_deg
 #include "test_helpers.h"
@@ -861,6 +862,41 @@ TEST(ColumnWindow, AzimuthSpacingOfReturnsMatchesTheScansLayout) {
   // Too few points to say: 0, no window.
   const PointColumns few{x.data(), y.data(), z.data(), 49};
   EXPECT_EQ(detail::azimuth_return_spacing_deg(few, kStride, 0.f), 0.f);
+}
+
+// A sparse scan's fits leave out the feet of walls and cars (points_clear_of_feet()). One row of
+// four azimuth bins, the defaults' 0.2 m gap and 1.5 m cap:
+// - bin 0: ground at -1.70 under a wall's returns at -1.35 and -0.90: the ground return is a foot,
+//   the wall's returns (above their column's lowest level) are not;
+// - bin 1: ground alone, beside bin 0: a foot only when the column takes in the bins beside it;
+// - bin 2: ground and a return 0.08 m over it (noise, no rise): both kept;
+// - bin 3: ground under a canopy 2.2 m over it (beyond the cap): both kept.
+TEST(ClearOfFeet, LeavesOutThePointsAWallRisesFrom) {
+  PlaneFitParams params;
+  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+  const std::vector<std::uint32_t> bins{0, 0, 0, 1, 2, 2, 3, 3};
+  const std::vector<float> z{-1.70f, -1.35f, -0.90f, -1.70f, -1.70f, -1.62f, -1.70f, 0.50f};
+  std::vector<float> x(z.size()), y(z.size());
+  for (std::size_t k = 0; k < z.size(); ++k) x[k] = 15.f, y[k] = static_cast<float>(k);
+  const PointColumns area{x.data(), y.data(), z.data(), z.size()};
+  const detail::CellBox box{0, 0, 4, 1};  // 4 bins of one row: a point's cell is its bin
+  for (const std::uint32_t window : {1u, 0u}) {
+    const detail::AreaContext ctx{params, up, 2.7f, 80.f, 1.7f, 0.5f, window};
+    detail::AreaScratch scratch;
+    scratch.point_cell = bins;
+    detail::CoordinateColumns clear;
+    const std::uint32_t kept = detail::points_clear_of_feet(ctx, area, box, scratch, clear);
+    // The kept points by their y (their index), in order.
+    std::vector<float> kept_y(clear.y.begin(), clear.y.begin() + kept);
+    const std::vector<float> expected = window == 1 ? std::vector<float>{1, 2, 4, 5, 6, 7}
+                                                    : std::vector<float>{1, 2, 3, 4, 5, 6, 7};
+    EXPECT_EQ(kept_y, expected) << "window " << window;
+    for (std::uint32_t k = 0; k < kept; ++k) {
+      const auto i = static_cast<std::size_t>(clear.y[k]);
+      EXPECT_EQ(clear.x[k], x[i]);
+      EXPECT_EQ(clear.z[k], z[i]);
+    }
+  }
 }
 
 }  // namespace
