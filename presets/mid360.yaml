@@ -20,8 +20,8 @@ layout:  # area division (step 1)
   zones:  # from the sensor outwards: outer_radius_m (m), rings (count), sectors (count per ring)
     - {outer_radius_m: 12.3625, rings: 2, sectors: 16}
     - {outer_radius_m: 22.025, rings: 4, sectors: 32}
-    - {outer_radius_m: 41.35, rings: 4, sectors: 54}
-    - {outer_radius_m: 80.0, rings: 4, sectors: 32}
+    - {outer_radius_m: 41.35, rings: 4, sectors: 27}
+    - {outer_radius_m: 80.0, rings: 4, sectors: 16}
 enable_area_division: true  # bool: false = one area over the whole range (ablation)
 enable_fitting_point_screening: true  # bool: false = every point of an area is a fitting point (ablation)
 enable_normal_screening: true  # bool: false = accept any plane, walls included (ablation)
