@@ -130,7 +130,7 @@ struct PlaneFitParams {
   /// ground plane too. On a sparse scan (a beam's returns two columns apart or more: a 0.1 s Livox
   /// Mid-360 frame, a thinned scan) the column widens in azimuth, and the areas' fits (with
   /// enable_fitting_point_screening) also leave out the feet it finds: points at their column's
-  /// lowest level with a return column_gap_m to column_cap_m over them
+  /// lowest level with a return at least column_gap_m over them
   bool enable_column_check = true;
   /// column width in azimuth (degrees)
   float column_azimuth_deg = 0.5f;

@@ -64,15 +64,16 @@ CellBox area_cells(const std::uint32_t* cells, std::uint32_t n, AreaScratch& scr
 // 0.1 s street: over half of its fits tilted 2 to 16 degrees, on level ground). The column check
 // cannot take them out of the fit, its heights being above the plane yet to be fitted; their
 // column can: a point is a foot when a column cell of its window holds it at its lowest level
-// (within column_gap_m of the cell's lowest return) and a return rising column_gap_m to
-// column_cap_m above it, the first return the cell holds that far over its lowest. A canopy higher
-// up, or no return above, leaves it a fitting point. Needs area_cells(); the area's other points
-// are copied into `out`, in order.
+// (within column_gap_m of the cell's lowest return) and a return at least column_gap_m over it,
+// however high: so sparse a scan leaves a wall a return every metre or two, and whatever stands
+// over a point (a canopy too) makes it no open ground to fit to. Nothing over it, or only noise,
+// leaves it a fitting point. Needs area_cells(); the area's other points are copied into `out`,
+// in order.
 std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& area,
                                    const CellBox& box, AreaScratch& scratch,
                                    CoordinateColumns& out) {
   const PlaneFitParams& prm = ctx.params;
-  const float rise = prm.column_gap_m, reach = prm.column_cap_m;
+  const float rise = prm.column_gap_m;
   const auto n = static_cast<std::uint32_t>(area.size);
   const std::size_t size = box.size();
   constexpr float kNone = std::numeric_limits<float>::infinity();
@@ -101,7 +102,7 @@ std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& a
     for (std::uint32_t other = first; other <= last; ++other) {
       const std::size_t cell = static_cast<std::size_t>(other) * rows + row;
       const float over = next_up[cell] - z[k];
-      foot |= (z[k] < lowest[cell] + rise) & (over >= rise) & (over < reach);
+      foot |= (z[k] < lowest[cell] + rise) & (over >= rise) & (next_up[cell] < kNone);
     }
     // Written whether kept or not: a branch-free compaction.
     out.x[kept] = area.x[k], out.y[kept] = area.y[k], out.z[kept] = z[k];

@@ -34,8 +34,8 @@ struct CellBox {
 CellBox area_cells(const std::uint32_t* cells, std::uint32_t n, AreaScratch& scratch);
 
 /// A sparse scan's fitting points (ctx.column_window_bins > 0): the area's points less the feet
-/// of vertical structures (a point at its column's lowest level with a return column_gap_m to
-/// column_cap_m above it), copied into `out`. Needs area_cells(). Returns their number.
+/// of vertical structures (a point at its column's lowest level with a return at least
+/// column_gap_m above it), copied into `out`. Needs area_cells(). Returns their number.
 std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& area,
                                    const CellBox& box, AreaScratch& scratch,
                                    CoordinateColumns& out);

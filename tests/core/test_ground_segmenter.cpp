@@ -865,21 +865,21 @@ TEST(ColumnWindow, AzimuthSpacingOfReturnsMatchesTheScansLayout) {
 }
 
 // A sparse scan's fits leave out the feet of walls and cars (points_clear_of_feet()). One row of
-// four azimuth bins, the defaults' 0.2 m gap and 1.5 m cap:
+// six azimuth bins, the defaults' 0.2 m gap:
 // - bin 0: ground at -1.70 under a wall's returns at -1.35 and -0.90: the ground return is a foot,
 //   the wall's returns (above their column's lowest level) are not;
 // - bin 1: ground alone, beside bin 0: a foot only when the column takes in the bins beside it;
-// - bin 2: ground and a return 0.08 m over it (noise, no rise): both kept;
-// - bin 3: ground under a canopy 2.2 m over it (beyond the cap): both kept.
-TEST(ClearOfFeet, LeavesOutThePointsAWallRisesFrom) {
+// - bin 3: ground and a return 0.08 m over it (noise, no rise): both kept;
+// - bin 5: ground under a canopy 2.2 m over it: no open ground, a foot too; the canopy kept.
+TEST(ClearOfFeet, LeavesOutThePointsSomethingStandsOver) {
   PlaneFitParams params;
   const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
-  const std::vector<std::uint32_t> bins{0, 0, 0, 1, 2, 2, 3, 3};
+  const std::vector<std::uint32_t> bins{0, 0, 0, 1, 3, 3, 5, 5};
   const std::vector<float> z{-1.70f, -1.35f, -0.90f, -1.70f, -1.70f, -1.62f, -1.70f, 0.50f};
   std::vector<float> x(z.size()), y(z.size());
   for (std::size_t k = 0; k < z.size(); ++k) x[k] = 15.f, y[k] = static_cast<float>(k);
   const PointColumns area{x.data(), y.data(), z.data(), z.size()};
-  const detail::CellBox box{0, 0, 4, 1};  // 4 bins of one row: a point's cell is its bin
+  const detail::CellBox box{0, 0, 6, 1};  // 6 bins of one row: a point's cell is its bin
   for (const std::uint32_t window : {1u, 0u}) {
     const detail::AreaContext ctx{params, up, 2.7f, 80.f, 1.7f, 0.5f, window};
     detail::AreaScratch scratch;
@@ -888,8 +888,8 @@ TEST(ClearOfFeet, LeavesOutThePointsAWallRisesFrom) {
     const std::uint32_t kept = detail::points_clear_of_feet(ctx, area, box, scratch, clear);
     // The kept points by their y (their index), in order.
     std::vector<float> kept_y(clear.y.begin(), clear.y.begin() + kept);
-    const std::vector<float> expected = window == 1 ? std::vector<float>{1, 2, 4, 5, 6, 7}
-                                                    : std::vector<float>{1, 2, 3, 4, 5, 6, 7};
+    const std::vector<float> expected =
+        window == 1 ? std::vector<float>{1, 2, 4, 5, 7} : std::vector<float>{1, 2, 3, 4, 5, 7};
     EXPECT_EQ(kept_y, expected) << "window " << window;
     for (std::uint32_t k = 0; k < kept; ++k) {
       const auto i = static_cast<std::size_t>(clear.y[k]);
