@@ -1,6 +1,7 @@
 #include "classify.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -83,21 +84,32 @@ std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& a
   if (scratch.cell_next_up.size() < size) scratch.cell_next_up.resize(size);
   float* lowest = scratch.cell_lowest.data();
   float* next_up = scratch.cell_next_up.data();
-  std::fill(lowest, lowest + size, kNone);
-  std::fill(next_up, next_up + size, kNone);
+  const std::uint32_t window = std::min(ctx.column_window_bins, box.width - 1);
+  const std::uint32_t rows = box.rows;
+  // Each point's window of cells, as bin and row.
+  auto window_of = [&](std::uint32_t k) {
+    const std::uint32_t bin = local[k] / rows, row = local[k] % rows;
+    return std::array<std::uint32_t, 3>{bin > window ? bin - window : 0,
+                                        std::min(box.width - 1, bin + window), row};
+  };
+  // A sparse area's box holds many more cells than points (the Mid-360's outer areas: hundreds
+  // or thousands against a few dozen), so only the cells the points' windows reach are set.
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const auto [first, last, row] = window_of(k);
+    for (std::uint32_t other = first; other <= last; ++other) {
+      const std::size_t cell = static_cast<std::size_t>(other) * rows + row;
+      lowest[cell] = kNone, next_up[cell] = kNone;
+    }
+  }
   for (std::uint32_t k = 0; k < n; ++k) lowest[local[k]] = std::min(lowest[local[k]], z[k]);
   for (std::uint32_t k = 0; k < n; ++k) {
     const std::uint32_t cell = local[k];
     if (z[k] >= lowest[cell] + rise) next_up[cell] = std::min(next_up[cell], z[k]);
   }
-  const std::uint32_t window = std::min(ctx.column_window_bins, box.width - 1);
-  const std::uint32_t rows = box.rows;
   out.resize(n);
   std::uint32_t kept = 0;
   for (std::uint32_t k = 0; k < n; ++k) {
-    const std::uint32_t bin = local[k] / rows, row = local[k] % rows;
-    const std::uint32_t first = bin > window ? bin - window : 0;
-    const std::uint32_t last = std::min(box.width - 1, bin + window);
+    const auto [first, last, row] = window_of(k);
     bool foot = false;
     for (std::uint32_t other = first; other <= last; ++other) {
       const std::size_t cell = static_cast<std::size_t>(other) * rows + row;
