@@ -99,12 +99,13 @@ std::vector<SensorPreset> build_presets() {
   // 200,000 returns a second spread over 59 deg of elevation, most of them above the horizon, leave
   // a 0.1 s frame's areas out there a handful of ground returns each, too few to fit, so they
   // borrow planes from nearer in; twice the area holds twice the returns. Measured over the
-  // simulator's ten seeds (170 Mid-360 sequences, 0.1 s and 1 s frames), means per scenario: 0.1 s
-  // hills 73.42 -> 84.94, ditch 85.79 -> 95.76, curbs 92.00 -> 93.77, urban_flat 93.52 -> 93.38,
-  // road_cut 98.43 -> 98.25, the rest within 0.1 or up; 1 s hills 97.06 -> 97.68 (seed 1: 96.21 ->
-  // 98.70, Patchwork++ 97.52), urban_flat 97.81 -> 97.94. Halving the zone from 12 to 22 m as well,
-  // where its ground begins, cost urban_flat at 0.1 s (93.52 -> 91.91); halving the rings instead
-  // cost embankment (97.99 -> 88.46).
+  // simulator's ten seeds (170 Mid-360 sequences, 0.1 s and 1 s frames), with the sparse fits'
+  // feet rule as first built (points_clear_of_feet(), capped at column_cap_m), means per
+  // scenario: 0.1 s hills 73.42 -> 84.94, ditch 85.79 -> 95.76, curbs 92.00 -> 93.77, urban_flat
+  // 93.52 -> 93.38, road_cut 98.43 -> 98.25, the rest within 0.1 or up; 1 s hills 97.06 -> 97.68
+  // (seed 1: 96.21 -> 98.70, Patchwork++ 97.52), urban_flat 97.81 -> 97.94. Halving the zone from
+  // 12 to 22 m as well, where its ground begins, cost urban_flat at 0.1 s (93.52 -> 91.91);
+  // halving the rings instead cost embankment (97.99 -> 88.46).
   mid360.params.layout.zones[2].sectors = 27;
   mid360.params.layout.zones[3].sectors = 16;
   presets.push_back(mid360);
