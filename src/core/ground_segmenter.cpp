@@ -151,10 +151,8 @@ struct AreaPass {
     const bool clear_feet = params.enable_fitting_point_screening && params.enable_column_check &&
                             ctx.column_window_bins > 0;
     CellBox box;
-    bool have_box = false;
     if (clear_feet) {
       box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
-      have_box = true;
       const std::uint32_t clear =
           detail::points_clear_of_feet(ctx, points_of_area, box, scratch, scratch.fit_points);
       result.planes[area] =
@@ -170,7 +168,7 @@ struct AreaPass {
     // Not in the first ring: its planes start from the scan's ground prior, and where vehicles
     // crowd the sensor they may lie on them (follow_slopes()).
     const bool follow_here = follow && ring > 0;
-    if ((check_columns || follow_here) && !have_box)
+    if ((check_columns || follow_here) && !clear_feet)  // else the box is made above
       box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
     detail::label_area(ctx, points_of_area, box, check_columns, gap_per_metre, scratch);
     if (follow && !follow_here) pass_fronts_on(ring, area);
