@@ -148,6 +148,12 @@ struct PlaneFitParams {
   /// returns higher than this above the plane do not count (m): canopies and signs overhang ground
   /// that is still ground
   float column_cap_m = 1.5f;
+  /// On a sparse scan (as for the fits' feet above), a candidate at its column's lowest level with
+  /// a return at least column_gap_m and less than this far over it (m) is a foot too, not ground:
+  /// where a wall or a car leaves a return every metre or two, the next one over its foot lies
+  /// beyond any gap the column check can allow. 0 = off (the default: on a scan thinned to a
+  /// tenth, which keeps its beams, it trades ground for feet); the Mid-360 preset: 100
+  float sparse_foot_reach_m = 0.f;
   /// follow ground that rises or falls steadily away from its area's plane (banks, ditches) along
   /// the column grid's azimuth bins
   bool enable_slope_following = true;

@@ -345,6 +345,9 @@ NB_MODULE(_plane_ground, m) {
               "vertical beam spacing (degrees; 0: estimated per scan)")
       .def_rw("column_cap_m", &PlaneFitParams::column_cap_m,
               "returns higher than this above the plane are not looked at (m)")
+      .def_rw("sparse_foot_reach_m", &PlaneFitParams::sparse_foot_reach_m,
+              "sparse scans: a candidate with a return from column_gap_m to this far over it "
+              "at its column's lowest level is a foot, not ground (m; 0 = off)")
       .def_rw("enable_slope_following", &PlaneFitParams::enable_slope_following,
               "follow ground rising or falling away from its area's plane")
       .def_rw("max_slope_deg", &PlaneFitParams::max_slope_deg, "steepest slope followed (degrees)")

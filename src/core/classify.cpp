@@ -69,7 +69,8 @@ CellBox area_cells(const std::uint32_t* cells, std::uint32_t n, AreaScratch& scr
 // however high: so sparse a scan leaves a wall a return every metre or two, and whatever stands
 // over a point (a canopy too) makes it no open ground to fit to. Nothing over it, or only noise,
 // leaves it a fitting point. Needs area_cells(); the area's other points are copied into `out`,
-// in order.
+// in order. With sparse_foot_reach_m, each point's flag for a foot with its return over it within
+// that reach goes into scratch.point_foot, for unfooted_labels().
 std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& area,
                                    const CellBox& box, AreaScratch& scratch,
                                    CoordinateColumns& out) {
@@ -107,15 +108,20 @@ std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& a
     if (z[k] >= lowest[cell] + rise) next_up[cell] = std::min(next_up[cell], z[k]);
   }
   out.resize(n);
+  const float reach = prm.sparse_foot_reach_m;
+  if (reach > 0.f && scratch.point_foot.size() < n) scratch.point_foot.resize(n);
   std::uint32_t kept = 0;
   for (std::uint32_t k = 0; k < n; ++k) {
     const auto [first, last, row] = window_of(k);
-    bool foot = false;
+    bool foot = false, foot_within_reach = false;
     for (std::uint32_t other = first; other <= last; ++other) {
       const std::size_t cell = static_cast<std::size_t>(other) * rows + row;
       const float over = next_up[cell] - z[k];
-      foot |= (z[k] < lowest[cell] + rise) & (over >= rise) & (next_up[cell] < kNone);
+      const bool at_foot = (z[k] < lowest[cell] + rise) & (over >= rise) & (next_up[cell] < kNone);
+      foot |= at_foot;
+      foot_within_reach |= at_foot & (over < reach);
     }
+    if (reach > 0.f) scratch.point_foot[k] = foot_within_reach;
     // Written whether kept or not: a branch-free compaction.
     out.x[kept] = area.x[k], out.y[kept] = area.y[k], out.z[kept] = z[k];
     kept += !foot;
@@ -209,6 +215,12 @@ void label_area(const AreaContext& ctx, const PointColumns& area, const CellBox&
     const float gap = std::max(min_gap, gap_per_metre * std::sqrt(x[k] * x[k] + y[k] * y[k]));
     point_label[k] = (height < threshold) & (height > depth) & (column_floor[k] - height >= gap);
   }
+}
+
+void unfooted_labels(std::uint32_t n, AreaScratch& scratch) {
+  std::uint8_t* label = scratch.point_label.data();
+  const std::uint8_t* foot = scratch.point_foot.data();
+  for (std::uint32_t k = 0; k < n; ++k) label[k] &= static_cast<std::uint8_t>(foot[k] ^ 1u);
 }
 
 // An area's labels written to its entries: labels[entries[k]] = point_label[k]. Scans come beam

@@ -35,7 +35,9 @@ CellBox area_cells(const std::uint32_t* cells, std::uint32_t n, AreaScratch& scr
 
 /// A sparse scan's fitting points (ctx.column_window_bins > 0): the area's points less the feet
 /// of vertical structures (a point at its column's lowest level with a return at least
-/// column_gap_m above it), copied into `out`. Needs area_cells(). Returns their number.
+/// column_gap_m above it), copied into `out`. Needs area_cells(). Returns their number. With
+/// sparse_foot_reach_m > 0, also flags into scratch.point_foot the feet whose return over them
+/// lies within that reach.
 std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& area,
                                    const CellBox& box, AreaScratch& scratch,
                                    CoordinateColumns& out);
@@ -44,6 +46,10 @@ std::uint32_t points_clear_of_feet(const AreaContext& ctx, const PointColumns& a
 /// label into scratch.point_label.
 void label_area(const AreaContext& ctx, const PointColumns& area, const CellBox& box,
                 bool check_columns, float gap_per_metre, AreaScratch& scratch);
+
+/// On a sparse scan with sparse_foot_reach_m, after label_area(): the feet points_clear_of_feet()
+/// flagged within that reach are not ground.
+void unfooted_labels(std::uint32_t n, AreaScratch& scratch);
 
 /// An area's labels written to its entries: labels[entries[k]] = point_label[k].
 void scatter_labels(const std::uint32_t* entries, const std::uint8_t* point_label, std::uint32_t n,

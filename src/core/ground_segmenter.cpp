@@ -171,6 +171,8 @@ struct AreaPass {
     if ((check_columns || follow_here) && !clear_feet)  // else the box is made above
       box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
     detail::label_area(ctx, points_of_area, box, check_columns, gap_per_metre, scratch);
+    if (clear_feet && params.sparse_foot_reach_m > 0.f)
+      detail::unfooted_labels(end - begin, scratch);
     if (follow && !follow_here) pass_fronts_on(ring, area);
     if (follow_here)
       detail::follow_slopes(ctx, points_of_area, box, columns, owned_bins(ring, area),

@@ -58,6 +58,8 @@ void PlaneFitParams::validate() const {
   require(std::isfinite(beam_spacing_deg) && beam_spacing_deg >= 0.f && beam_spacing_deg < 45.f,
           "beam_spacing_deg", "must be in [0, 45) degrees (0 = estimate)");
   require(finite_positive(column_cap_m), "column_cap_m", "must be finite and > 0");
+  require(std::isfinite(sparse_foot_reach_m) && sparse_foot_reach_m >= 0.f, "sparse_foot_reach_m",
+          "must be finite and >= 0 (0 = off)");
   require(static_cast<double>(360.f / column_azimuth_deg) *
                   (static_cast<double>(layout.max_range_m()) / column_radial_m) <=
               5e7,

@@ -108,6 +108,15 @@ std::vector<SensorPreset> build_presets() {
   // halving the rings instead cost embankment (97.99 -> 88.46).
   mid360.params.layout.zones[2].sectors = 27;
   mid360.params.layout.zones[3].sectors = 16;
+  // A 0.1 s frame leaves a wall or a car a return every metre or two, so the next return over its
+  // foot lies beyond the column check's gap and the foot passes for ground: with the sparse fits'
+  // feet found anyway, those within 10 m under a return are not ground either. Means over the ten
+  // seeds' 0.1 s frames: urban_flat 94.74 -> 95.24, crowded 97.11 -> 98.87, wall_close 96.05 ->
+  // 97.09, curbs 93.81 -> 94.89, road_cut 98.32 -> 98.69, hills 84.92 -> 84.78, tilted_5deg
+  // 97.00 -> 96.97 (1 s frames, not sparse, unchanged). A 3 m reach gave half of that; 100 m the
+  // same as 10. Off by default: thinned to a tenth, the dev scans' 00 and spvnas lost 0.49 and
+  // 0.46 (uncapped), 07 gained 0.65.
+  mid360.params.sparse_foot_reach_m = 10.f;
   presets.push_back(mid360);
   return presets;
 }

@@ -39,10 +39,12 @@ struct AreaScratch {
   std::vector<float> lowest;   ///< the lowest-point selection's candidates
   CoordinateColumns area;      ///< the area's points, gathered from the cloud (m; threads > 1), or
                                ///< a first-ring sector's sample for the ground prior
-  CoordinateColumns fit_points;     ///< a sparse scan's area: its points clear of feet (m)
-  std::vector<float> cell_lowest;   ///< points_clear_of_feet(): per cell, its lowest z (m)
-  std::vector<float> cell_next_up;  ///< ... and its lowest z column_gap_m over that (m)
-  std::vector<float> plane_height;  ///< the area's points' heights above its plane (m)
+  CoordinateColumns fit_points;          ///< a sparse scan's area: its points clear of feet (m)
+  std::vector<float> cell_lowest;        ///< points_clear_of_feet(): per cell, its lowest z (m)
+  std::vector<float> cell_next_up;       ///< ... and its lowest z column_gap_m over that (m)
+  std::vector<std::uint8_t> point_foot;  ///< points_clear_of_feet(): per point of the area, 1 for
+                                         ///< a foot within sparse_foot_reach_m
+  std::vector<float> plane_height;       ///< the area's points' heights above its plane (m)
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
   std::vector<float> window_floor;  ///< column_floor's least over each cell's azimuth window (m)
   std::vector<std::uint32_t> point_cell;  ///< per point of the area: its cell in the area's grid

@@ -899,5 +899,45 @@ TEST(ClearOfFeet, LeavesOutThePointsSomethingStandsOver) {
   }
 }
 
+// With sparse_foot_reach_m, the feet whose return over them lies within the reach are flagged for
+// the labels too (unfooted_labels()), in the same six bins: the ground of bins 0 and 1 (the
+// wall's return 0.35 m over it) is not ground; the canopy 2.2 m over bin 5's ground is beyond a
+// 2 m reach, so that ground stays ground, as does everything with a reach of 0 (the default).
+TEST(ClearOfFeet, FeetWithinTheReachAreNotGround) {
+  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+  const std::vector<std::uint32_t> bins{0, 0, 0, 1, 3, 3, 5, 5};
+  const std::vector<float> z{-1.70f, -1.35f, -0.90f, -1.70f, -1.70f, -1.62f, -1.70f, 0.50f};
+  std::vector<float> x(z.size()), y(z.size());
+  for (std::size_t k = 0; k < z.size(); ++k) x[k] = 15.f, y[k] = static_cast<float>(k);
+  const PointColumns area{x.data(), y.data(), z.data(), z.size()};
+  const detail::CellBox box{0, 0, 6, 1};
+  for (const float reach : {2.f, 10.f}) {
+    PlaneFitParams params;
+    params.sparse_foot_reach_m = reach;
+    const detail::AreaContext ctx{params, up, 2.7f, 80.f, 1.7f, 0.5f, 1};
+    detail::AreaScratch scratch;
+    scratch.point_cell = bins;
+    detail::CoordinateColumns clear;
+    detail::points_clear_of_feet(ctx, area, box, scratch, clear);
+    scratch.point_label.assign(z.size(), 1);
+    detail::unfooted_labels(static_cast<std::uint32_t>(z.size()), scratch);
+    const std::vector<std::uint8_t> expected =
+        reach == 2.f ? std::vector<std::uint8_t>{0, 1, 1, 0, 1, 1, 1, 1}
+                     : std::vector<std::uint8_t>{0, 1, 1, 0, 1, 1, 0, 1};
+    EXPECT_EQ(std::vector<std::uint8_t>(scratch.point_label.begin(),
+                                        scratch.point_label.begin() + z.size()),
+              expected)
+        << "reach " << reach;
+  }
+  // Off: no flags are made.
+  PlaneFitParams params;
+  const detail::AreaContext ctx{params, up, 2.7f, 80.f, 1.7f, 0.5f, 1};
+  detail::AreaScratch scratch;
+  scratch.point_cell = bins;
+  detail::CoordinateColumns clear;
+  detail::points_clear_of_feet(ctx, area, box, scratch, clear);
+  EXPECT_TRUE(scratch.point_foot.empty());
+}
+
 }  // namespace
 }  // namespace plane_ground

@@ -203,16 +203,16 @@ const PresetFloor kFloors[] = {
     {"avia", "embankment", 98.5},       // 99.50
     {"avia", "ditch", 97.8},            // 99.60
     {"avia", "road_cut", 98.2},         // 99.24
-    {"mid360", "urban_flat", 93.8},     // 94.80
-    {"mid360", "hills", 83.8},          // 86.89
-    {"mid360", "wall_close", 94.4},     // 95.45
-    {"mid360", "curbs", 94.3},          // 95.33
-    {"mid360", "tilted_5deg", 96.2},    // 97.22
-    {"mid360", "crowded", 96.1},        // 97.14
-    {"mid360", "far_sparse", 1.4},      // 4.43
-    {"mid360", "embankment", 95.9},     // 96.95
-    {"mid360", "ditch", 95.7},          // 96.76
-    {"mid360", "road_cut", 97.5},       // 98.50
+    {"mid360", "urban_flat", 94.0},     // 95.04
+    {"mid360", "hills", 83.6},          // 86.68
+    {"mid360", "wall_close", 95.5},     // 96.57
+    {"mid360", "curbs", 95.4},          // 96.49
+    {"mid360", "tilted_5deg", 95.6},    // 96.60
+    {"mid360", "crowded", 98.3},        // 99.35
+    {"mid360", "far_sparse", 1.7},      // 4.73
+    {"mid360", "embankment", 95.9},     // 96.94
+    {"mid360", "ditch", 95.7},          // 96.74
+    {"mid360", "road_cut", 97.9},       // 98.91
 };
 
 }  // namespace
@@ -235,7 +235,7 @@ TEST(SensorPresets, EachPresetSegmentsItsSimulatedSensorAboveItsFloor) {
     std::printf("%-9s %-12s F1 %6.2f (floor %5.1f)\n", f.preset, f.scenario, 100 * c.f1(), f.f1);
     EXPECT_GE(100 * c.f1(), f.f1) << f.preset << " on " << f.scenario;
     // The bar, 98 on urban_flat with each sensor's preset: met by every spinning sensor and
-    // the Avia; not yet by the Mid-360 (94.8 in a 0.1 s frame: its ground starts 14 m out, at the
+    // the Avia; not yet by the Mid-360 (95.0 in a 0.1 s frame: its ground starts 14 m out, at the
     // buildings' feet), held to its floor instead.
     if (std::string(f.scenario) == "urban_flat" && std::string(f.preset) != "mid360") {
       EXPECT_GE(100 * c.f1(), 98.0) << f.preset << " on urban_flat";

@@ -462,6 +462,8 @@ TEST(BadParams, PlaneFitParamsNameTheField) {
   expect_rejected<P>([](P& p) { p.column_gap_m = -1.f; }, "column_gap_m");
   expect_rejected<P>([](P& p) { p.beam_spacing_deg = -1.f; }, "beam_spacing_deg");
   expect_rejected<P>([](P& p) { p.column_cap_m = 0.f; }, "column_cap_m");
+  expect_rejected<P>([](P& p) { p.sparse_foot_reach_m = -1.f; }, "sparse_foot_reach_m");
+  expect_rejected<P>([](P& p) { p.sparse_foot_reach_m = kNaN; }, "sparse_foot_reach_m");
   expect_rejected<P>([](P& p) { p.num_threads = -1; }, "num_threads");
   expect_rejected<P>([](P& p) { p.layout.zones.clear(); }, "layout.zones");
   expect_rejected<P>([](P& p) { p.layout.zones[1].rings = 0; }, "layout.zones[1].rings");
