@@ -30,7 +30,8 @@ seed_height_margin_m: 0.3  # m: fitting points start at most this far above that
 prediction_margin_m: 0.6  # m: and at most this far from the nearer area's plane
 reflection_depth_m: 1.0  # m: points deeper than this below the predicted ground are reflections
 enable_lower_ground: true  # bool: an area with no fitting points near the prediction may fit a level plane to the points deeper than reflection_depth_m (a ditch's floor) where most lie on it
-min_fit_points: 8  # points: fewer screened points borrow the neighbour's plane (>= 3)
+min_fit_points: 8  # points: fewer screened points fit no plane of the area's own (>= 3)
+min_height_fit_points: 2  # points: with fewer than min_fit_points, this many near the lowest still set the area's height under the neighbour's normal (1 to min_fit_points = off)
 min_fit_spread_m: 0.3  # m: fitting points spread less than this across their line keep the prior's normal
 fit_iterations: 4  # count: refits to the points within the distance threshold (step 3, 1-100)
 max_normal_angle_deg: 20.0  # deg: largest angle between a ground normal and the reference normal (step 4)

@@ -13,7 +13,9 @@ namespace plane_ground {
 /// Why an area got the plane it has (docs/ARCHITECTURE.md, "The method", steps 2-4).
 enum class AreaStatus : std::uint8_t {
   kEmpty = 0,       ///< no points in the area: nothing to fit or classify
-  kFitted,          ///< plane fitted to the area's own screened points and accepted
+  kFitted,          ///< plane fitted to the area's own screened points and accepted (with
+                    ///< fewer than min_fit_points, the neighbour's normal through their mean:
+                    ///< fit_point_count says how many, eigenvalues are zero)
   kBorrowed,        ///< too few (screened) points: the nearer neighbour's plane is used instead
   kRejectedNormal,  ///< normal too far from the reference normal (a wall, Fig. 6): neighbour's
                     ///< plane used

@@ -99,8 +99,15 @@ struct PlaneFitParams {
   /// ditch's floor behind its hidden slope, a road beyond a crest), which reflections are not.
   /// false: those points stay reflections and the area borrows its neighbour's plane
   bool enable_lower_ground = true;
-  /// fewer screened points than this: borrow the neighbour's plane
+  /// fewer screened points than this: no plane of the area's own (see min_height_fit_points)
   std::uint32_t min_fit_points = 8;
+  /// fewer screened points than min_fit_points but at least this many within distance_threshold_m
+  /// of the lowest of them: the area keeps its neighbour's normal and takes its height from those
+  /// points (their mean), unless that moves the plane more than max_height_step_m up or down; else
+  /// it borrows the neighbour's plane. A borrowed plane carries its tilt on outwards, metres off
+  /// the ground after a few areas; a sparse scan's far areas hold a few ground returns each, which
+  /// can hold it to the ground. = min_fit_points: off (areas with fewer borrow)
+  std::uint32_t min_height_fit_points = 2;
 
   // --- step 3: plane fitting ---
   /// fitting points spread less than this (m, 1 sigma) across their main direction lie on one scan

@@ -318,7 +318,10 @@ NB_MODULE(_plane_ground, m) {
               "an area with nothing near the predicted ground may fit lower ground (a ditch's "
               "floor)")
       .def_rw("min_fit_points", &PlaneFitParams::min_fit_points,
-              "fewer fitting points: the area borrows its neighbour's plane")
+              "fewer fitting points: no plane of the area's own")
+      .def_rw("min_height_fit_points", &PlaneFitParams::min_height_fit_points,
+              "fewer than min_fit_points but this many near the lowest: the area's height under "
+              "the neighbour's normal (min_fit_points = off)")
       .def_rw("min_fit_spread_m", &PlaneFitParams::min_fit_spread_m,
               "a fit narrower than this keeps the neighbour's normal (m)")
       .def_rw("fit_iterations", &PlaneFitParams::fit_iterations, "plane fits per area (>= 1)")

@@ -92,6 +92,40 @@ float lowest_point_height(const float* heights, std::size_t size, std::uint32_t 
   return sum / static_cast<float>(n);
 }
 
+// An area with fewer screened candidates than a plane needs (n of them, with their heights above
+// the prior): the prior's normal through the mean of those within the distance threshold of the
+// lowest (seeded like a fit: its lowest points, not a wall's or a car's above them), when at least
+// min_height_fit_points are and the plane moves by at most max_height_step_m either way. Else the
+// prior, borrowed. A borrowed plane carries its neighbour's tilt on outwards: a degree over 30 m is
+// half a metre off the ground, and chains of borrowing areas went metres off on the simulated
+// Mid-360's 0.1 s frames, whose far areas hold a few ground returns each (docs/SENSORS.md).
+Plane height_fitted(const Plane& prior, const Candidates& candidates, std::size_t n,
+                    const PlaneFitParams& prm, std::uint32_t area_points) {
+  const float* heights = candidates.height;
+  float lowest = std::numeric_limits<float>::infinity();
+  for (std::size_t k = 0; k < n; ++k) lowest = std::min(lowest, heights[k]);
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  float height_sum = 0.f;
+  std::uint32_t count = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(heights[k] < lowest + prm.distance_threshold_m)) continue;
+    sum += Eigen::Vector3f(candidates.x[k], candidates.y[k], candidates.z[k]);
+    height_sum += heights[k];
+    ++count;
+  }
+  if (count < prm.min_height_fit_points ||
+      std::fabs(height_sum / static_cast<float>(count)) > prm.max_height_step_m)
+    return borrowed(prior, AreaStatus::kBorrowed, area_points);
+  Plane plane = prior;
+  plane.centroid = sum / static_cast<float>(count);
+  plane.d = -plane.normal.dot(plane.centroid);
+  plane.eigenvalues.setZero();  // no fit of its own: no spread measured
+  plane.status = AreaStatus::kFitted;
+  plane.fit_point_count = count;
+  plane.area_point_count = area_points;
+  return plane;
+}
+
 }  // namespace
 
 // Steps 2-4 for one area: screen the fitting points, fit iteratively, screen the normal and the
@@ -122,6 +156,11 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
       nx, ny, nz, nd, inverse_nz, min_r2, max_r2, lowest_height, prediction_margin};
   const Candidates out{scratch.x.data(), scratch.y.data(), scratch.z.data(), scratch.height.data()};
   std::size_t kept = screen_candidates(screening, area, out);
+  // Too few for a plane, enough for a height: the neighbour's plane moved to them.
+  if (kept < prm.min_fit_points && kept >= prm.min_height_fit_points && screen) {
+    const Plane plane = height_fitted(prior, out, kept, prm, entry_count);
+    if (plane.status == AreaStatus::kFitted) return plane;
+  }
   // Lower ground (enable_lower_ground): with next to nothing near the predicted ground, the points
   // deeper than the reflection depth are the candidates instead. The ground may have dropped out
   // of sight (a ditch's floor behind the slope down to it, which faces away from the sensor); the

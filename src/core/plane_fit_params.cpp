@@ -38,6 +38,8 @@ void PlaneFitParams::validate() const {
   require(finite_positive(prediction_margin_m), "prediction_margin_m", "must be finite and > 0");
   require(finite_positive(reflection_depth_m), "reflection_depth_m", "must be finite and > 0");
   require(min_fit_points >= 3, "min_fit_points", "must be >= 3 (a plane needs three points)");
+  require(min_height_fit_points >= 1 && min_height_fit_points <= min_fit_points,
+          "min_height_fit_points", "must be in [1, min_fit_points] (min_fit_points = off)");
   require(finite_non_negative(min_fit_spread_m), "min_fit_spread_m", "must be finite and >= 0");
   require(fit_iterations >= 1 && fit_iterations <= 100, "fit_iterations", "must be in [1, 100]");
   require(std::isfinite(max_normal_angle_deg) && max_normal_angle_deg > 0.f &&

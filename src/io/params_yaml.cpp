@@ -294,7 +294,10 @@ void visit(V& v, PlaneFitParams& p) {
           "bool: an area with no fitting points near the prediction may fit a level plane to the "
           "points deeper than reflection_depth_m (a ditch's floor) where most lie on it");
   v.field("min_fit_points", p.min_fit_points,
-          "points: fewer screened points borrow the neighbour's plane (>= 3)");
+          "points: fewer screened points fit no plane of the area's own (>= 3)");
+  v.field("min_height_fit_points", p.min_height_fit_points,
+          "points: with fewer than min_fit_points, this many near the lowest still set the "
+          "area's height under the neighbour's normal (1 to min_fit_points = off)");
   v.field("min_fit_spread_m", p.min_fit_spread_m,
           "m: fitting points spread less than this across their line keep the prior's normal");
   v.field("fit_iterations", p.fit_iterations,

@@ -22,6 +22,7 @@
 #include <plane_ground/ground_segmenter.h>
 #include <plane_ground/sim/simulator.h>
 
+#include "core/area_fit.h"       // detail::fit_area
 #include "core/classify.h"       // detail::points_clear_of_feet
 #include "core/kernels/cpu.h"    // detail::use_avx2_kernels
 #include "core/working_frame.h"  // detail::azimuth_return_spacing_deg
@@ -937,6 +938,69 @@ TEST(ClearOfFeet, FeetWithinTheReachAreNotGround) {
   detail::CoordinateColumns clear;
   detail::points_clear_of_feet(ctx, area, box, scratch, clear);
   EXPECT_TRUE(scratch.point_foot.empty());
+}
+
+// Too few fitting points for a plane (min_fit_points 8), enough for a height: an area 30-32 m out
+// with four ground returns 0.25 m above its neighbour's plane (tilted 2 degrees), a return 0.3 m
+// over them (a car's sill: above the lowest by more than the distance threshold, so not averaged)
+// and a roof 1.2 m up (beyond the prediction margin, not a candidate). The area keeps the
+// neighbour's normal through the four returns' mean; a step of 0.45 m (over max_height_step_m)
+// up or down, one return, or min_height_fit_points = min_fit_points (off) borrow the plane.
+TEST(HeightFit, FewGroundReturnsSetTheAreasHeightUnderItsNeighboursNormal) {
+  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+  const float tilt = 2.f * static_cast<float>(M_PI) / 180.f;
+  Plane prior;
+  prior.normal = Eigen::Vector3f(-std::sin(tilt), 0.f, std::cos(tilt));
+  prior.d = 1.7f * std::cos(tilt);  // through (0, 0, -1.7), rising along x
+  prior.status = AreaStatus::kFitted;
+  const std::vector<float> ground_x{30.f, 30.6f, 31.3f, 32.f}, ground_y{-1.f, 0.4f, -0.3f, 1.1f};
+  auto area_at = [&](float step, std::size_t ground_returns, std::vector<float>& x,
+                     std::vector<float>& y, std::vector<float>& z) {
+    x.clear(), y.clear(), z.clear();
+    for (std::size_t k = 0; k < ground_returns; ++k) {
+      x.push_back(ground_x[k]), y.push_back(ground_y[k]);
+      z.push_back(prior.height_at(ground_x[k], ground_y[k]) + step);
+    }
+    for (const float over : {0.3f, 1.2f}) {
+      x.push_back(31.f), y.push_back(0.f), z.push_back(prior.height_at(31.f, 0.f) + step + over);
+    }
+    return PointColumns{x.data(), y.data(), z.data(), z.size()};
+  };
+  auto fit = [&](const PlaneFitParams& params, const PointColumns& area) {
+    const detail::AreaContext ctx{params, up, 2.7f, 80.f, 1.7f, 0.5f, 0};
+    detail::AreaScratch scratch;
+    return detail::fit_area(ctx, area, prior, scratch);
+  };
+  PlaneFitParams params;
+  std::vector<float> x, y, z;
+  const Plane plane = fit(params, area_at(0.25f, 4, x, y, z));
+  EXPECT_EQ(plane.status, AreaStatus::kFitted);
+  EXPECT_EQ(plane.fit_point_count, 4u);
+  EXPECT_EQ(plane.area_point_count, 6u);
+  EXPECT_TRUE(plane.normal.isApprox(prior.normal));
+  EXPECT_EQ(plane.eigenvalues, Eigen::Vector3f::Zero());
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_NEAR(plane.signed_distance(x[k], y[k], z[k]), 0.f, 1e-4f) << "return " << k;
+  EXPECT_NEAR(plane.height_at(31.f, 0.f), prior.height_at(31.f, 0.f) + 0.25f, 1e-4f);
+  EXPECT_NEAR(plane.centroid.x(), (30.f + 30.6f + 31.3f + 32.f) / 4.f, 1e-4f);
+
+  auto expect_borrowed = [&](const Plane& p, const char* what) {
+    EXPECT_EQ(p.status, AreaStatus::kBorrowed) << what;
+    EXPECT_EQ(p.fit_point_count, 0u) << what;
+    EXPECT_EQ(p.normal, prior.normal) << what;
+    EXPECT_EQ(p.d, prior.d) << what;
+  };
+  expect_borrowed(fit(params, area_at(0.45f, 4, x, y, z)), "0.45 m up");
+  expect_borrowed(fit(params, area_at(-0.45f, 4, x, y, z)), "0.45 m down");
+  // One return: the sill 0.3 m over it is within the prediction margin too, but more than the
+  // distance threshold above the lowest, so one point is all the height has.
+  expect_borrowed(fit(params, area_at(0.25f, 1, x, y, z)), "one return");
+  PlaneFitParams off = params;
+  off.min_height_fit_points = off.min_fit_points;
+  expect_borrowed(fit(off, area_at(0.25f, 4, x, y, z)), "min_height_fit_points = min_fit_points");
+  PlaneFitParams five = params;
+  five.min_height_fit_points = 5;
+  expect_borrowed(fit(five, area_at(0.25f, 4, x, y, z)), "min_height_fit_points 5");
 }
 
 }  // namespace

@@ -103,53 +103,53 @@ const PresetFloor kFloors[] = {
     {"hdl64", "embankment", 98.7},      // 99.72
     {"hdl64", "ditch", 98.7},           // 99.73
     {"hdl64", "road_cut", 98.6},        // 99.56
-    {"hdl32", "urban_flat", 98.5},      // 99.51
-    {"hdl32", "hills", 95.7},           // 97.15
-    {"hdl32", "wall_close", 98.4},      // 99.36
+    {"hdl32", "urban_flat", 98.5},      // 99.50
+    {"hdl32", "hills", 96.2},           // 97.27
+    {"hdl32", "wall_close", 98.3},      // 99.34
     {"hdl32", "curbs", 98.8},           // 99.76
-    {"hdl32", "tilted_5deg", 98.2},     // 99.22
+    {"hdl32", "tilted_5deg", 98.2},     // 99.20
     {"hdl32", "crowded", 98.8},         // 99.76
-    {"hdl32", "far_sparse", 92.6},      // 93.80
+    {"hdl32", "far_sparse", 93.2},      // 94.22
     {"hdl32", "embankment", 98.7},      // 99.73
-    {"hdl32", "ditch", 98.3},           // 99.28
-    {"hdl32", "road_cut", 98.6},        // 99.56
-    {"vlp16", "urban_flat", 97.1},      // 98.07
-    {"vlp16", "hills", 93.1},           // 94.09
+    {"hdl32", "ditch", 98.2},           // 99.29
+    {"hdl32", "road_cut", 98.5},        // 99.55
+    {"vlp16", "urban_flat", 97.0},      // 98.03
+    {"vlp16", "hills", 93.1},           // 94.15
     {"vlp16", "wall_close", 98.2},      // 99.23
-    {"vlp16", "curbs", 98.2},           // 99.18
-    {"vlp16", "tilted_5deg", 96.8},     // 97.82
+    {"vlp16", "curbs", 98.0},           // 99.09
+    {"vlp16", "tilted_5deg", 96.7},     // 97.73
     {"vlp16", "crowded", 97.9},         // 98.93
-    {"vlp16", "far_sparse", 83.8},      // 86.80
+    {"vlp16", "far_sparse", 83.9},      // 86.94
     {"vlp16", "embankment", 98.5},      // 99.48
     {"vlp16", "ditch", 98.4},           // 99.44
-    {"vlp16", "road_cut", 97.5},        // 98.51
-    {"vlp32c", "urban_flat", 97.2},     // 98.25
-    {"vlp32c", "hills", 93.5},          // 94.52
-    {"vlp32c", "wall_close", 98.0},     // 98.96
+    {"vlp16", "road_cut", 97.5},        // 98.50
+    {"vlp32c", "urban_flat", 97.2},     // 98.26
+    {"vlp32c", "hills", 93.3},          // 94.37
+    {"vlp32c", "wall_close", 97.9},     // 98.95
     {"vlp32c", "curbs", 98.5},          // 99.54
-    {"vlp32c", "tilted_5deg", 97.7},    // 98.71
-    {"vlp32c", "crowded", 98.6},        // 99.58
-    {"vlp32c", "far_sparse", 78.6},     // 81.56
+    {"vlp32c", "tilted_5deg", 97.7},    // 98.70
+    {"vlp32c", "crowded", 98.4},        // 99.49
+    {"vlp32c", "far_sparse", 82.6},     // 85.68
     {"vlp32c", "embankment", 98.6},     // 99.59
-    {"vlp32c", "ditch", 98.1},          // 99.15
+    {"vlp32c", "ditch", 98.1},          // 99.17
     {"vlp32c", "road_cut", 98.3},       // 99.33
     {"os64", "urban_flat", 98.3},       // 99.34
-    {"os64", "hills", 95.4},            // 96.38
+    {"os64", "hills", 95.3},            // 96.39
     {"os64", "wall_close", 98.4},       // 99.38
     {"os64", "curbs", 98.5},            // 99.48
     {"os64", "tilted_5deg", 98.1},      // 99.10
     {"os64", "crowded", 97.3},          // 98.33
-    {"os64", "far_sparse", 91.1},       // 92.08
+    {"os64", "far_sparse", 92.6},       // 93.63
     {"os64", "embankment", 98.8},       // 99.84
-    {"os64", "ditch", 97.9},            // 98.99
+    {"os64", "ditch", 98.0},            // 99.02
     {"os64", "road_cut", 98.2},         // 99.25
-    {"os128", "urban_flat", 98.5},      // 99.46
-    {"os128", "hills", 95.6},           // 96.57
+    {"os128", "urban_flat", 98.4},      // 99.48
+    {"os128", "hills", 95.5},           // 96.58
     {"os128", "wall_close", 98.6},      // 99.57
     {"os128", "curbs", 98.4},           // 99.45
     {"os128", "tilted_5deg", 98.4},     // 99.36
-    {"os128", "crowded", 97.8},         // 98.81
-    {"os128", "far_sparse", 93.4},      // 94.41
+    {"os128", "crowded", 97.8},         // 98.80
+    {"os128", "far_sparse", 94.6},      // 95.63
     {"os128", "embankment", 98.8},      // 99.78
     {"os128", "ditch", 98.7},           // 99.73
     {"os128", "road_cut", 98.5},        // 99.49
@@ -158,59 +158,59 @@ const PresetFloor kFloors[] = {
     {"os0_128", "wall_close", 98.5},    // 99.53
     {"os0_128", "curbs", 98.8},         // 99.80
     {"os0_128", "tilted_5deg", 98.7},   // 99.67
-    {"os0_128", "crowded", 96.6},       // 97.64
-    {"os0_128", "far_sparse", 95.2},    // 96.17
+    {"os0_128", "crowded", 96.6},       // 97.62
+    {"os0_128", "far_sparse", 95.3},    // 96.31
     {"os0_128", "embankment", 98.9},    // 99.89
     {"os0_128", "ditch", 98.6},         // 99.62
     {"os0_128", "road_cut", 98.8},      // 99.80
     {"pandar64", "urban_flat", 97.8},   // 98.78
-    {"pandar64", "hills", 95.4},        // 96.40
+    {"pandar64", "hills", 95.4},        // 96.41
     {"pandar64", "wall_close", 98.2},   // 99.24
     {"pandar64", "curbs", 98.3},        // 99.31
-    {"pandar64", "tilted_5deg", 98.0},  // 98.99
+    {"pandar64", "tilted_5deg", 98.0},  // 99.00
     {"pandar64", "crowded", 98.5},      // 99.51
-    {"pandar64", "far_sparse", 81.7},   // 85.39
+    {"pandar64", "far_sparse", 86.2},   // 89.23
     {"pandar64", "embankment", 98.6},   // 99.60
     {"pandar64", "ditch", 98.3},        // 99.32
     {"pandar64", "road_cut", 98.3},     // 99.25
     {"xt32", "urban_flat", 98.1},       // 99.20
-    {"xt32", "hills", 93.2},            // 94.18
+    {"xt32", "hills", 93.1},            // 94.19
     {"xt32", "wall_close", 98.2},       // 99.24
     {"xt32", "curbs", 98.6},            // 99.57
     {"xt32", "tilted_5deg", 97.9},      // 98.95
     {"xt32", "crowded", 98.0},          // 99.03
-    {"xt32", "far_sparse", 83.0},       // 86.28
-    {"xt32", "embankment", 98.7},       // 99.69
-    {"xt32", "ditch", 97.5},            // 98.75
-    {"xt32", "road_cut", 97.9},         // 98.86
+    {"xt32", "far_sparse", 84.1},       // 87.10
+    {"xt32", "embankment", 98.7},       // 99.72
+    {"xt32", "ditch", 97.8},            // 98.81
+    {"xt32", "road_cut", 97.8},         // 98.85
     {"helios32", "urban_flat", 98.5},   // 99.55
     {"helios32", "hills", 95.5},        // 96.48
     {"helios32", "wall_close", 97.9},   // 98.90
     {"helios32", "curbs", 98.8},        // 99.78
-    {"helios32", "tilted_5deg", 98.5},  // 99.54
+    {"helios32", "tilted_5deg", 98.5},  // 99.53
     {"helios32", "crowded", 97.9},      // 98.89
-    {"helios32", "far_sparse", 83.7},   // 87.24
+    {"helios32", "far_sparse", 85.6},   // 88.61
     {"helios32", "embankment", 98.7},   // 99.70
     {"helios32", "ditch", 98.1},        // 99.50
-    {"helios32", "road_cut", 98.7},     // 99.69
-    {"avia", "urban_flat", 98.1},       // 99.11
-    {"avia", "hills", 86.7},            // 89.67
+    {"helios32", "road_cut", 98.6},     // 99.68
+    {"avia", "urban_flat", 98.0},       // 99.05
+    {"avia", "hills", 86.6},            // 89.68
     {"avia", "wall_close", 96.6},       // 97.56
-    {"avia", "curbs", 97.8},            // 98.83
-    {"avia", "tilted_5deg", 98.3},      // 99.25
+    {"avia", "curbs", 97.8},            // 98.85
+    {"avia", "tilted_5deg", 98.2},      // 99.23
     {"avia", "crowded", 99.0},          // 100.00
     {"avia", "far_sparse", 85.3},       // 88.32
     {"avia", "embankment", 98.5},       // 99.50
-    {"avia", "ditch", 97.8},            // 99.60
-    {"avia", "road_cut", 98.2},         // 99.24
-    {"mid360", "urban_flat", 94.0},     // 95.04
-    {"mid360", "hills", 83.6},          // 86.68
-    {"mid360", "wall_close", 95.5},     // 96.57
-    {"mid360", "curbs", 95.4},          // 96.49
-    {"mid360", "tilted_5deg", 95.6},    // 96.60
+    {"avia", "ditch", 98.6},            // 99.67
+    {"avia", "road_cut", 98.3},         // 99.38
+    {"mid360", "urban_flat", 94.2},     // 95.24
+    {"mid360", "hills", 82.1},          // 85.18
+    {"mid360", "wall_close", 95.7},     // 96.77
+    {"mid360", "curbs", 97.5},          // 98.52
+    {"mid360", "tilted_5deg", 95.7},    // 96.72
     {"mid360", "crowded", 98.3},        // 99.35
-    {"mid360", "far_sparse", 1.7},      // 4.73
-    {"mid360", "embankment", 95.9},     // 96.94
+    {"mid360", "far_sparse", 2.4},      // 5.48
+    {"mid360", "embankment", 98.3},     // 99.32
     {"mid360", "ditch", 95.7},          // 96.74
     {"mid360", "road_cut", 97.9},       // 98.91
 };
@@ -235,7 +235,7 @@ TEST(SensorPresets, EachPresetSegmentsItsSimulatedSensorAboveItsFloor) {
     std::printf("%-9s %-12s F1 %6.2f (floor %5.1f)\n", f.preset, f.scenario, 100 * c.f1(), f.f1);
     EXPECT_GE(100 * c.f1(), f.f1) << f.preset << " on " << f.scenario;
     // The bar, 98 on urban_flat with each sensor's preset: met by every spinning sensor and
-    // the Avia; not yet by the Mid-360 (95.0 in a 0.1 s frame: its ground starts 14 m out, at the
+    // the Avia; not yet by the Mid-360 (95.2 in a 0.1 s frame: its ground starts 14 m out, at the
     // buildings' feet), held to its floor instead.
     if (std::string(f.scenario) == "urban_flat" && std::string(f.preset) != "mid360") {
       EXPECT_GE(100 * c.f1(), 98.0) << f.preset << " on urban_flat";

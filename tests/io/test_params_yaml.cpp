@@ -137,7 +137,7 @@ TEST(ParamsYaml, BaselinesRoundTrip) {
 TEST(ParamsYaml, StructsHaveTheFieldsTheYamlKnows) {
   // A field added to a struct changes its size: then add it to src/io/params_yaml.cpp (visit()) and
   // update these sizes and the counts below. (x86-64 with libstdc++.)
-  EXPECT_EQ(sizeof(PlaneFitParams), 176u)
+  EXPECT_EQ(sizeof(PlaneFitParams), 184u)
       << "PlaneFitParams changed: update src/io/params_yaml.cpp";
   EXPECT_EQ(sizeof(RansacParams), 20u) << "RansacParams changed: update src/io/params_yaml.cpp";
   EXPECT_EQ(sizeof(GpfParams), 72u) << "GpfParams changed: update src/io/params_yaml.cpp";
@@ -147,7 +147,7 @@ TEST(ParamsYaml, EveryFieldIsWrittenWithAComment) {
   // Field counts of the structs (layout counts as layout + min_range_m + zones, sensor_pose as
   // sensor_pose + its six fields): when a struct gains a field, add it to src/io/params_yaml.cpp
   // and here.
-  EXPECT_EQ(field_lines(plane_ground::io::to_yaml(PlaneFitParams{})), 3u + 7u + 32u);
+  EXPECT_EQ(field_lines(plane_ground::io::to_yaml(PlaneFitParams{})), 3u + 7u + 33u);
   EXPECT_EQ(field_lines(plane_ground::io::to_yaml(RansacParams{})), 5u);
   EXPECT_EQ(field_lines(plane_ground::io::to_yaml(GpfParams{})), 3u + 8u);
 }

@@ -372,7 +372,10 @@ TEST(PlaneFitGroundFilter, PlanesCoverTheGridWithSensibleStatuses) {
     EXPECT_GE(p.normal.z(), 0.f);
     if (p.status == AreaStatus::kFitted) {
       ++fitted;
-      EXPECT_GE(p.fit_point_count, filter.getParams().min_fit_points);
+      // Fewer than min_fit_points: a height under the neighbour's normal, no spread of its own.
+      EXPECT_GE(p.fit_point_count, filter.getParams().min_height_fit_points);
+      if (p.fit_point_count < filter.getParams().min_fit_points)
+        EXPECT_EQ(p.eigenvalues, Eigen::Vector3f::Zero()) << "area " << a;
       EXPECT_LE(p.fit_point_count, p.area_point_count);
       // Accepted planes pass the normal screening.
       EXPECT_LE(normal_angle(p, filter.getResult().reference_normal),
@@ -387,8 +390,9 @@ TEST(PlaneFitGroundFilter, PlanesCoverTheGridWithSensibleStatuses) {
   // Every point lies in the 3.7-37.2 m annulus, inside the grid.
   EXPECT_EQ(counted, tiny.size());
   // The simulated scan has ~2 azimuth steps per sector beyond 22 m, so the areas there hold fewer
-  // than min_fit_points points and borrow; the areas nearer (a quarter of the grid) are fitted, and
-  // so is nearly every area that holds enough points.
+  // than min_fit_points points: they borrow, or take their height from the few (fitted too); the
+  // areas nearer (a quarter of the grid) are fitted, and so is nearly every area that holds enough
+  // points.
   EXPECT_GT(fitted, planes.size() / 4);
   EXPECT_GE(fitted, 0.95 * enough);
   EXPECT_LT(normal_angle(Plane{filter.getResult().reference_normal}, Eigen::Vector3f::UnitZ()),

@@ -456,6 +456,9 @@ TEST(BadParams, PlaneFitParamsNameTheField) {
   expect_rejected<P>([](P& p) { p.max_normal_angle_deg = 90.f; }, "max_normal_angle_deg");
   expect_rejected<P>([](P& p) { p.lowest_point_count = 0; }, "lowest_point_count");
   expect_rejected<P>([](P& p) { p.min_fit_points = 2; }, "min_fit_points");
+  expect_rejected<P>([](P& p) { p.min_height_fit_points = 0; }, "min_height_fit_points");
+  expect_rejected<P>([](P& p) { p.min_height_fit_points = p.min_fit_points + 1; },
+                     "min_height_fit_points");
   expect_rejected<P>([](P& p) { p.fit_iterations = 0; }, "fit_iterations");
   expect_rejected<P>([](P& p) { p.column_azimuth_deg = 0.f; }, "column_azimuth_deg");
   expect_rejected<P>([](P& p) { p.column_radial_m = kNaN; }, "column_radial_m");
