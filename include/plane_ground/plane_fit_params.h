@@ -159,7 +159,7 @@ struct PlaneFitParams {
   /// a return at least column_gap_m and less than this far over it (m) is a foot too, not ground:
   /// where a wall or a car leaves a return every metre or two, the next one over its foot lies
   /// beyond any gap the column check can allow. 0 = off (the default: on a scan thinned to a
-  /// tenth, which keeps its beams, it trades ground for feet); the Mid-360 preset: 100
+  /// tenth, which keeps its beams, it trades ground for feet); the Mid-360 preset: 10
   float sparse_foot_reach_m = 0.f;
   /// follow ground that rises or falls steadily away from its area's plane (banks, ditches) along
   /// the column grid's azimuth bins
