@@ -865,8 +865,26 @@ TEST(ColumnWindow, AzimuthSpacingOfReturnsMatchesTheScansLayout) {
   EXPECT_EQ(detail::azimuth_return_spacing_deg(few, kStride, 0.f), 0.f);
 }
 
-// A sparse scan's fits leave out the feet of walls and cars (points_clear_of_feet()). One row of
-// six azimuth bins, the defaults' 0.2 m gap:
+// One row of six azimuth bins 15 m out (a point's cell is its bin; y is the point's index), for
+// points_clear_of_feet(): see the tests below.
+struct SixBins {
+  const std::vector<std::uint32_t> bins{0, 0, 0, 1, 3, 3, 5, 5};
+  const std::vector<float> z{-1.70f, -1.35f, -0.90f, -1.70f, -1.70f, -1.62f, -1.70f, 0.50f};
+  std::vector<float> x = std::vector<float>(z.size(), 15.f), y = indices();
+  const PointColumns area{x.data(), y.data(), z.data(), z.size()};
+  const detail::CellBox box{0, 0, 6, 1};
+  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+
+ private:
+  std::vector<float> indices() const {
+    std::vector<float> v(z.size());
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = static_cast<float>(k);
+    return v;
+  }
+};
+
+// A sparse scan's fits leave out the feet of walls and cars (points_clear_of_feet()). SixBins,
+// the defaults' 0.2 m gap:
 // - bin 0: ground at -1.70 under a wall's returns at -1.35 and -0.90: the ground return is a foot,
 //   the wall's returns (above their column's lowest level) are not;
 // - bin 1: ground alone, beside bin 0: a foot only when the column takes in the bins beside it;
@@ -874,13 +892,12 @@ TEST(ColumnWindow, AzimuthSpacingOfReturnsMatchesTheScansLayout) {
 // - bin 5: ground under a canopy 2.2 m over it: no open ground, a foot too; the canopy kept.
 TEST(ClearOfFeet, LeavesOutThePointsSomethingStandsOver) {
   PlaneFitParams params;
-  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
-  const std::vector<std::uint32_t> bins{0, 0, 0, 1, 3, 3, 5, 5};
-  const std::vector<float> z{-1.70f, -1.35f, -0.90f, -1.70f, -1.70f, -1.62f, -1.70f, 0.50f};
-  std::vector<float> x(z.size()), y(z.size());
-  for (std::size_t k = 0; k < z.size(); ++k) x[k] = 15.f, y[k] = static_cast<float>(k);
-  const PointColumns area{x.data(), y.data(), z.data(), z.size()};
-  const detail::CellBox box{0, 0, 6, 1};  // 6 bins of one row: a point's cell is its bin
+  const SixBins six;
+  const auto& bins = six.bins;
+  const auto &x = six.x, &z = six.z;
+  const auto& up = six.up;
+  const auto& area = six.area;
+  const auto& box = six.box;
   for (const std::uint32_t window : {1u, 0u}) {
     const detail::AreaContext ctx{params, up, 2.7f, 80.f, 1.7f, 0.5f, window};
     detail::AreaScratch scratch;
@@ -905,13 +922,12 @@ TEST(ClearOfFeet, LeavesOutThePointsSomethingStandsOver) {
 // wall's return 0.35 m over it) is not ground; the canopy 2.2 m over bin 5's ground is beyond a
 // 2 m reach, so that ground stays ground, as does everything with a reach of 0 (the default).
 TEST(ClearOfFeet, FeetWithinTheReachAreNotGround) {
-  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
-  const std::vector<std::uint32_t> bins{0, 0, 0, 1, 3, 3, 5, 5};
-  const std::vector<float> z{-1.70f, -1.35f, -0.90f, -1.70f, -1.70f, -1.62f, -1.70f, 0.50f};
-  std::vector<float> x(z.size()), y(z.size());
-  for (std::size_t k = 0; k < z.size(); ++k) x[k] = 15.f, y[k] = static_cast<float>(k);
-  const PointColumns area{x.data(), y.data(), z.data(), z.size()};
-  const detail::CellBox box{0, 0, 6, 1};
+  const SixBins six;
+  const auto& bins = six.bins;
+  const auto& z = six.z;
+  const auto& up = six.up;
+  const auto& area = six.area;
+  const auto& box = six.box;
   for (const float reach : {2.f, 10.f}) {
     PlaneFitParams params;
     params.sparse_foot_reach_m = reach;
