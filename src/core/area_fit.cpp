@@ -286,7 +286,9 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
     gather_area(cloud, map, groups.entries.data(), begin, end, kStride, scratch.area, 0);
     const PointColumns sample = scratch.area.view(0, sample_size);
     const Plane local = fit_area(ctx, sample, horizontal, scratch);
-    // The sector's inliers: its sample points in the fitting range near its local plane.
+    // The sector's inliers: its sample points in the fitting range near its local plane. A sector
+    // with only a height of its own (fewer than min_fit_points) counts too: leaving its few points
+    // out moved only far_sparse, down (the simulated Mid-360's by up to 1.5 F1).
     ws.prior_inliers[sector] = local.status == AreaStatus::kFitted
                                    ? accumulate_near_plane(sample, local, prm.distance_threshold_m,
                                                            ctx.min_range_m, ctx.max_range_m)
