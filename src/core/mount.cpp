@@ -508,14 +508,23 @@ MountEstimate estimate_mount(const PointColumns& points, const Eigen::Vector3f& 
   // mount cases told a height 0.5 m or more off, or in another frame). The share is measured: on
   // the simulator's crowded street and far_sparse scenario the Avia's road scores 25-30% of the
   // car layer; no other simulated, test or dev scan changes with it.
+  // Half that share is enough where the best plane lies at least a bonnet's height (kLayerHeight)
+  // above the configured one and nothing lies under the configured one: a layer of vehicles over
+  // the ground shown, not the ground over lower terrain or reflections, which lie under it. A
+  // Mid-360 among parked cars (the simulator's far_sparse, ground only from 14 m out) shows the
+  // road to a tenth of its returns: the bonnets and roofs, 1.0 m over it, scored 607 against the
+  // road's 92 (15 %), and were taken for the ground (F1 3.74; 98.74 with this).
   constexpr float kConfiguredShare = 0.2f;
+  constexpr float kLayerHeight = 0.8f;  // m: a car's bonnet
   const Sides configured = count_sides(points, configured_up, prior_height_m, kBand);
   const std::int64_t configured_score = static_cast<std::int64_t>(configured.in_band) -
                                         kUnderWeight * static_cast<std::int64_t>(configured.below);
   const bool configured_shown =
       configured_score >= min_inliers && origin_side_ok(configured_up, prior_height_m);
-  if (configured_shown &&
-      static_cast<float>(configured_score) >= kConfiguredShare * static_cast<float>(best))
+  const bool layer_over_configured =
+      configured.below == 0 && best_d < prior_height_m - kLayerHeight;
+  const float share = layer_over_configured ? 0.5f * kConfiguredShare : kConfiguredShare;
+  if (configured_shown && static_cast<float>(configured_score) >= share * static_cast<float>(best))
     best_up = configured_up, best_d = prior_height_m;
   else if (configured_shown && static_cast<float>(configured_score) >=
                                    0.5f * kConfiguredShare * static_cast<float>(best))

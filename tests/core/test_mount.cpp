@@ -105,6 +105,10 @@ TEST_P(MountCases, EstimateFindsHeightAndTiltAndSegments) {
 // beyond the cars in front of it: the plane of their bonnets and roofs scores better, and was
 // taken for the ground (F1 0.01 and 0.25); the configured ground, which the scan shows, is kept
 // (far_sparse: tests/core/test_presets.cpp).
+// A Mid-360 among far_sparse's parked cars shows the road to a tenth of its returns, 1.0 m under
+// their bonnets and roofs, which outscore it about 6 to 1: they were taken for the ground (here
+// h 0.65, F1 0.0070); the road, with nothing under it, now wins from a tenth of their score
+// (F1 0.9908).
 // A Mid-360 pitched 4 and rolled 3 degrees sees its ground only beyond 14 m, 8 % of its points: no
 // height peak and too few random triples found it (no plane, the scan used untilted: F1 0.05); the
 // lowest points of its azimuth sectors do.
@@ -123,7 +127,8 @@ INSTANTIATE_TEST_SUITE_P(
                       MountCase{"ditch_pandar64_told_high", "ditch", 0.f, 0.f, "pandar64", 0.8f,
                                 0.94},
                       MountCase{"crowded_avia", "crowded", 0.f, 0.f, "avia", 0.f, 0.95},
-                      MountCase{"tilted_mid360", "tilted_5deg", 4.f, 3.f, "mid360", 0.f, 0.9}),
+                      MountCase{"tilted_mid360", "tilted_5deg", 4.f, 3.f, "mid360", 0.f, 0.9},
+                      MountCase{"far_sparse_mid360", "far_sparse", 0.f, 0.f, "mid360", 0.f, 0.9}),
     [](const auto& info) { return info.param.name; });
 
 // The lower terrain's test (a second scoring of the hypotheses, on the threads) gives the same

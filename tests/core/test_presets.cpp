@@ -209,7 +209,7 @@ const PresetFloor kFloors[] = {
     {"mid360", "curbs", 97.5},          // 98.52
     {"mid360", "tilted_5deg", 95.7},    // 96.72
     {"mid360", "crowded", 98.3},        // 99.35
-    {"mid360", "far_sparse", 2.4},      // 5.48
+    {"mid360", "far_sparse", 97.3},     // 98.38
     {"mid360", "embankment", 98.3},     // 99.32
     {"mid360", "ditch", 95.7},          // 96.74
     {"mid360", "road_cut", 97.9},       // 98.91
