@@ -22,6 +22,7 @@ layout:  # area division (step 1)
     - {outer_radius_m: 22.025, rings: 4, sectors: 32}
     - {outer_radius_m: 41.35, rings: 4, sectors: 54}
     - {outer_radius_m: 80.0, rings: 4, sectors: 32}
+    - {outer_radius_m: 120.0, rings: 4, sectors: 16}
 enable_area_division: true  # bool: false = one area over the whole range (ablation)
 enable_fitting_point_screening: true  # bool: false = every point of an area is a fitting point (ablation)
 enable_normal_screening: true  # bool: false = accept any plane, walls included (ablation)

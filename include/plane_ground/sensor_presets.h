@@ -5,11 +5,12 @@
 /// tools with --sensor-preset NAME (listed by --list-presets).
 ///
 /// Each preset is the project's defaults (tuned on a roof-mounted HDL-64E) with the fields that
-/// depend on the sensor set for it: the mount height, the area layout's reach (a sensor's useful
-/// range), and for sensors without beams (Livox's non-repetitive patterns) the angular spacing the
-/// column check uses instead of a beam spacing estimated from the scan. The mount is still
-/// estimated per scan (MountEstimation::kEstimate), so a sensor mounted a little higher or lower
-/// than the preset says needs no change.
+/// depend on the sensor set for it: the mount height, the area layout's reach (a fifth zone of 4
+/// rings x 16 sectors from 80 m to the sensor's range, metres, where it reaches further; not for
+/// the HDL-64E, whose preset is the defaults), and for sensors without beams (Livox's
+/// non-repetitive patterns) the angular spacing the column check uses instead of a beam spacing
+/// estimated from the scan. The mount is still estimated per scan (MountEstimation::kEstimate), so
+/// a sensor mounted a little higher or lower than the preset says needs no change.
 #pragma once
 
 #include <string>

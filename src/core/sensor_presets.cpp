@@ -118,6 +118,21 @@ std::vector<SensorPreset> build_presets() {
   // 0.46 (uncapped), 07 gained 0.65.
   mid360.params.sparse_foot_reach_m = 10.f;
   presets.push_back(mid360);
+
+  // A sensor that reaches beyond the default layout's 80 m gets a fifth zone out to its range (4
+  // rings of 16 sectors): beyond the layout the points take the last ring's plane, which on
+  // rolling or rising ground lies metres off 100 m further out (the Avia's far_sparse missed most
+  // of its ground beyond 100 m). Means over seeds 1-3 (0.1 s) and seed 1 (1 s), 480 sequences:
+  // +0.32 F1, the worst sequence -0.07 (XT32 embankment); far_sparse Avia +10.5, VLP-32C +3.3,
+  // XT32 +3.2, VLP-16 +2.6, Pandar64 +2.1, OS1-64 +1.7, HDL-32E +1.6; hills +0.3 to +1.6 on every
+  // one of them. One zone to 200 m for every sensor gave +0.28; 2 rings instead of 4, +0.31.
+  // Not the HDL-64E's, which is the defaults (KITTI's sensor): as a default, a zone to 120 m took
+  // nuScenes 1072 and scene-0001 down by 0.01 (HDL-64E far_sparse +0.43 and hills +0.33 as a
+  // preset).
+  for (SensorPreset& p : presets) {
+    if (p.name != "hdl64" && p.max_range_m > p.params.layout.max_range_m())
+      p.params.layout.zones.push_back({p.max_range_m, 4, 16});
+  }
   return presets;
 }
 

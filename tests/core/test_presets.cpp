@@ -104,54 +104,54 @@ const PresetFloor kFloors[] = {
     {"hdl64", "ditch", 98.7},           // 99.73
     {"hdl64", "road_cut", 98.6},        // 99.56
     {"hdl32", "urban_flat", 98.5},      // 99.50
-    {"hdl32", "hills", 96.2},           // 97.27
+    {"hdl32", "hills", 96.5},           // 97.53
     {"hdl32", "wall_close", 98.3},      // 99.34
     {"hdl32", "curbs", 98.8},           // 99.76
-    {"hdl32", "tilted_5deg", 98.2},     // 99.20
+    {"hdl32", "tilted_5deg", 98.1},     // 99.19
     {"hdl32", "crowded", 98.8},         // 99.76
-    {"hdl32", "far_sparse", 93.2},      // 94.22
+    {"hdl32", "far_sparse", 94.8},      // 95.84
     {"hdl32", "embankment", 98.7},      // 99.73
     {"hdl32", "ditch", 98.2},           // 99.29
-    {"hdl32", "road_cut", 98.5},        // 99.55
-    {"vlp16", "urban_flat", 97.0},      // 98.03
-    {"vlp16", "hills", 93.1},           // 94.15
-    {"vlp16", "wall_close", 98.2},      // 99.23
-    {"vlp16", "curbs", 98.0},           // 99.09
+    {"hdl32", "road_cut", 98.5},        // 99.53
+    {"vlp16", "urban_flat", 97.0},      // 98.02
+    {"vlp16", "hills", 93.8},           // 94.84
+    {"vlp16", "wall_close", 98.2},      // 99.24
+    {"vlp16", "curbs", 98.2},           // 99.27
     {"vlp16", "tilted_5deg", 96.7},     // 97.73
     {"vlp16", "crowded", 97.9},         // 98.93
-    {"vlp16", "far_sparse", 83.9},      // 86.94
+    {"vlp16", "far_sparse", 86.5},      // 89.51
     {"vlp16", "embankment", 98.5},      // 99.48
     {"vlp16", "ditch", 98.4},           // 99.44
-    {"vlp16", "road_cut", 97.5},        // 98.50
+    {"vlp16", "road_cut", 97.4},        // 98.41
     {"vlp32c", "urban_flat", 97.2},     // 98.26
-    {"vlp32c", "hills", 93.3},          // 94.37
+    {"vlp32c", "hills", 94.9},          // 95.96
     {"vlp32c", "wall_close", 97.9},     // 98.95
-    {"vlp32c", "curbs", 98.5},          // 99.54
+    {"vlp32c", "curbs", 98.5},          // 99.55
     {"vlp32c", "tilted_5deg", 97.7},    // 98.70
     {"vlp32c", "crowded", 98.4},        // 99.49
-    {"vlp32c", "far_sparse", 82.6},     // 85.68
-    {"vlp32c", "embankment", 98.6},     // 99.59
-    {"vlp32c", "ditch", 98.1},          // 99.17
-    {"vlp32c", "road_cut", 98.3},       // 99.33
+    {"vlp32c", "far_sparse", 85.8},     // 88.88
+    {"vlp32c", "embankment", 98.7},     // 99.77
+    {"vlp32c", "ditch", 98.2},          // 99.22
+    {"vlp32c", "road_cut", 98.2},       // 99.29
     {"os64", "urban_flat", 98.3},       // 99.34
-    {"os64", "hills", 95.3},            // 96.39
+    {"os64", "hills", 96.5},            // 97.51
     {"os64", "wall_close", 98.4},       // 99.38
-    {"os64", "curbs", 98.5},            // 99.48
+    {"os64", "curbs", 98.4},            // 99.49
     {"os64", "tilted_5deg", 98.1},      // 99.10
     {"os64", "crowded", 97.3},          // 98.33
-    {"os64", "far_sparse", 92.6},       // 93.63
-    {"os64", "embankment", 98.8},       // 99.84
-    {"os64", "ditch", 98.0},            // 99.02
-    {"os64", "road_cut", 98.2},         // 99.25
+    {"os64", "far_sparse", 94.1},       // 95.19
+    {"os64", "embankment", 98.8},       // 99.85
+    {"os64", "ditch", 98.0},            // 99.05
+    {"os64", "road_cut", 98.2},         // 99.27
     {"os128", "urban_flat", 98.4},      // 99.48
-    {"os128", "hills", 95.5},           // 96.58
-    {"os128", "wall_close", 98.6},      // 99.57
-    {"os128", "curbs", 98.4},           // 99.45
-    {"os128", "tilted_5deg", 98.4},     // 99.36
+    {"os128", "hills", 97.3},           // 98.30
+    {"os128", "wall_close", 98.5},      // 99.59
+    {"os128", "curbs", 98.4},           // 99.46
+    {"os128", "tilted_5deg", 98.3},     // 99.37
     {"os128", "crowded", 97.8},         // 98.80
-    {"os128", "far_sparse", 94.6},      // 95.63
-    {"os128", "embankment", 98.8},      // 99.78
-    {"os128", "ditch", 98.7},           // 99.73
+    {"os128", "far_sparse", 95.5},      // 96.56
+    {"os128", "embankment", 98.8},      // 99.81
+    {"os128", "ditch", 98.7},           // 99.76
     {"os128", "road_cut", 98.5},        // 99.49
     {"os0_128", "urban_flat", 98.7},    // 99.70
     {"os0_128", "hills", 98.6},         // 99.55
@@ -163,46 +163,46 @@ const PresetFloor kFloors[] = {
     {"os0_128", "embankment", 98.9},    // 99.89
     {"os0_128", "ditch", 98.6},         // 99.62
     {"os0_128", "road_cut", 98.8},      // 99.80
-    {"pandar64", "urban_flat", 97.8},   // 98.78
-    {"pandar64", "hills", 95.4},        // 96.41
+    {"pandar64", "urban_flat", 97.8},   // 98.89
+    {"pandar64", "hills", 96.5},        // 97.59
     {"pandar64", "wall_close", 98.2},   // 99.24
-    {"pandar64", "curbs", 98.3},        // 99.31
+    {"pandar64", "curbs", 98.3},        // 99.35
     {"pandar64", "tilted_5deg", 98.0},  // 99.00
     {"pandar64", "crowded", 98.5},      // 99.51
-    {"pandar64", "far_sparse", 86.2},   // 89.23
-    {"pandar64", "embankment", 98.6},   // 99.60
-    {"pandar64", "ditch", 98.3},        // 99.32
-    {"pandar64", "road_cut", 98.3},     // 99.25
+    {"pandar64", "far_sparse", 90.1},   // 91.11
+    {"pandar64", "embankment", 98.7},   // 99.79
+    {"pandar64", "ditch", 98.3},        // 99.37
+    {"pandar64", "road_cut", 98.2},     // 99.24
     {"xt32", "urban_flat", 98.1},       // 99.20
-    {"xt32", "hills", 93.1},            // 94.19
-    {"xt32", "wall_close", 98.2},       // 99.24
-    {"xt32", "curbs", 98.6},            // 99.57
-    {"xt32", "tilted_5deg", 97.9},      // 98.95
+    {"xt32", "hills", 94.5},            // 95.53
+    {"xt32", "wall_close", 98.2},       // 99.26
+    {"xt32", "curbs", 98.5},            // 99.59
+    {"xt32", "tilted_5deg", 97.9},      // 98.92
     {"xt32", "crowded", 98.0},          // 99.03
-    {"xt32", "far_sparse", 84.1},       // 87.10
-    {"xt32", "embankment", 98.7},       // 99.72
-    {"xt32", "ditch", 97.8},            // 98.81
-    {"xt32", "road_cut", 97.8},         // 98.85
+    {"xt32", "far_sparse", 89.3},       // 90.30
+    {"xt32", "embankment", 98.6},       // 99.65
+    {"xt32", "ditch", 97.7},            // 98.75
+    {"xt32", "road_cut", 97.8},         // 98.86
     {"helios32", "urban_flat", 98.5},   // 99.55
-    {"helios32", "hills", 95.5},        // 96.48
+    {"helios32", "hills", 95.8},        // 96.81
     {"helios32", "wall_close", 97.9},   // 98.90
     {"helios32", "curbs", 98.8},        // 99.78
-    {"helios32", "tilted_5deg", 98.5},  // 99.53
+    {"helios32", "tilted_5deg", 98.5},  // 99.52
     {"helios32", "crowded", 97.9},      // 98.89
-    {"helios32", "far_sparse", 85.6},   // 88.61
+    {"helios32", "far_sparse", 86.7},   // 89.79
     {"helios32", "embankment", 98.7},   // 99.70
     {"helios32", "ditch", 98.1},        // 99.50
-    {"helios32", "road_cut", 98.6},     // 99.68
-    {"avia", "urban_flat", 98.0},       // 99.05
-    {"avia", "hills", 86.6},            // 89.68
-    {"avia", "wall_close", 96.6},       // 97.56
-    {"avia", "curbs", 97.8},            // 98.85
-    {"avia", "tilted_5deg", 98.2},      // 99.23
+    {"helios32", "road_cut", 98.6},     // 99.66
+    {"avia", "urban_flat", 98.3},       // 99.30
+    {"avia", "hills", 86.7},            // 89.74
+    {"avia", "wall_close", 96.6},       // 97.63
+    {"avia", "curbs", 98.2},            // 99.29
+    {"avia", "tilted_5deg", 98.2},      // 99.29
     {"avia", "crowded", 99.0},          // 100.00
-    {"avia", "far_sparse", 85.3},       // 88.32
-    {"avia", "embankment", 98.5},       // 99.50
-    {"avia", "ditch", 98.6},            // 99.67
-    {"avia", "road_cut", 98.3},         // 99.38
+    {"avia", "far_sparse", 97.8},       // 98.80
+    {"avia", "embankment", 98.8},       // 99.82
+    {"avia", "ditch", 98.7},            // 99.75
+    {"avia", "road_cut", 98.4},         // 99.43
     {"mid360", "urban_flat", 94.2},     // 95.24
     {"mid360", "hills", 82.1},          // 85.18
     {"mid360", "wall_close", 95.7},     // 96.77
