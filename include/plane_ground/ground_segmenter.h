@@ -62,7 +62,7 @@ struct ScanDiagnosis {
   bool upside_down =
       false;  ///< the ground lies on the sensor's +z side (a sensor hung upside down)
   float beam_spacing_deg = 0.f;    ///< beam spacing the column check used (degrees)
-  std::uint32_t finite_count = 0;  ///< entries with finite coordinates
+  std::uint32_t finite_count = 0;  ///< entries with finite coordinates, not (0, 0, 0)
   std::uint32_t ground_count = 0;  ///< entries labelled ground
   float ground_fraction = 0.f;     ///< ground_count / finite_count (0 for no finite entry)
   std::uint32_t warnings = 0;      ///< bit set of ScanWarning
@@ -96,7 +96,8 @@ struct SegmentationResult {
   float beam_spacing_deg = 0.f;
   Eigen::Matrix3f working_rotation = Eigen::Matrix3f::Identity();
   Eigen::Vector3f working_translation = Eigen::Vector3f::Zero();  ///< metres
-  /// Entries whose coordinates were not finite (never ground). A finite point so far out that it
+  /// Entries whose coordinates were not finite, or exactly (0, 0, 0): the padding drivers put
+  /// where a beam saw nothing (never ground either way). A finite point so far out that it
   /// overflows when turned or shifted into the working frame (coordinates of the order of 1e38 m,
   /// near the float range's end) is never ground either, but is not counted here.
   std::uint32_t non_finite_count = 0;

@@ -24,7 +24,8 @@ namespace plane_ground {
 /// `filter()` keeps the ground points, `setNegative(true)` keeps the non-ground (obstacle) points.
 /// Works on `*indices_` when setIndices() was called, fills the removed indices when constructed
 /// with `extract_removed_indices = true`, and keeps the cloud organized with
-/// setKeepOrganized(true). Non-finite points are never ground. segment() gives the ground and the
+/// setKeepOrganized(true). Non-finite points, and points at exactly (0, 0, 0) (a driver's padding
+/// for a missing return), are never ground. segment() gives the ground and the
 /// non-ground indices from one segmentation.
 ///
 /// @code

@@ -158,7 +158,8 @@ class Result:
     """One scan's segmentation.
 
     Attributes:
-        labels: per point, 1 ground and 0 not (uint8, N). Non-finite points are never ground.
+        labels: per point, 1 ground and 0 not (uint8, N). Non-finite points are never ground,
+            nor, with planefit, points at exactly (0, 0, 0) (a driver's padding).
         ground_indices, nonground_indices: row numbers of each side (int64).
         normals (K x 3), offsets (K, m), centroids (K x 3, m), status (K, AreaStatus values),
         fit_point_counts, area_point_counts: every area's plane, n . p + d = 0 (RANSAC: K = 1).

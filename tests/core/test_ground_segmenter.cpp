@@ -5,6 +5,7 @@
 //
 // The defaults are still being tuned: floors sit well below the figures seen (printed by each
 // test), and the ablation tests assert relations between on and off rather than exact numbers.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -751,6 +752,39 @@ TEST(GroundSegmenter, NonFinitePointsAreNeverGroundAndCounted) {
   const SegmentationResult none = segment_ground(PointView::packed(all_nan.data(), 10), {});
   EXPECT_EQ(none.ground, std::vector<std::uint8_t>(10, 0));
   EXPECT_EQ(none.non_finite_count, 10u);
+}
+
+// Points at exactly (0, 0, 0) are the padding drivers put where a beam saw nothing (an organized
+// Ouster cloud, RELLIS-3D). In a frame whose origin lies near the ground (the shipped Ouster
+// samples: 0.08 m over it) the first ring's plane classified them ground. They are no returns:
+// never ground, counted with the non-finite points, and the other points' labels are those of
+// the scan without them; in the sensor frame and through a pose's shift alike.
+TEST(GroundSegmenter, PaddingAtTheOriginIsNeverGround) {
+  sim::Scenario scenario = sim::scenario("urban_flat");
+  scenario.mount.height_m = 0.1f;  // the origin 0.1 m over the ground
+  const sim::Scan scan = sim::simulate(scenario, kSeed);
+  constexpr std::size_t kPadding = 5000;
+  const std::size_t returns = scan.size(), points = returns + kPadding;
+  PlaneFitParams params;
+  params.sensor_height_m = 0.1f;
+  for (const float shift_m : {0.f, 0.5f}) {
+    params.sensor_pose.z_m = shift_m;  // 0.5: the cloud's frame 0.5 m under the sensor
+    std::vector<float> bare = scan.xyz;
+    for (std::size_t i = 0; i < returns; ++i) bare[3 * i + 2] += shift_m;
+    std::vector<float> cloud = bare;
+    cloud.insert(cloud.end(), 3 * kPadding, 0.f);
+    const SegmentationResult with = segment_ground(PointView::packed(cloud.data(), points), params);
+    const SegmentationResult without =
+        segment_ground(PointView::packed(bare.data(), returns), params);
+    EXPECT_EQ(with.non_finite_count, kPadding) << "shift " << shift_m;
+    EXPECT_EQ(with.diagnosis.finite_count, returns) << "shift " << shift_m;
+    std::size_t padding_ground = 0;
+    for (std::size_t i = returns; i < points; ++i) padding_ground += with.ground[i];
+    EXPECT_EQ(padding_ground, 0u) << "shift " << shift_m;
+    EXPECT_TRUE(std::equal(without.ground.begin(), without.ground.end(), with.ground.begin()))
+        << "shift " << shift_m;
+    EXPECT_GT(score(scan, without.ground, 0.1f).f1(), 0.9) << "shift " << shift_m;
+  }
 }
 
 TEST(GroundSegmenter, EmptyCloudGivesEmptyResult) {

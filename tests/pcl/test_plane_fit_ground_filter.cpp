@@ -374,8 +374,9 @@ TEST(PlaneFitGroundFilter, PlanesCoverTheGridWithSensibleStatuses) {
       ++fitted;
       // Fewer than min_fit_points: a height under the neighbour's normal, no spread of its own.
       EXPECT_GE(p.fit_point_count, filter.getParams().min_height_fit_points);
-      if (p.fit_point_count < filter.getParams().min_fit_points)
+      if (p.fit_point_count < filter.getParams().min_fit_points) {
         EXPECT_EQ(p.eigenvalues, Eigen::Vector3f::Zero()) << "area " << a;
+      }
       EXPECT_LE(p.fit_point_count, p.area_point_count);
       // Accepted planes pass the normal screening.
       EXPECT_LE(normal_angle(p, filter.getResult().reference_normal),
