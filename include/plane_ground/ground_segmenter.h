@@ -97,9 +97,10 @@ struct SegmentationResult {
   Eigen::Matrix3f working_rotation = Eigen::Matrix3f::Identity();
   Eigen::Vector3f working_translation = Eigen::Vector3f::Zero();  ///< metres
   /// Entries whose coordinates were not finite, or exactly (0, 0, 0): the padding drivers put
-  /// where a beam saw nothing (never ground either way). A finite point so far out that it
-  /// overflows when turned or shifted into the working frame (coordinates of the order of 1e38 m,
-  /// near the float range's end) is never ground either, but is not counted here.
+  /// where a beam saw nothing (never ground either way). Never ground but not counted here: a
+  /// point that a sensor pose's shift takes to exactly the sensor's own position, and a finite
+  /// point so far out that it overflows when turned or shifted into the working frame
+  /// (coordinates of the order of 1e38 m, near the float range's end).
   std::uint32_t non_finite_count = 0;
   /// The scan's diagnosis: area counts, the mount estimate, ground fraction, warnings.
   ScanDiagnosis diagnosis;

@@ -30,8 +30,10 @@ plane_ground::AreaLayout layout_from(const std::uint8_t* b) {
   return layout;
 }
 
+// `padding_is_no_return`: planefit takes (0, 0, 0) for a missing return's padding (the
+// baselines do not).
 void check_result(const plane_ground::SegmentationResult& r, const float* xyz, std::size_t n,
-                  const std::vector<std::int32_t>* indices) {
+                  const std::vector<std::int32_t>* indices, bool padding_is_no_return) {
   using plane_ground::fuzz::check;
   const std::size_t entries = indices ? indices->size() : n;
   check(r.ground.size() == entries, "one label per entry");
@@ -40,10 +42,13 @@ void check_result(const plane_ground::SegmentationResult& r, const float* xyz, s
     const std::size_t i = indices ? static_cast<std::size_t>((*indices)[e]) : e;
     const bool finite =
         std::isfinite(xyz[3 * i]) && std::isfinite(xyz[3 * i + 1]) && std::isfinite(xyz[3 * i + 2]);
+    // (0, 0, 0) is a missing return's padding: counted with the non-finite points.
+    const bool padding =
+        padding_is_no_return && xyz[3 * i] == 0.f && xyz[3 * i + 1] == 0.f && xyz[3 * i + 2] == 0.f;
     check(r.ground[e] <= 1, "labels are 0 or 1");
-    if (!finite) {
+    if (!finite || padding) {
       ++non_finite;
-      check(r.ground[e] == 0, "a non-finite point is ground");
+      check(r.ground[e] == 0, "a non-finite or padding point is ground");
     }
   }
   check(r.non_finite_count == non_finite, "non_finite_count");
@@ -93,7 +98,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   plane_ground::Workspace ws;
   plane_ground::SegmentationResult r;
   plane_ground::segment_ground(view, span, p, ws, r);
-  check_result(r, xyz.data(), n, entries);
+  check_result(r, xyz.data(), n, entries, true);
   plane_ground::fuzz::check(
       r.planes.size() == plane_ground::AreaGrid(p.effective_layout()).area_count(),
       "one plane per area");
@@ -111,6 +116,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   g.regionwise = b[0] & 64;
   g.layout = p.layout;
   const plane_ground::SegmentationResult gr = plane_ground::segment_ground_gpf(view, span, g);
-  check_result(gr, xyz.data(), n, entries);
+  check_result(gr, xyz.data(), n, entries, false);
   return 0;
 }
