@@ -98,10 +98,11 @@ class SetRows {
 // labelled ground. A cell continues the ground when its lowest return lies within max_slope_deg of
 // the last ground cell seen along the bin (see the walk below for the exact rule), its returns
 // span no more than the distance threshold in height (a wall's, a car side's or a car body's over
-// it do), and the next cell out does not climb steeply; its returns within the distance threshold
-// of its lowest are ground. Any other cell ends the ground along the bin until the next labelled
-// ground cell. The last ground cell of each bin is handed to the next ring through `front_out`
-// (one per bin), read from `front_in` by the ring after.
+// it do), the next cell out does not climb steeply and none of the next few drops back steeply;
+// its returns within the distance threshold of its lowest are ground. Any other cell ends the
+// ground along the bin until the next labelled ground cell. The last ground cell of each bin is
+// handed to the next ring through `front_out` (one per bin), read from `front_in` by the ring
+// after.
 PLANE_GROUND_VECTOR_CLONES
 void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellBox& box,
                    const ColumnGrid& columns, std::pair<std::uint32_t, std::uint32_t> owned,
@@ -294,7 +295,15 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
           ahead <= row + kLookAhead && ahead < rows &&
           column_low(ahead) - cell_z >
               rise_per_metre * static_cast<float>(ahead - row) * columns.radial_m + threshold;
-      if (continues && !stacked && !climbs) {
+      // Nor is the top of a surface that falls back to the ground within the look-ahead (a car's
+      // bonnet or roof seen over the shadow of its front): a steady slope does not drop away
+      // faster than the steepest slope right after it climbed.
+      bool drops = false;
+      const std::uint32_t look_end = std::min(row + kLookAhead, rows - 1);
+      for (std::uint32_t next = row + 1; next <= look_end; ++next)
+        drops |= cell_z - column_low(next) >
+                 rise_per_metre * static_cast<float>(next - row) * columns.radial_m + threshold;
+      if (continues && !stacked && !climbs && !drops) {
         if (!followed_any) std::fill(limit, limit + size, -kNone), followed_any = true;
         column_limit[row] = cell_z + threshold;
         front.range_m = range, front.z_m = cell_z;

@@ -700,6 +700,46 @@ TEST(GroundSegmenter, ReflectionsUnderTheGroundAreNotLowerGround) {
   EXPECT_GT(static_cast<double>(found[0]), 0.99 * static_cast<double>(ground));
 }
 
+// A car's bonnet seen over the shadow its front casts: a slab of returns 0.6 m up, from 20.0 to
+// 20.3 m, with no ground returns from 18.5 m to it and the ground again 0.3 m past it. From the
+// last ground before the shadow the slab climbs 22 degrees, under max_slope_deg, and spans less
+// than the distance threshold: it passed for a slope until a cell dropping back to the road within
+// the five cells out (a metre) also ended the ground. A steady slope does not fall away so soon.
+TEST(GroundSegmenter, SlopeFollowingEndsWhereTheNextCellDropsBack) {
+  constexpr float kSensorHeight = 1.73f, kBonnet = 0.6f;
+  constexpr float kDegree = 3.14159265f / 180.f;
+  std::vector<float> xyz;
+  std::vector<bool> is_bonnet;
+  auto add = [&](float range, float azimuth_deg, float height) {
+    xyz.insert(xyz.end(), {range * std::cos(azimuth_deg * kDegree),
+                           range * std::sin(azimuth_deg * kDegree), height - kSensorHeight});
+    is_bonnet.push_back(height > 0.f);
+  };
+  for (float azimuth = -10.f; azimuth <= 10.f; azimuth += 0.1f) {
+    const bool behind_the_car = std::fabs(azimuth) < 2.f;
+    for (float range = 3.f; range < 40.f; range += 0.1f) {
+      if (behind_the_car && range > 18.5f && range < 20.6f) continue;  // the front's shadow
+      add(range, azimuth, 0.f);
+    }
+    if (behind_the_car)
+      for (float range = 20.f; range <= 20.3f; range += 0.05f) add(range, azimuth, kBonnet);
+  }
+  PlaneFitParams params;
+  params.sensor_height_m = kSensorHeight;
+  params.beam_spacing_deg = 1.f;  // a step of up to 0.86 m from the shadow's edge to the slab
+  const auto ground =
+      segment_ground(PointView::packed(xyz.data(), is_bonnet.size()), params).ground;
+  std::size_t bonnet = 0, bonnet_ground = 0, road = 0, road_ground = 0;
+  for (std::size_t i = 0; i < is_bonnet.size(); ++i) {
+    (is_bonnet[i] ? bonnet : road) += 1;
+    (is_bonnet[i] ? bonnet_ground : road_ground) += ground[i] != 0;
+  }
+  std::printf("  bonnet called ground %zu of %zu, road %zu of %zu\n", bonnet_ground, bonnet,
+              road_ground, road);
+  EXPECT_EQ(bonnet_ground, 0u);
+  EXPECT_GT(static_cast<double>(road_ground), 0.99 * static_cast<double>(road));
+}
+
 // Slope following hands its fronts from ring to ring along azimuth bins: the labels must not
 // depend on how the rings' areas are spread over threads.
 TEST(GroundSegmenter, SlopeFollowingIsTheSameOnAnyThreadCount) {
