@@ -41,7 +41,7 @@ distance_threshold_m: 0.16  # m: a point is ground within this height above its 
 max_depth_below_m: 0.2  # m: points further below the plane are not ground (reflections)
 enable_column_check: true  # bool: a candidate is not ground when a non-ground return of its thin polar column is close above
 column_azimuth_deg: 0.5  # deg: column width in azimuth
-column_radial_m: 0.2  # m: column depth in range
+column_radial_m: 0.15  # m: column depth in range
 column_gap_m: 0.2  # m: a surface rising from the candidate leaves a smaller gap to the next return above
 column_gap_beams: 2.0  # beams: far away, the allowed gap is this many beam spacings at the range
 beam_spacing_deg: 1.0  # deg: vertical spacing of the sensor's beams (0 = estimate it from each scan)

@@ -117,6 +117,13 @@ std::vector<SensorPreset> build_presets() {
   // same as 10. Off by default: thinned to a tenth, the dev scans' 00 and spvnas lost 0.49 and
   // 0.46 (uncapped), 07 gained 0.65.
   mid360.params.sparse_foot_reach_m = 10.f;
+  // Column cells 0.15 m deep instead of 0.2: its ground begins 14 m out, where the returns at a
+  // wall's or a car's foot share a 0.2 m cell with the ground just before it, and the column check
+  // then takes that ground for the foot (most of its missed urban_flat ground lay within 0.4 m of
+  // a wall). Means over all ten scenarios, seeds 1-3, 7 and 11 (0.1 s) and 1-3 (1 s): up on all
+  // eight, +0.03 to +0.40; urban_flat +0.10 to +0.51 (1 s: 98.00 -> 98.10, 97.99 -> 98.09, 98.00
+  // -> 98.11). 0.12 m was worse than 0.2 at 0.1 s; 0.15 m for the other sensors, -0.02 to +0.08.
+  mid360.params.column_radial_m = 0.15f;
   presets.push_back(mid360);
 
   // A sensor that reaches beyond the default layout's 80 m gets a fifth zone out to its range (4
