@@ -176,6 +176,9 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   cell_bits(low_top, size, threshold, filled_bits, followable_bits, ground_bits);
   const float rise_per_metre = ctx.rise_per_metre;
   constexpr std::uint32_t kLookAhead = 5;  // cells
+  const float bin_width_rad = 360.f / static_cast<float>(columns.azimuth_bins) * kDegToRad;
+  // The column check's window on a sparse scan (0 on a dense one), and a bin's width.
+  const std::uint32_t window = std::min(ctx.column_window_bins, width - 1);
   bool followed_any = false;
   auto range_of = [&](std::uint32_t row) {
     return (static_cast<float>(radial_min + row) + 0.5f) * columns.radial_m;
@@ -288,7 +291,24 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
           std::fabs(cell_z - front.z_m) <= step && std::fabs(cell_z - front.anchor_z_m) <= climb;
       // Returns spread over more than the threshold in height: a surface rising from the cell (a
       // wall, a car side) or one over it (a car body); either way not a slope to follow.
-      const bool stacked = column_top(row) - cell_z > threshold;
+      bool stacked = column_top(row) - cell_z > threshold;
+      // On a sparse scan an object's returns spread over the column check's window of bins, a
+      // return or two per cell: the cell is stacked, too, where a cell beside it in the window,
+      // at the same range, spans more height with it than the steepest slope across the bins
+      // between them allows (a labelled ground cell by its lowest return alone).
+      for (std::uint32_t side = 1; side <= window && !stacked; ++side) {
+        const float across =
+            rise_per_metre * static_cast<float>(side) * range * bin_width_rad + threshold;
+        for (const std::int64_t other :
+             {std::int64_t{column} - side, std::int64_t{column} + side}) {
+          if (other < 0 || other >= static_cast<std::int64_t>(width)) continue;
+          const std::size_t cell = static_cast<std::size_t>(other) * rows + row;
+          const float low = low_of(cell);
+          if (low == kNone) continue;  // no returns
+          const float top = top_of(cell) == kNone ? low : top_of(cell);
+          stacked |= std::max(column_top(row), top) - std::min(cell_z, low) > across;
+        }
+      }
       // The foot of a surface rising steeply from the cell (a car's sill, a wall's plinth) is not
       // ground either: the next cell out along the bin would climb too fast.
       const bool climbs =

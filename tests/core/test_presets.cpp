@@ -419,3 +419,33 @@ TEST(SensorPresets, LivoxOneSecondFramesKeepTheirGroundWhereTheSampleShowsLittle
     }
   }
 }
+
+// Slope following on a sparse scan (a 0.1 s Mid-360 frame): an object leaves a return or two per
+// column cell, so a cell on a car's flank or a wall spanned less than the distance threshold and
+// passed for a slope. With the cells of the bins beside it in the column check's window, at the
+// same range, counted too, it adds a third of the non-ground it did. Measured over these six
+// urban_flat frames (as --simulate-dataset --seed 1 and 2 write them), points called ground with
+// following on and not with it off: 31 ground and 94 non-ground before, 19 and 34 since. (It still
+// costs urban_flat a little at 0.1 s, and gains hills 6 points.)
+TEST(SensorPresets, SlopeFollowingOnSparseFramesTakesFewObjectsForSlopes) {
+  PlaneFitParams on = sensor_preset("mid360").params, off = on;
+  off.enable_slope_following = false;
+  std::size_t added_ground = 0, added_non_ground = 0;
+  for (const std::uint64_t seed_base : {1u, 2u}) {
+    for (int frame = 0; frame < 3; ++frame) {
+      const sim::Scan scan = dataset_frame("mid360", "urban_flat", 0.1f, seed_base, frame);
+      const PointView view = PointView::packed(scan.xyz.data(), scan.size());
+      GroundSegmenter with(on), without(off);
+      with.segment(view, IndexSpan{});
+      without.segment(view, IndexSpan{});
+      for (std::size_t i = 0; i < scan.size(); ++i) {
+        if (!with.result().ground[i] || without.result().ground[i]) continue;
+        (sim::is_ground_label(scan.labels[i]) ? added_ground : added_non_ground) += 1;
+      }
+    }
+  }
+  std::printf("slope following added %zu ground and %zu non-ground points\n", added_ground,
+              added_non_ground);
+  EXPECT_LE(added_non_ground, 45u);
+  EXPECT_GE(added_ground, 15u);
+}
