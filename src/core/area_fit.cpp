@@ -23,6 +23,29 @@ Plane borrowed(const Plane& prior, AreaStatus status, std::uint32_t area_points)
 
 namespace {
 
+// A fit that tips away from its neighbour's plane (more than kTilt), falling away from the sensor,
+// on under a tenth of its area's points: an area crowded with objects, the ground a patch or two
+// between them, where the sills and bumpers within the seed margin tip the plane down outwards.
+// Borrowed on through the empty areas behind the objects, such a plane lay metres under the ground
+// beyond them (simulated VLP-32C among parked cars: 12 degrees, 17 m under the ground 95 m out).
+// Rising ground is left alone: a hillside's first fit beside the road holds as few of its area's
+// points (vegetation) and tips up as much, and must be kept. Measured over 960 simulated sequences
+// (seeds 1-3, 7, 11 at 0.1 s; 1-3 at 1 s): +0.064 to +0.072 F1 on average per set, VLP-32C
+// far_sparse 89 -> 97, no sequence down more than 0.01; a fifth of the points instead of a
+// tenth moved dev 07 down (95.82 -> 95.78); any tilt from 3 to 10 degrees gave the same.
+constexpr float kTilt = 5.f * kDegToRad;
+constexpr float kObjectShare = 0.1f;
+
+bool falls_away_among_objects(const Plane& plane, const Plane& prior, std::uint32_t area_points) {
+  if (static_cast<float>(plane.fit_point_count) >= kObjectShare * static_cast<float>(area_points) ||
+      normal_angle(plane, prior.normal) <= kTilt)
+    return false;
+  // The rise of each plane per metre outwards, at the fit's centroid.
+  const Eigen::Vector2f outwards = plane.centroid.head<2>().normalized();
+  auto rise = [&](const Plane& p) { return -p.normal.head<2>().dot(outwards) / p.normal.z(); };
+  return rise(plane) < rise(prior);
+}
+
 // The `n` lowest of values[0..size) into `lowest`, ascending (n <= size), by insertion: cheap for
 // the few dozen values it is given here.
 void insert_lowest(const float* values, std::size_t size, std::size_t n, float* lowest) {
@@ -221,6 +244,14 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
   Plane plane = fit_from_seeds(seed_ceiling);
   if (plane.fit_point_count < prm.min_fit_points)
     return borrowed(prior, AreaStatus::kBorrowed, entry_count);
+  if (screen && falls_away_among_objects(plane, prior, entry_count)) {
+    // As step 4 does for a plane too steep: refit on the lowest points only, and keep that fit
+    // where it leans less.
+    const Plane lower = fit_from_seeds(seed_ceiling - 0.5f * prm.seed_height_margin_m);
+    if (lower.fit_point_count >= prm.min_fit_points &&
+        normal_angle(lower, prior.normal) < normal_angle(plane, prior.normal))
+      plane = lower;
+  }
 
   if (prm.enable_normal_screening) {
     const float max_angle = prm.max_normal_angle_deg * kDegToRad;

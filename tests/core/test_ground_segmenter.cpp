@@ -1093,5 +1093,46 @@ TEST(HeightFit, FewGroundReturnsSetTheAreasHeightUnderItsNeighboursNormal) {
   expect_borrowed(fit(five, area_at(0.25f, 4, x, y, z)), "min_height_fit_points 5");
 }
 
+// An area crowded with objects (a row of parked cars), its ground a patch 10-11 m out between
+// them: the cars' sills 8 m out, 0.3 m up, fall within the seed margin, and the fit through both
+// tipped 7 degrees down outwards, a plane that the empty areas behind the cars then carried on to
+// metres under the ground. On under a tenth of the area's points, it is refitted on the lowest
+// points and comes out level. The same points mirrored, rising outwards (a hillside's first fit
+// beside the road: as few of its area's points, among vegetation), keep their tilt.
+TEST(AreaFit, AFitFallingAwayAmongObjectsIsRefittedOnTheLowestPoints) {
+  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+  const Plane prior = horizontal_plane(1.8f);
+  auto area = [&](bool rising, std::vector<float>& x, std::vector<float>& y,
+                  std::vector<float>& z) {
+    x.clear(), y.clear(), z.clear();
+    auto add = [&](float px, float py, float pz) {
+      x.push_back(px), y.push_back(py), z.push_back(pz);
+    };
+    const float ground_range = rising ? 8.f : 10.5f, sill_range = rising ? 10.5f : 8.f;
+    for (int k = 0; k < 12; ++k)
+      add(ground_range + 0.05f * static_cast<float>(k % 4), -1.f + 0.2f * k, -1.8f);
+    for (int k = 0; k < 14; ++k)
+      add(sill_range + 0.04f * static_cast<float>(k % 3), -1.2f + 0.18f * k, -1.5f);
+    for (int k = 0; k < 300; ++k)  // the cars' bodies
+      add(sill_range + 0.01f * static_cast<float>(k % 50), -1.2f + 0.01f * k,
+          -1.2f + 0.004f * static_cast<float>(k));
+    return PointColumns{x.data(), y.data(), z.data(), z.size()};
+  };
+  PlaneFitParams params;
+  const detail::AreaContext ctx{params, up, 2.7f, 80.f, 1.8f, 0.5f, 0};
+  detail::AreaScratch scratch;
+  std::vector<float> x, y, z;
+  const float degree = static_cast<float>(M_PI) / 180.f;
+  const Plane falling = detail::fit_area(ctx, area(false, x, y, z), prior, scratch);
+  EXPECT_EQ(falling.status, AreaStatus::kFitted);
+  EXPECT_LT(normal_angle(falling, up), 1.f * degree);
+  EXPECT_NEAR(falling.height_at(10.5f, 0.f), -1.8f, 0.05f);
+  const Plane rising = detail::fit_area(ctx, area(true, x, y, z), prior, scratch);
+  EXPECT_EQ(rising.status, AreaStatus::kFitted);
+  EXPECT_GT(normal_angle(rising, up), 5.f * degree);
+  std::printf("  falling: %.2f deg, rising: %.2f deg\n", normal_angle(falling, up) / degree,
+              normal_angle(rising, up) / degree);
+}
+
 }  // namespace
 }  // namespace plane_ground
