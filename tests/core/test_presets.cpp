@@ -99,59 +99,59 @@ const PresetFloor kFloors[] = {
     {"hdl64", "curbs", 98.4},           // 99.38
     {"hdl64", "tilted_5deg", 98.2},     // 99.24
     {"hdl64", "crowded", 96.1},         // 97.07
-    {"hdl64", "far_sparse", 79.5},      // 82.47
+    {"hdl64", "far_sparse", 79.7},      // 82.70
     {"hdl64", "embankment", 98.7},      // 99.72
     {"hdl64", "ditch", 98.7},           // 99.73
     {"hdl64", "road_cut", 98.6},        // 99.56
-    {"hdl32", "urban_flat", 98.5},      // 99.50
+    {"hdl32", "urban_flat", 98.5},      // 99.52
     {"hdl32", "hills", 96.5},           // 97.53
-    {"hdl32", "wall_close", 98.3},      // 99.34
-    {"hdl32", "curbs", 98.8},           // 99.76
-    {"hdl32", "tilted_5deg", 98.1},     // 99.19
+    {"hdl32", "wall_close", 98.4},      // 99.37
+    {"hdl32", "curbs", 98.8},           // 99.77
+    {"hdl32", "tilted_5deg", 98.2},     // 99.21
     {"hdl32", "crowded", 98.8},         // 99.76
-    {"hdl32", "far_sparse", 94.8},      // 95.84
-    {"hdl32", "embankment", 98.7},      // 99.73
-    {"hdl32", "ditch", 98.2},           // 99.29
-    {"hdl32", "road_cut", 98.5},        // 99.53
-    {"vlp16", "urban_flat", 97.0},      // 98.02
+    {"hdl32", "far_sparse", 94.9},      // 95.87
+    {"hdl32", "embankment", 98.7},      // 99.74
+    {"hdl32", "ditch", 98.3},           // 99.30
+    {"hdl32", "road_cut", 98.6},        // 99.55
+    {"vlp16", "urban_flat", 97.3},      // 98.31
     {"vlp16", "hills", 93.8},           // 94.84
-    {"vlp16", "wall_close", 98.2},      // 99.24
-    {"vlp16", "curbs", 98.2},           // 99.27
-    {"vlp16", "tilted_5deg", 96.7},     // 97.73
+    {"vlp16", "wall_close", 98.3},      // 99.32
+    {"vlp16", "curbs", 98.3},           // 99.32
+    {"vlp16", "tilted_5deg", 96.9},     // 97.88
     {"vlp16", "crowded", 97.9},         // 98.93
-    {"vlp16", "far_sparse", 86.5},      // 89.51
-    {"vlp16", "embankment", 98.5},      // 99.48
-    {"vlp16", "ditch", 98.4},           // 99.44
-    {"vlp16", "road_cut", 97.4},        // 98.41
-    {"vlp32c", "urban_flat", 97.2},     // 98.26
-    {"vlp32c", "hills", 94.9},          // 95.96
-    {"vlp32c", "wall_close", 97.9},     // 98.95
-    {"vlp32c", "curbs", 98.5},          // 99.55
-    {"vlp32c", "tilted_5deg", 97.7},    // 98.70
-    {"vlp32c", "crowded", 98.4},        // 99.49
-    {"vlp32c", "far_sparse", 85.8},     // 88.88
-    {"vlp32c", "embankment", 98.7},     // 99.77
+    {"vlp16", "far_sparse", 86.5},      // 89.53
+    {"vlp16", "embankment", 98.5},      // 99.50
+    {"vlp16", "ditch", 98.5},           // 99.46
+    {"vlp16", "road_cut", 97.4},        // 98.44
+    {"vlp32c", "urban_flat", 97.3},     // 98.26
+    {"vlp32c", "hills", 95.0},          // 95.96
+    {"vlp32c", "wall_close", 98.0},     // 98.95
+    {"vlp32c", "curbs", 98.6},          // 99.56
+    {"vlp32c", "tilted_5deg", 97.7},    // 98.73
+    {"vlp32c", "crowded", 98.5},        // 99.49
+    {"vlp32c", "far_sparse", 95.5},     // 96.52
+    {"vlp32c", "embankment", 98.8},     // 99.78
     {"vlp32c", "ditch", 98.2},          // 99.22
-    {"vlp32c", "road_cut", 98.2},       // 99.29
+    {"vlp32c", "road_cut", 98.3},       // 99.30
     {"os64", "urban_flat", 98.3},       // 99.34
     {"os64", "hills", 96.5},            // 97.51
     {"os64", "wall_close", 98.4},       // 99.38
-    {"os64", "curbs", 98.4},            // 99.49
+    {"os64", "curbs", 98.5},            // 99.49
     {"os64", "tilted_5deg", 98.1},      // 99.10
     {"os64", "crowded", 97.3},          // 98.33
-    {"os64", "far_sparse", 94.1},       // 95.19
+    {"os64", "far_sparse", 94.2},       // 95.22
     {"os64", "embankment", 98.8},       // 99.85
     {"os64", "ditch", 98.0},            // 99.05
-    {"os64", "road_cut", 98.2},         // 99.27
-    {"os128", "urban_flat", 98.4},      // 99.48
+    {"os64", "road_cut", 98.3},         // 99.27
+    {"os128", "urban_flat", 98.5},      // 99.48
     {"os128", "hills", 97.3},           // 98.30
-    {"os128", "wall_close", 98.5},      // 99.59
-    {"os128", "curbs", 98.4},           // 99.46
-    {"os128", "tilted_5deg", 98.3},     // 99.37
+    {"os128", "wall_close", 98.6},      // 99.59
+    {"os128", "curbs", 98.5},           // 99.46
+    {"os128", "tilted_5deg", 98.4},     // 99.37
     {"os128", "crowded", 97.8},         // 98.80
-    {"os128", "far_sparse", 95.5},      // 96.56
+    {"os128", "far_sparse", 95.6},      // 96.56
     {"os128", "embankment", 98.8},      // 99.81
-    {"os128", "ditch", 98.7},           // 99.76
+    {"os128", "ditch", 98.8},           // 99.76
     {"os128", "road_cut", 98.5},        // 99.49
     {"os0_128", "urban_flat", 98.7},    // 99.70
     {"os0_128", "hills", 98.6},         // 99.55
@@ -159,60 +159,60 @@ const PresetFloor kFloors[] = {
     {"os0_128", "curbs", 98.8},         // 99.80
     {"os0_128", "tilted_5deg", 98.7},   // 99.67
     {"os0_128", "crowded", 96.6},       // 97.62
-    {"os0_128", "far_sparse", 95.3},    // 96.31
-    {"os0_128", "embankment", 98.9},    // 99.89
+    {"os0_128", "far_sparse", 95.3},    // 96.32
+    {"os0_128", "embankment", 98.9},    // 99.90
     {"os0_128", "ditch", 98.6},         // 99.62
     {"os0_128", "road_cut", 98.8},      // 99.80
-    {"pandar64", "urban_flat", 97.8},   // 98.89
-    {"pandar64", "hills", 96.5},        // 97.59
+    {"pandar64", "urban_flat", 97.9},   // 98.89
+    {"pandar64", "hills", 96.6},        // 97.59
     {"pandar64", "wall_close", 98.2},   // 99.24
-    {"pandar64", "curbs", 98.3},        // 99.35
-    {"pandar64", "tilted_5deg", 98.0},  // 99.00
+    {"pandar64", "curbs", 98.4},        // 99.35
+    {"pandar64", "tilted_5deg", 98.0},  // 99.01
     {"pandar64", "crowded", 98.5},      // 99.51
     {"pandar64", "far_sparse", 90.1},   // 91.11
-    {"pandar64", "embankment", 98.7},   // 99.79
-    {"pandar64", "ditch", 98.3},        // 99.37
+    {"pandar64", "embankment", 98.8},   // 99.79
+    {"pandar64", "ditch", 98.4},        // 99.37
     {"pandar64", "road_cut", 98.2},     // 99.24
-    {"xt32", "urban_flat", 98.1},       // 99.20
+    {"xt32", "urban_flat", 98.2},       // 99.20
     {"xt32", "hills", 94.5},            // 95.53
-    {"xt32", "wall_close", 98.2},       // 99.26
-    {"xt32", "curbs", 98.5},            // 99.59
-    {"xt32", "tilted_5deg", 97.9},      // 98.92
+    {"xt32", "wall_close", 98.3},       // 99.30
+    {"xt32", "curbs", 98.6},            // 99.59
+    {"xt32", "tilted_5deg", 98.0},      // 98.95
     {"xt32", "crowded", 98.0},          // 99.03
     {"xt32", "far_sparse", 89.3},       // 90.30
     {"xt32", "embankment", 98.6},       // 99.65
-    {"xt32", "ditch", 97.7},            // 98.75
-    {"xt32", "road_cut", 97.8},         // 98.86
-    {"helios32", "urban_flat", 98.5},   // 99.55
+    {"xt32", "ditch", 97.8},            // 98.76
+    {"xt32", "road_cut", 97.9},         // 98.87
+    {"helios32", "urban_flat", 98.6},   // 99.57
     {"helios32", "hills", 95.8},        // 96.81
-    {"helios32", "wall_close", 97.9},   // 98.90
+    {"helios32", "wall_close", 97.9},   // 98.92
     {"helios32", "curbs", 98.8},        // 99.78
-    {"helios32", "tilted_5deg", 98.5},  // 99.52
-    {"helios32", "crowded", 97.9},      // 98.89
-    {"helios32", "far_sparse", 86.7},   // 89.79
-    {"helios32", "embankment", 98.7},   // 99.70
-    {"helios32", "ditch", 98.1},        // 99.50
-    {"helios32", "road_cut", 98.6},     // 99.66
+    {"helios32", "tilted_5deg", 98.5},  // 99.53
+    {"helios32", "crowded", 97.9},      // 98.92
+    {"helios32", "far_sparse", 86.8},   // 89.82
+    {"helios32", "embankment", 98.7},   // 99.73
+    {"helios32", "ditch", 98.5},        // 99.53
+    {"helios32", "road_cut", 98.7},     // 99.68
     {"avia", "urban_flat", 98.3},       // 99.30
     {"avia", "hills", 86.7},            // 89.74
     {"avia", "wall_close", 96.6},       // 97.63
-    {"avia", "curbs", 98.2},            // 99.29
-    {"avia", "tilted_5deg", 98.2},      // 99.29
+    {"avia", "curbs", 98.3},            // 99.29
+    {"avia", "tilted_5deg", 98.3},      // 99.29
     {"avia", "crowded", 99.0},          // 100.00
     {"avia", "far_sparse", 97.8},       // 98.80
     {"avia", "embankment", 98.8},       // 99.82
-    {"avia", "ditch", 98.7},            // 99.75
+    {"avia", "ditch", 98.8},            // 99.75
     {"avia", "road_cut", 98.4},         // 99.43
-    {"mid360", "urban_flat", 94.2},     // 95.24
-    {"mid360", "hills", 82.1},          // 85.18
-    {"mid360", "wall_close", 95.7},     // 96.77
-    {"mid360", "curbs", 97.5},          // 98.52
-    {"mid360", "tilted_5deg", 95.7},    // 96.72
-    {"mid360", "crowded", 98.3},        // 99.35
-    {"mid360", "far_sparse", 97.3},     // 98.38
-    {"mid360", "embankment", 98.3},     // 99.32
-    {"mid360", "ditch", 95.7},          // 96.74
-    {"mid360", "road_cut", 97.9},       // 98.91
+    {"mid360", "urban_flat", 95.2},     // 96.15
+    {"mid360", "hills", 81.8},          // 84.75
+    {"mid360", "wall_close", 95.7},     // 96.67
+    {"mid360", "curbs", 97.8},          // 98.82
+    {"mid360", "tilted_5deg", 96.7},    // 97.68
+    {"mid360", "crowded", 98.4},        // 99.35
+    {"mid360", "far_sparse", 97.9},     // 98.91
+    {"mid360", "embankment", 98.5},     // 99.51
+    {"mid360", "ditch", 96.0},          // 97.01
+    {"mid360", "road_cut", 97.8},       // 98.76
 };
 
 }  // namespace
@@ -235,8 +235,9 @@ TEST(SensorPresets, EachPresetSegmentsItsSimulatedSensorAboveItsFloor) {
     std::printf("%-9s %-12s F1 %6.2f (floor %5.1f)\n", f.preset, f.scenario, 100 * c.f1(), f.f1);
     EXPECT_GE(100 * c.f1(), f.f1) << f.preset << " on " << f.scenario;
     // The bar, 98 on urban_flat with each sensor's preset: met by every spinning sensor and
-    // the Avia; not yet by the Mid-360 (95.2 in a 0.1 s frame: its ground starts 14 m out, at the
-    // buildings' feet), held to its floor instead.
+    // the Avia; not by the Mid-360 in a 0.1 s frame (96.2: its ground starts 14 m out, at the
+    // buildings' feet; 98.15 in a 1 s frame: LivoxOneSecondFramesMeetTheBarOnUrbanFlat), held
+    // to its floor instead.
     if (std::string(f.scenario) == "urban_flat" && std::string(f.preset) != "mid360") {
       EXPECT_GE(100 * c.f1(), 98.0) << f.preset << " on urban_flat";
     }
@@ -448,4 +449,17 @@ TEST(SensorPresets, SlopeFollowingOnSparseFramesTakesFewObjectsForSlopes) {
               added_non_ground);
   EXPECT_LE(added_non_ground, 45u);
   EXPECT_GE(added_ground, 15u);
+}
+
+// The bar on urban_flat, 98 F1, in frames accumulated over 1 s as Livox users make them
+// (frame 0 of --simulate-dataset --seed 1 --frame-time 1): Avia 99.72, Mid-360 98.15 (97.96
+// before slope following ended where the next cells drop back and its preset's column cells were
+// 0.15 m deep). In a 0.1 s frame the Mid-360 is held to its floor above.
+TEST(SensorPresets, LivoxOneSecondFramesMeetTheBarOnUrbanFlat) {
+  for (const char* sensor : {"avia", "mid360"}) {
+    const sim::Scan scan = dataset_frame(sensor, "urban_flat", 1.f, 1, 0);
+    const Segmented s = segment_and_score(sensor_preset(sensor).params, scan);
+    std::printf("%s 1 s urban_flat F1 %.2f\n", sensor, s.f1_percent);
+    EXPECT_GE(s.f1_percent, 98.0) << sensor;
+  }
 }
