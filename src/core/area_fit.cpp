@@ -297,7 +297,8 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
 // run on up to `threads` threads, each summing its inliers; the sums are merged in sector order, so
 // the plane is the same on any number of threads.
 Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const PointView& cloud,
-                            const EntryMap& map, WorkspaceData& ws, int threads) {
+                            const EntryMap& map, WorkspaceData& ws, int threads,
+                            const Eigen::Vector3f* scan_up) {
   const PlaneFitParams& prm = ctx.params;
   const Plane horizontal = horizontal_plane(ctx.ground_height_m);
   if (!prm.enable_fitting_point_screening) return horizontal;
@@ -333,6 +334,27 @@ Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const 
       std::fabs(prior.height_at(0.f, 0.f) + ctx.ground_height_m) > prm.prediction_margin_m)
     return horizontal;
   prior.status = AreaStatus::kFitted;
+  // Where vehicles crowd the sensor, the first ring's ground is a patch or two between them, and
+  // the plane through those patches (and the sills and bumpers beside them) may tilt a degree:
+  // carried on outwards through the areas the vehicles hide, a metre off 60 m out, where the far
+  // ground then lay outside the prediction margin (simulated far_sparse: 0.86 degrees on the
+  // HDL-64E, whose mount estimate, from the whole scan, found 0.1). There the estimate's normal is
+  // taken, through the prior's height under the sensor. Measured over 960 simulated sequences:
+  // +0.17 F1 on average, HDL-64E far_sparse 84 -> 89, Pandar64 91 -> 95, no sequence down more
+  // than 0.01; the dev scans' first rings hold 39 % or more of ground (nuScenes) and keep their
+  // fit (a share of a half moved 1072 down 0.07).
+  std::uint32_t first_ring_sample = 0;
+  for (std::uint32_t s = 0; s < ring.sectors; ++s) {
+    const std::uint32_t a = ring.first_area + s;
+    first_ring_sample += (groups.end(a) - groups.begin(a) + kStride - 1) / kStride;
+  }
+  const bool crowded = static_cast<float>(prior.fit_point_count) <
+                       kCrowdedFirstRing * static_cast<float>(first_ring_sample);
+  if (scan_up != nullptr && crowded && scan_up->z() > 0.f) {
+    const float height = prior.height_at(0.f, 0.f);
+    prior.normal = scan_up->normalized();
+    prior.d = -prior.normal.z() * height;
+  }
   return prior;
 }
 

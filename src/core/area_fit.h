@@ -30,9 +30,16 @@ Plane fit_area(const AreaContext& ctx, const PointColumns& area, const Plane& pr
                AreaScratch& scratch, bool allow_lower_ground = false);
 
 /// The scan's ground prior for the first ring: a plane fitted to the lowest points all around the
-/// sensor in the first ring (z = -ground height when none is found). The same plane on any
-/// number of threads.
+/// sensor in the first ring (z = -ground height when none is found). Where its fit holds under
+/// kCrowdedFirstRing of the first ring's points (vehicles crowd the sensor) and `scan_up` is given
+/// (the mount estimate's ground normal, in the working frame), the plane takes that normal through
+/// its own height under the sensor. The same plane on any number of threads.
 Plane estimate_ground_prior(const AreaContext& ctx, const AreaGrid& grid, const PointView& cloud,
-                            const EntryMap& map, WorkspaceData& ws, int threads);
+                            const EntryMap& map, WorkspaceData& ws, int threads,
+                            const Eigen::Vector3f* scan_up = nullptr);
+
+/// The share of the first ring's points under which its ground is too little to set the prior's
+/// tilt (see estimate_ground_prior()).
+constexpr float kCrowdedFirstRing = 0.3f;
 
 }  // namespace plane_ground::detail

@@ -234,12 +234,14 @@ std::uint32_t column_window_bins(const PlaneFitParams& params, float beam_spacin
 
 // Steps 1-5 on the cloud in the working frame (sensor at the origin, the ground roughly level
 // ground_height_m below it). `beam_spacing()` gives the beam spacing once the polar pass is done
-// (which fills the elevation histogram when `histogram_in_polar_pass`).
+// (which fills the elevation histogram when `histogram_in_polar_pass`). `scan_up`: the mount
+// estimate's ground normal in the working frame, when it is estimated and used (else nullptr).
 template <typename BeamSpacing>
 void segment_in_working_frame(const PointView& points, const EntryMap& map,
                               const PlaneFitParams& params, float ground_height_m,
                               bool histogram_in_polar_pass, BeamSpacing&& beam_spacing, int threads,
-                              WorkspaceData& ws, SegmentationResult& result) {
+                              const Eigen::Vector3f* scan_up, WorkspaceData& ws,
+                              SegmentationResult& result) {
   const AreaGrid& grid = ws.grid;
   SegmentationResult::StepTimes& step_ms = result.step_ms;
   Clock::time_point mark = Clock::now();
@@ -264,7 +266,7 @@ void segment_in_working_frame(const PointView& points, const EntryMap& map,
                         ground_height_m,
                         std::tan(params.max_slope_deg * kDegToRad),
                         column_window_bins(params, result.beam_spacing_deg, ws)};
-  const Plane prior = detail::estimate_ground_prior(ctx, grid, points, map, ws, threads);
+  const Plane prior = detail::estimate_ground_prior(ctx, grid, points, map, ws, threads, scan_up);
   step_ms.prior_ms = since(mark);
   if (params.estimate_reference_normal && prior.status == AreaStatus::kFitted)
     reference = prior.normal;
@@ -432,16 +434,20 @@ void segment_ground(const PointView& points, IndexSpan indices, const PlaneFitPa
                                          origin_may_be_sensor, ws);
   };
 
+  // The scan's ground normal in the working frame, for a first ring too crowded to fit its own
+  // (estimate_ground_prior()); only where the estimate is used.
+  const Eigen::Vector3f scan_up = rotation * (pose_rotation * estimate.up);
+  const Eigen::Vector3f* scan_up_used = estimating ? &scan_up : nullptr;
   if (transformed) {
     const PointView working = PointView::packed(ws.frame_points.data(), map.entry_count);
     segment_in_working_frame(working, EntryMap{IndexSpan{}, map.entry_count}, params,
-                             d.used_height_m, histogram_in_polar_pass, beam_spacing, threads, ws,
-                             result);
+                             d.used_height_m, histogram_in_polar_pass, beam_spacing, threads,
+                             scan_up_used, ws, result);
     // The entries in no area there include any finite point that overflowed in the turn.
     result.non_finite_count = static_cast<std::uint32_t>(non_finite_in_cloud);
   } else {
     segment_in_working_frame(points, map, params, d.used_height_m, histogram_in_polar_pass,
-                             beam_spacing, threads, ws, result);
+                             beam_spacing, threads, scan_up_used, ws, result);
   }
   diagnose(params, result, d);
 }

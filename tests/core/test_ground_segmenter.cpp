@@ -493,7 +493,9 @@ TEST(GroundSegmenter, SparseFarGroundIsFoundWithAreaDivision) {
 // step at 0.35 m they borrow the ground already found (in the first ring the mount estimate's)
 // instead. Measured: F1 0.8418 against 0.6996 with the 0.5 m step (0.57 with the defaults of
 // 2bef93a), recall beyond 40 m 0.58, car points called ground 0.013. Lower ground
-// (enable_lower_ground) recovers some of what the 0.5 m step loses (0.7679 with it).
+// (enable_lower_ground) recovers some of what the 0.5 m step loses (0.7679 with it). Since the
+// crowded first ring takes the scan's ground normal (below): F1 0.8961 against 0.8796, recall
+// beyond 40 m 0.80, car points called ground 0.014.
 TEST(GroundSegmenter, FarSparseScenario) {
   const sim::Scan scan = sim::simulate(sim::scenario("far_sparse"), kSeed);
   PlaneFitParams params, loose;
@@ -507,10 +509,39 @@ TEST(GroundSegmenter, FarSparseScenario) {
   print_scores("far_sparse", score(scan, ground));
   print_scores("far_sparse, 0.5 m step", score(scan, ground_loose));
   std::printf("  recall beyond 40 m %.4f, car points called ground %.4f\n", far_recall, car_ground);
-  EXPECT_GT(score(scan, ground).f1(), 0.82);
-  EXPECT_GT(score(scan, ground).f1(), score(scan, ground_loose).f1() + 0.05);
-  EXPECT_GT(far_recall, 0.55);
+  EXPECT_GT(score(scan, ground).f1(), 0.87);
+  EXPECT_GT(score(scan, ground).f1(), score(scan, ground_loose).f1() + 0.01);
+  EXPECT_GT(far_recall, 0.75);
   EXPECT_LT(car_ground, 0.02);
+}
+
+// Vehicles crowding the sensor leave the first ring a patch or two of ground (far_sparse: 3 % of
+// its points); the plane through them tilted 0.86 degrees, and carried on outwards through the
+// areas the cars hide it lay a metre under the ground 60 m out. The mount estimate, from the whole
+// scan, finds the ground level (0.1 degrees): the prior takes its normal there. With the mount
+// fixed (the estimate not used) the prior keeps its own fit, as before.
+TEST(GroundSegmenter, ACrowdedFirstRingTakesTheScansGroundNormal) {
+  const sim::Scan scan = sim::simulate(sim::scenario("far_sparse"), kSeed);
+  PlaneFitParams estimated, fixed;
+  fixed.mount_estimation = MountEstimation::kFixed;
+  const SegmentationResult with = segment_ground(view_of(scan), estimated);
+  const SegmentationResult without = segment_ground(view_of(scan), fixed);
+  const float degree = static_cast<float>(M_PI) / 180.f;
+  auto tilt = [&](const SegmentationResult& r) {
+    return std::acos(std::clamp(r.reference_normal.z(), -1.f, 1.f)) / degree;
+  };
+  const double far_with = ground_fraction(scan, with.ground, [&](std::size_t i) {
+    return sim::is_ground_label(scan.labels[i]) && range_of(scan, i) > 40.0;
+  });
+  const double far_without = ground_fraction(scan, without.ground, [&](std::size_t i) {
+    return sim::is_ground_label(scan.labels[i]) && range_of(scan, i) > 40.0;
+  });
+  std::printf("  prior tilt %.2f deg (fixed mount: %.2f), recall beyond 40 m %.4f (%.4f)\n",
+              tilt(with), tilt(without), far_with, far_without);
+  EXPECT_LT(tilt(with), 0.3f);
+  EXPECT_GT(tilt(without), 0.5f);
+  EXPECT_GT(far_with, far_without + 0.05);
+  EXPECT_GT(score(scan, with.ground).f1(), score(scan, without.ground).f1());
 }
 
 TEST(GroundSegmenter, OnePlaneLosesFarGroundOnAHill) {
