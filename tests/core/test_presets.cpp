@@ -99,7 +99,7 @@ const PresetFloor kFloors[] = {
     {"hdl64", "curbs", 98.4},           // 99.38
     {"hdl64", "tilted_5deg", 98.2},     // 99.24
     {"hdl64", "crowded", 96.1},         // 97.07
-    {"hdl64", "far_sparse", 79.7},      // 82.70
+    {"hdl64", "far_sparse", 86.6},      // 89.60
     {"hdl64", "embankment", 98.7},      // 99.72
     {"hdl64", "ditch", 98.7},           // 99.73
     {"hdl64", "road_cut", 98.6},        // 99.56
@@ -119,7 +119,7 @@ const PresetFloor kFloors[] = {
     {"vlp16", "curbs", 98.3},           // 99.32
     {"vlp16", "tilted_5deg", 96.9},     // 97.88
     {"vlp16", "crowded", 97.9},         // 98.93
-    {"vlp16", "far_sparse", 86.5},      // 89.53
+    {"vlp16", "far_sparse", 90.6},      // 91.63
     {"vlp16", "embankment", 98.5},      // 99.50
     {"vlp16", "ditch", 98.5},           // 99.46
     {"vlp16", "road_cut", 97.4},        // 98.44
@@ -129,7 +129,7 @@ const PresetFloor kFloors[] = {
     {"vlp32c", "curbs", 98.6},          // 99.56
     {"vlp32c", "tilted_5deg", 97.7},    // 98.73
     {"vlp32c", "crowded", 98.5},        // 99.49
-    {"vlp32c", "far_sparse", 95.5},     // 96.52
+    {"vlp32c", "far_sparse", 97.1},     // 98.06
     {"vlp32c", "embankment", 98.8},     // 99.78
     {"vlp32c", "ditch", 98.2},          // 99.22
     {"vlp32c", "road_cut", 98.3},       // 99.30
@@ -139,7 +139,7 @@ const PresetFloor kFloors[] = {
     {"os64", "curbs", 98.5},            // 99.49
     {"os64", "tilted_5deg", 98.1},      // 99.10
     {"os64", "crowded", 97.3},          // 98.33
-    {"os64", "far_sparse", 94.2},       // 95.22
+    {"os64", "far_sparse", 95.5},       // 96.49
     {"os64", "embankment", 98.8},       // 99.85
     {"os64", "ditch", 98.0},            // 99.05
     {"os64", "road_cut", 98.3},         // 99.27
@@ -149,7 +149,7 @@ const PresetFloor kFloors[] = {
     {"os128", "curbs", 98.5},           // 99.46
     {"os128", "tilted_5deg", 98.4},     // 99.37
     {"os128", "crowded", 97.8},         // 98.80
-    {"os128", "far_sparse", 95.6},      // 96.56
+    {"os128", "far_sparse", 96.5},      // 97.54
     {"os128", "embankment", 98.8},      // 99.81
     {"os128", "ditch", 98.8},           // 99.76
     {"os128", "road_cut", 98.5},        // 99.49
@@ -169,27 +169,27 @@ const PresetFloor kFloors[] = {
     {"pandar64", "curbs", 98.4},        // 99.35
     {"pandar64", "tilted_5deg", 98.0},  // 99.01
     {"pandar64", "crowded", 98.5},      // 99.51
-    {"pandar64", "far_sparse", 90.1},   // 91.11
+    {"pandar64", "far_sparse", 93.7},   // 94.69
     {"pandar64", "embankment", 98.8},   // 99.79
     {"pandar64", "ditch", 98.4},        // 99.37
-    {"pandar64", "road_cut", 98.2},     // 99.24
+    {"pandar64", "road_cut", 98.2},     // 99.23
     {"xt32", "urban_flat", 98.2},       // 99.20
     {"xt32", "hills", 94.5},            // 95.53
-    {"xt32", "wall_close", 98.3},       // 99.30
+    {"xt32", "wall_close", 98.3},       // 99.29
     {"xt32", "curbs", 98.6},            // 99.59
     {"xt32", "tilted_5deg", 98.0},      // 98.95
     {"xt32", "crowded", 98.0},          // 99.03
-    {"xt32", "far_sparse", 89.3},       // 90.30
+    {"xt32", "far_sparse", 92.4},       // 93.39
     {"xt32", "embankment", 98.6},       // 99.65
     {"xt32", "ditch", 97.8},            // 98.76
     {"xt32", "road_cut", 97.9},         // 98.87
     {"helios32", "urban_flat", 98.6},   // 99.57
     {"helios32", "hills", 95.8},        // 96.81
-    {"helios32", "wall_close", 97.9},   // 98.92
+    {"helios32", "wall_close", 97.9},   // 98.93
     {"helios32", "curbs", 98.8},        // 99.78
     {"helios32", "tilted_5deg", 98.5},  // 99.53
     {"helios32", "crowded", 97.9},      // 98.92
-    {"helios32", "far_sparse", 86.8},   // 89.82
+    {"helios32", "far_sparse", 92.0},   // 93.01
     {"helios32", "embankment", 98.7},   // 99.73
     {"helios32", "ditch", 98.5},        // 99.53
     {"helios32", "road_cut", 98.7},     // 99.68
