@@ -176,9 +176,9 @@ void follow_slopes(const AreaContext& ctx, const PointColumns& area, const CellB
   cell_bits(low_top, size, threshold, filled_bits, followable_bits, ground_bits);
   const float rise_per_metre = ctx.rise_per_metre;
   constexpr std::uint32_t kLookAhead = 5;  // cells
-  const float bin_width_rad = 360.f / static_cast<float>(columns.azimuth_bins) * kDegToRad;
   // The column check's window on a sparse scan (0 on a dense one), and a bin's width.
   const std::uint32_t window = std::min(ctx.column_window_bins, width - 1);
+  const float bin_width_rad = 360.f / static_cast<float>(columns.azimuth_bins) * kDegToRad;
   bool followed_any = false;
   auto range_of = [&](std::uint32_t row) {
     return (static_cast<float>(radial_min + row) + 0.5f) * columns.radial_m;
