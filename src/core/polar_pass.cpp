@@ -62,13 +62,7 @@ void polar_block(const PointView& points, const EntryMap& map, std::size_t first
   std::uint8_t finite[kBlock];
   for (std::size_t i = 0; i < n; ++i) {
     const float px = x[i], py = y[i], pz = z[i];
-    // |v| <= max finds NaN and infinity in one comparison per coordinate. A point at exactly
-    // (0, 0, 0) is no return either: drivers pad organized clouds with it where a beam saw
-    // nothing (Ouster, RELLIS-3D), and near the ground's height, as the first ring's plane
-    // classifies it, it was ground (34,102 of an Ouster sample's 240,000 points).
-    constexpr float kMax = std::numeric_limits<float>::max();
-    const bool ok = (std::fabs(px) <= kMax) & (std::fabs(py) <= kMax) & (std::fabs(pz) <= kMax) &
-                    !((px == 0.f) & (py == 0.f) & (pz == 0.f));
+    const bool ok = is_return(px, py, pz);
     // Non-finite entries take the origin's area and column (valid ones), then are marked
     // kNoArea below; so no lane converts a NaN to an integer.
     const float r = ok ? std::sqrt(px * px + py * py) : 0.f;

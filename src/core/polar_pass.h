@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include <plane_ground/area_grid.h>
 #include <plane_ground/plane_fit_params.h>
@@ -15,6 +16,17 @@
 #include "workspace.h"
 
 namespace plane_ground::detail {
+
+// Whether a point is a return: finite coordinates (|v| <= max finds NaN and infinity in one
+// comparison per coordinate) and not exactly (0, 0, 0). Drivers pad organized clouds with the
+// origin where a beam saw nothing (Ouster, RELLIS-3D), and near the ground's height, as the first
+// ring's plane classifies it, it was ground (34,102 of an Ouster sample's 240,000 points).
+// Branch-free, so the loops calling it vectorise.
+inline bool is_return(float x, float y, float z) {
+  constexpr float kMax = std::numeric_limits<float>::max();
+  return (std::fabs(x) <= kMax) & (std::fabs(y) <= kMax) & (std::fabs(z) <= kMax) &
+         !((x == 0.f) & (y == 0.f) & (z == 0.f));
+}
 
 // Column of a point for the vertical-structure check (step 5): a thin polar cell (azimuth x range),
 // so that the points of one vertical surface seen by successive beams share it. A cell is kept as

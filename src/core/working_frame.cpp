@@ -141,14 +141,12 @@ std::size_t transform_entries(const PointView& points, const EntryMap& map,
     for (std::size_t e = first; e < end; ++e) {
       const float* p = points.xyz(map.point(e));
       const float x = p[0], y = p[1], z = p[2];
-      // |v| <= max finds NaN and infinity in one comparison per coordinate; (0, 0, 0) is a
-      // missing return's padding (as in the polar pass), carried on as NaN.
-      constexpr float kMax = std::numeric_limits<float>::max();
+      // What is no return (non-finite, or the origin's padding) is carried on as NaN: the
+      // polar pass then leaves it out, as it would have in the cloud's frame.
       constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-      const bool padding = (x == 0.f) & (y == 0.f) & (z == 0.f);
-      count +=
-          !((std::fabs(x) <= kMax) & (std::fabs(y) <= kMax) & (std::fabs(z) <= kMax)) | padding;
-      o[3 * e] = padding ? kNaN : r00 * x + r01 * y + r02 * z + sx;
+      const bool keep = is_return(x, y, z);
+      count += !keep;
+      o[3 * e] = keep ? r00 * x + r01 * y + r02 * z + sx : kNaN;
       o[3 * e + 1] = r10 * x + r11 * y + r12 * z + sy;
       o[3 * e + 2] = r20 * x + r21 * y + r22 * z + sz;
     }
