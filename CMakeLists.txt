@@ -98,6 +98,7 @@ set(PLANE_GROUND_CORE_STEPS
   src/core/area_fit.cpp
   src/core/classify.cpp
   src/core/slope_following.cpp
+  src/core/surface_feet.cpp
   src/core/plane.cpp
 )
 plane_ground_layer(core plane_ground_core

@@ -48,6 +48,7 @@ column_gap_beams: 2.0  # beams: far away, the allowed gap is this many beam spac
 beam_spacing_deg: 0.8  # deg: vertical spacing of the sensor's beams (0 = estimate it from each scan)
 column_cap_m: 1.5  # m: returns higher than this above the plane do not count (canopies, signs)
 sparse_foot_reach_m: 0.0  # m: on a sparse scan, a candidate at its column's lowest level with a return from column_gap_m to this far over it is a foot, not ground (0 = off)
+sparse_surface_m: 0.0  # m: on a sparse scan, a candidate within this horizontally of a surface over it is a foot, not ground: feet by distance instead of by columns (0 = off)
 enable_slope_following: true  # bool: follow ground rising or falling steadily from its area's plane (banks, ditches)
 max_slope_deg: 30.0  # deg: steepest slope followed (0-80)
 classify_out_of_range: true  # bool: classify points outside [min_range, max_range] with the first / last ring's plane

@@ -161,6 +161,16 @@ struct PlaneFitParams {
   /// beyond any gap the column check can allow. 0 = off (the default: on a scan thinned to a
   /// tenth, which keeps its beams, it trades ground for feet); the Mid-360 preset: 10
   float sparse_foot_reach_m = 0.f;
+  /// On a sparse scan, find feet by horizontal distance instead of by columns (m; 0 = off, the
+  /// default; the Mid-360 preset: 0.05): a ground candidate is a foot when a return above the
+  /// threshold (and within sparse_foot_reach_m over it, or under column_cap_m without one) lies
+  /// within this of it horizontally, or of the line through the two such returns nearest to it
+  /// within 0.8 m, the surface they sample. The fits then leave out points with a return
+  /// column_gap_m or more over them within 0.5 m, and slope following the points with one within
+  /// 1 m. A polar column as wide as a sparse scan's returns lie apart (a degree or two) holds the
+  /// ground before a wall or a car together with its foot; their horizontal distance tells them
+  /// apart (docs/SENSORS.md, "Feet by distance")
+  float sparse_surface_m = 0.f;
   /// follow ground that rises or falls steadily away from its area's plane (banks, ditches) along
   /// the column grid's azimuth bins
   bool enable_slope_following = true;

@@ -29,6 +29,7 @@
 #include "parallel.h"
 #include "polar_pass.h"
 #include "slope_following.h"
+#include "surface_feet.h"
 #include "working_frame.h"
 #include "workspace.h"
 
@@ -147,14 +148,23 @@ struct AreaPass {
       points_of_area = scratch.area.view(0, end - begin);
     }
     // Steps 2-4. On a sparse scan the fit leaves out the feet of walls and cars, found by their
-    // columns (points_clear_of_feet()).
-    const bool clear_feet = params.enable_fitting_point_screening && params.enable_column_check &&
-                            ctx.column_window_bins > 0;
+    // columns (points_clear_of_feet()), or with sparse_surface_m by their distance to the
+    // surfaces over them (surface_feet.h).
+    const bool sparse = params.enable_column_check && ctx.column_window_bins > 0;
+    const bool by_surfaces = sparse && params.sparse_surface_m > 0.f;
+    const bool clear_feet = params.enable_fitting_point_screening && sparse;
+    if (by_surfaces) detail::sort_for_surfaces(points_of_area, scratch);
     CellBox box;
+    bool have_box = false;
     if (clear_feet) {
-      box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
-      const std::uint32_t clear =
-          detail::points_clear_of_feet(ctx, points_of_area, box, scratch, scratch.fit_points);
+      std::uint32_t clear = 0;
+      if (by_surfaces) {
+        clear = detail::points_clear_of_surfaces(ctx, points_of_area, scratch, scratch.fit_points);
+      } else {
+        box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
+        have_box = true;
+        clear = detail::points_clear_of_feet(ctx, points_of_area, box, scratch, scratch.fit_points);
+      }
       result.planes[area] =
           detail::fit_area(ctx, scratch.fit_points.view(0, clear), neighbour, scratch, true);
       result.planes[area].area_point_count = end - begin;
@@ -164,19 +174,28 @@ struct AreaPass {
     // Step 5.
     const std::uint32_t heights_above =
         detail::area_heights(ctx, result.planes[area], points_of_area, scratch);
-    const bool check_columns = params.enable_column_check && heights_above > 0;
+    const bool check_columns = params.enable_column_check && heights_above > 0 && !by_surfaces;
     // Not in the first ring: its planes start from the scan's ground prior, and where vehicles
     // crowd the sensor they may lie on them (follow_slopes()).
     const bool follow_here = follow && ring > 0;
-    if ((check_columns || follow_here) && !clear_feet)  // else the box is made above
+    if ((check_columns || follow_here) && !have_box)
       box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
     detail::label_area(ctx, points_of_area, box, check_columns, gap_per_metre, scratch);
-    if (clear_feet && params.sparse_foot_reach_m > 0.f)
+    if (by_surfaces && heights_above > 0) detail::unfoot_by_surfaces(ctx, points_of_area, scratch);
+    if (clear_feet && !by_surfaces && params.sparse_foot_reach_m > 0.f)
       detail::unfooted_labels(end - begin, scratch);
     if (follow && !follow_here) pass_fronts_on(ring, area);
-    if (follow_here)
+    if (follow_here) {
+      const std::uint32_t n = end - begin;
+      if (by_surfaces) {
+        if (scratch.plane_label.size() < n) scratch.plane_label.resize(n);
+        std::copy_n(scratch.point_label.data(), n, scratch.plane_label.data());
+      }
       detail::follow_slopes(ctx, points_of_area, box, columns, owned_bins(ring, area),
                             gap_per_metre, front(ring - 1), front(ring), scratch);
+      if (by_surfaces)
+        detail::unfollow_under_surfaces(ctx, points_of_area, scratch.plane_label.data(), scratch);
+    }
     detail::scatter_labels(ws.groups.entries.data() + begin, scratch.point_label.data(),
                            end - begin, result.ground.data());
   }

@@ -62,6 +62,8 @@ void PlaneFitParams::validate() const {
   require(finite_positive(column_cap_m), "column_cap_m", "must be finite and > 0");
   require(std::isfinite(sparse_foot_reach_m) && sparse_foot_reach_m >= 0.f, "sparse_foot_reach_m",
           "must be finite and >= 0 (0 = off)");
+  require(std::isfinite(sparse_surface_m) && sparse_surface_m >= 0.f && sparse_surface_m <= 0.8f,
+          "sparse_surface_m", "must be in [0, 0.8] m (0 = off)");
   require(static_cast<double>(360.f / column_azimuth_deg) *
                   (static_cast<double>(layout.max_range_m()) / column_radial_m) <=
               5e7,

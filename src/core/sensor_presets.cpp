@@ -124,6 +124,7 @@ std::vector<SensorPreset> build_presets() {
   // eight, +0.03 to +0.40; urban_flat +0.10 to +0.51 (1 s: 98.00 -> 98.10, 97.99 -> 98.09, 98.00
   // -> 98.11). 0.12 m was worse than 0.2 at 0.1 s; 0.15 m for the other sensors, -0.02 to +0.08.
   mid360.params.column_radial_m = 0.15f;
+  mid360.params.sparse_surface_m = 0.04f;
   presets.push_back(mid360);
 
   // A sensor that reaches beyond the default layout's 80 m gets a fifth zone out to its range (4

@@ -328,6 +328,9 @@ void visit(V& v, PlaneFitParams& p) {
   v.field("sparse_foot_reach_m", p.sparse_foot_reach_m,
           "m: on a sparse scan, a candidate at its column's lowest level with a return from "
           "column_gap_m to this far over it is a foot, not ground (0 = off)");
+  v.field("sparse_surface_m", p.sparse_surface_m,
+          "m: on a sparse scan, a candidate within this horizontally of a surface over it is a "
+          "foot, not ground: feet by distance instead of by columns (0 = off)");
   v.field("enable_slope_following", p.enable_slope_following,
           "bool: follow ground rising or falling steadily from its area's plane (banks, ditches)");
   v.field("max_slope_deg", p.max_slope_deg, "deg: steepest slope followed (0-80)");

@@ -26,6 +26,7 @@
 #include "core/area_fit.h"       // detail::fit_area
 #include "core/classify.h"       // detail::points_clear_of_feet
 #include "core/kernels/cpu.h"    // detail::use_avx2_kernels
+#include "core/surface_feet.h"   // detail::unfoot_by_surfaces
 #include "core/working_frame.h"  // detail::azimuth_return_spacing_deg
 #include "test_helpers.h"
 
@@ -1059,6 +1060,86 @@ TEST(ClearOfFeet, FeetWithinTheReachAreNotGround) {
   detail::CoordinateColumns clear;
   detail::points_clear_of_feet(ctx, area, box, scratch, clear);
   EXPECT_TRUE(scratch.point_foot.empty());
+}
+
+// Feet by distance (surface_feet.h, sparse_surface_m): a wall along x = 20 m, seen as a sparse
+// scan sees it (a scan line climbing it: returns 0.6, 1.0 and 1.4 m up, 0.3 m apart; one more
+// 0.5 m up, 0.9 m along), and ground points by it, on the plane z = 0 (heights = z).
+struct WallBy {
+  //                               0      1      2      3      4      5    wall: 6     7     8     9
+  const std::vector<float> x{20.02f, 20.01f, 19.88f, 17.0f, 20.05f, 18.5f, 20.f, 20.f, 20.f, 20.f};
+  const std::vector<float> y{0.0f, -0.3f, 0.15f, 0.0f, 1.5f, 0.0f, 0.0f, 0.3f, 0.6f, 1.5f};
+  const std::vector<float> z{0.05f, 0.05f, 0.02f, 0.0f, 0.05f, 0.1f, 0.6f, 1.0f, 1.4f, 0.5f};
+  const PointColumns area{x.data(), y.data(), z.data(), z.size()};
+  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+  PlaneFitParams params = surface_params();
+
+ private:
+  static PlaneFitParams surface_params() {
+    PlaneFitParams p;
+    p.sparse_surface_m = 0.04f;
+    p.sparse_foot_reach_m = 10.f;
+    return p;
+  }
+};
+
+// A candidate is a foot within sparse_surface_m of a return over it (0: 0.02 m), or of the line
+// through the two nearest such returns (1: 0.30 m along the wall short of its lowest return,
+// 0.01 m off its line);
+// not the ground 0.12 m before the wall (2), open ground (3), nor a candidate 0.05 m from a return
+// with no second one within 0.8 m to give the surface a direction (4). A polar column a degree
+// wide (0.35 m at 20 m) would have held 0, 1 and 2 with the wall's returns alike.
+TEST(SurfaceFeet, TheGroundBeforeAWallIsGroundAndItsFootIsNot) {
+  WallBy wall;
+  const detail::AreaContext ctx{wall.params, wall.up, 2.7f, 80.f, 1.7f, 0.5f, 1};
+  detail::AreaScratch scratch;
+  detail::sort_for_surfaces(wall.area, scratch);
+  scratch.plane_height = wall.z;
+  scratch.point_label.assign(wall.z.size(), 0);
+  for (std::size_t k = 0; k < 6; ++k) scratch.point_label[k] = 1;
+  detail::unfoot_by_surfaces(ctx, wall.area, scratch);
+  const std::vector<std::uint8_t> expected{0, 0, 1, 1, 1, 1, 0, 0, 0, 0};
+  EXPECT_EQ(std::vector<std::uint8_t>(scratch.point_label.begin(),
+                                      scratch.point_label.begin() + wall.z.size()),
+            expected);
+  // A wider tolerance takes the ground before the wall too.
+  wall.params.sparse_surface_m = 0.15f;
+  scratch.point_label.assign(wall.z.size(), 0);
+  for (std::size_t k = 0; k < 6; ++k) scratch.point_label[k] = 1;
+  detail::unfoot_by_surfaces(ctx, wall.area, scratch);
+  EXPECT_EQ(scratch.point_label[2], 0);
+  EXPECT_EQ(scratch.point_label[3], 1);
+}
+
+// The fits leave out every point with a return column_gap_m or more over it within 0.5 m: all of
+// the wall's but its top and its lone return (nothing over them), and the ground by it; the open
+// ground 3 m off and 1.5 m off are kept, in order.
+TEST(SurfaceFeet, TheFitsLeaveOutPointsWithAReturnOverThem) {
+  const WallBy wall;
+  const detail::AreaContext ctx{wall.params, wall.up, 2.7f, 80.f, 1.7f, 0.5f, 1};
+  detail::AreaScratch scratch;
+  detail::sort_for_surfaces(wall.area, scratch);
+  detail::CoordinateColumns clear;
+  const std::uint32_t kept = detail::points_clear_of_surfaces(ctx, wall.area, scratch, clear);
+  ASSERT_EQ(kept, 4u);
+  const std::vector<float> kept_z(clear.z.begin(), clear.z.begin() + kept);
+  EXPECT_EQ(kept_z, (std::vector<float>{0.0f, 0.1f, 1.4f, 0.5f}));
+  EXPECT_EQ(clear.x[0], 17.f);
+  EXPECT_EQ(clear.x[1], 18.5f);
+}
+
+// Slope following's points with a return column_gap_m or more over them within 1 m are not
+// ground (2, 0.19 m from the wall); one 1.5 m off stays (5), and the plane's own ground is left
+// as it is, returns over it or not (1).
+TEST(SurfaceFeet, FollowedPointsUnderASurfaceAreNotGround) {
+  const WallBy wall;
+  const detail::AreaContext ctx{wall.params, wall.up, 2.7f, 80.f, 1.7f, 0.5f, 1};
+  detail::AreaScratch scratch;
+  detail::sort_for_surfaces(wall.area, scratch);
+  const std::vector<std::uint8_t> plane_label{0, 1, 0, 1, 0, 0, 0, 0, 0, 0};
+  scratch.point_label = {0, 1, 1, 1, 0, 1, 0, 0, 0, 0};  // following added 2 and 5
+  detail::unfollow_under_surfaces(ctx, wall.area, plane_label.data(), scratch);
+  EXPECT_EQ(scratch.point_label, (std::vector<std::uint8_t>{0, 1, 0, 1, 0, 1, 0, 0, 0, 0}));
 }
 
 // Too few fitting points for a plane (min_fit_points 8), enough for a height: an area 30-32 m out

@@ -203,16 +203,16 @@ const PresetFloor kFloors[] = {
     {"avia", "embankment", 98.8},       // 99.82
     {"avia", "ditch", 98.8},            // 99.75
     {"avia", "road_cut", 98.4},         // 99.43
-    {"mid360", "urban_flat", 95.2},     // 96.15
-    {"mid360", "hills", 81.8},          // 84.75
-    {"mid360", "wall_close", 95.7},     // 96.67
-    {"mid360", "curbs", 97.8},          // 98.82
-    {"mid360", "tilted_5deg", 96.7},    // 97.68
-    {"mid360", "crowded", 98.4},        // 99.35
+    {"mid360", "urban_flat", 97.8},     // 98.83
+    {"mid360", "hills", 85.5},          // 88.46
+    {"mid360", "wall_close", 98.0},     // 99.04
+    {"mid360", "curbs", 98.4},          // 99.36
+    {"mid360", "tilted_5deg", 98.1},    // 99.10
+    {"mid360", "crowded", 98.0},        // 99.04
     {"mid360", "far_sparse", 97.9},     // 98.91
-    {"mid360", "embankment", 98.5},     // 99.51
-    {"mid360", "ditch", 96.0},          // 97.01
-    {"mid360", "road_cut", 97.8},       // 98.76
+    {"mid360", "embankment", 98.8},     // 99.81
+    {"mid360", "ditch", 96.4},          // 97.42
+    {"mid360", "road_cut", 98.4},       // 99.43
 };
 
 }  // namespace
@@ -234,11 +234,10 @@ TEST(SensorPresets, EachPresetSegmentsItsSimulatedSensorAboveItsFloor) {
         eval::EvaluationRule::kPatchworkPlusPlus, preset.params.sensor_height_m);
     std::printf("%-9s %-12s F1 %6.2f (floor %5.1f)\n", f.preset, f.scenario, 100 * c.f1(), f.f1);
     EXPECT_GE(100 * c.f1(), f.f1) << f.preset << " on " << f.scenario;
-    // The bar, 98 on urban_flat with each sensor's preset: met by every spinning sensor and
-    // the Avia; not by the Mid-360 in a 0.1 s frame (96.2: its ground starts 14 m out, at the
-    // buildings' feet; 98.15 in a 1 s frame: LivoxOneSecondFramesMeetTheBarOnUrbanFlat), held
-    // to its floor instead.
-    if (std::string(f.scenario) == "urban_flat" && std::string(f.preset) != "mid360") {
+    // The bar, 98 on urban_flat with each sensor's preset, in a 0.1 s frame for the Livox
+    // sensors (1 s frames: LivoxFramesMeetTheBarOnUrbanFlat). The Mid-360's ground starts 14 m
+    // out, at the buildings' feet: 96.15 before its preset found feet by distance.
+    if (std::string(f.scenario) == "urban_flat") {
       EXPECT_GE(100 * c.f1(), 98.0) << f.preset << " on urban_flat";
     }
     ++checked;
@@ -423,43 +422,63 @@ TEST(SensorPresets, LivoxOneSecondFramesKeepTheirGroundWhereTheSampleShowsLittle
 
 // Slope following on a sparse scan (a 0.1 s Mid-360 frame): an object leaves a return or two per
 // column cell, so a cell on a car's flank or a wall spanned less than the distance threshold and
-// passed for a slope. With the cells of the bins beside it in the column check's window, at the
-// same range, counted too, it adds a third of the non-ground it did. Measured over these six
-// urban_flat frames (as --simulate-dataset --seed 1 and 2 write them), points called ground with
-// following on and not with it off: 31 ground and 94 non-ground before, 19 and 34 since. (It still
-// costs urban_flat a little at 0.1 s, and gains hills 6 points.)
+// passed for a slope. Counted over six frames of each scenario (as --simulate-dataset --seed 1
+// and 2 write them): points called ground with following on and not with it off. On urban_flat,
+// 31 ground and 94 non-ground at first; 19 and 34 once the cells beside a cell in the column
+// check's window counted too; 1 and 10 since the preset finds feet by distance
+// (sparse_surface_m), which also drops what following takes with a return over it within a metre.
+// On hills, where the ground rises away from the areas' planes, following still adds 1,009
+// ground points for 52 others.
 TEST(SensorPresets, SlopeFollowingOnSparseFramesTakesFewObjectsForSlopes) {
   PlaneFitParams on = sensor_preset("mid360").params, off = on;
   off.enable_slope_following = false;
-  std::size_t added_ground = 0, added_non_ground = 0;
-  for (const std::uint64_t seed_base : {1u, 2u}) {
-    for (int frame = 0; frame < 3; ++frame) {
-      const sim::Scan scan = dataset_frame("mid360", "urban_flat", 0.1f, seed_base, frame);
-      const PointView view = PointView::packed(scan.xyz.data(), scan.size());
-      GroundSegmenter with(on), without(off);
-      with.segment(view, IndexSpan{});
-      without.segment(view, IndexSpan{});
-      for (std::size_t i = 0; i < scan.size(); ++i) {
-        if (!with.result().ground[i] || without.result().ground[i]) continue;
-        (sim::is_ground_label(scan.labels[i]) ? added_ground : added_non_ground) += 1;
+  auto added_by_following = [&](const char* scenario) {
+    std::pair<std::size_t, std::size_t> ground_and_not{0, 0};
+    for (const std::uint64_t seed_base : {1u, 2u}) {
+      for (int frame = 0; frame < 3; ++frame) {
+        const sim::Scan scan = dataset_frame("mid360", scenario, 0.1f, seed_base, frame);
+        const PointView view = PointView::packed(scan.xyz.data(), scan.size());
+        GroundSegmenter with(on), without(off);
+        with.segment(view, IndexSpan{});
+        without.segment(view, IndexSpan{});
+        for (std::size_t i = 0; i < scan.size(); ++i) {
+          if (!with.result().ground[i] || without.result().ground[i]) continue;
+          (sim::is_ground_label(scan.labels[i]) ? ground_and_not.first : ground_and_not.second) +=
+              1;
+        }
       }
     }
-  }
-  std::printf("slope following added %zu ground and %zu non-ground points\n", added_ground,
-              added_non_ground);
-  EXPECT_LE(added_non_ground, 45u);
-  EXPECT_GE(added_ground, 15u);
+    std::printf("%s: slope following added %zu ground and %zu non-ground points\n", scenario,
+                ground_and_not.first, ground_and_not.second);
+    return ground_and_not;
+  };
+  const auto urban = added_by_following("urban_flat");
+  EXPECT_LE(urban.second, 15u);
+  const auto [hills_ground, hills_non_ground] = added_by_following("hills");
+  EXPECT_GE(hills_ground, 10 * hills_non_ground);
+  EXPECT_GE(hills_ground, 800u);
 }
 
-// The bar on urban_flat, 98 F1, in frames accumulated over 1 s as Livox users make them
-// (frame 0 of --simulate-dataset --seed 1 --frame-time 1): Avia 99.72, Mid-360 98.15 (97.96
-// before slope following ended where the next cells drop back and its preset's column cells were
-// 0.15 m deep). In a 0.1 s frame the Mid-360 is held to its floor above.
-TEST(SensorPresets, LivoxOneSecondFramesMeetTheBarOnUrbanFlat) {
+// The bar on urban_flat, 98 F1, in the Livox sensors' 0.1 s frames and in frames
+// accumulated over 1 s as Livox users make them (frames of --simulate-dataset --seed 1 and 2,
+// --frame-time 0.1 and 1). The Mid-360 sees its ground from 14 m out, at the buildings' and the
+// parked cars' feet: its 0.1 s frames scored 96.15 to 96.58 before its preset found feet by
+// distance (sparse_surface_m); they score 98.22 to 98.92 now. Its 1 s frames score 98.05 to 98.15
+// on frames 0 and 1 (their third frames: 98.02 and 98.00, too close to the bar to assert across
+// compilers).
+TEST(SensorPresets, LivoxFramesMeetTheBarOnUrbanFlat) {
   for (const char* sensor : {"avia", "mid360"}) {
-    const sim::Scan scan = dataset_frame(sensor, "urban_flat", 1.f, 1, 0);
-    const Segmented s = segment_and_score(sensor_preset(sensor).params, scan);
-    std::printf("%s 1 s urban_flat F1 %.2f\n", sensor, s.f1_percent);
-    EXPECT_GE(s.f1_percent, 98.0) << sensor;
+    for (const float frame_time : {0.1f, 1.f}) {
+      for (const std::uint64_t seed_base : {1u, 2u}) {
+        for (int frame = 0; frame < (frame_time < 1.f ? 3 : 2); ++frame) {
+          const sim::Scan scan = dataset_frame(sensor, "urban_flat", frame_time, seed_base, frame);
+          const Segmented s = segment_and_score(sensor_preset(sensor).params, scan);
+          std::printf("%s %.1f s urban_flat, seed %llu frame %d: F1 %.2f\n", sensor, frame_time,
+                      static_cast<unsigned long long>(seed_base), frame, s.f1_percent);
+          EXPECT_GE(s.f1_percent, 98.0)
+              << sensor << " " << frame_time << " s, seed " << seed_base << " frame " << frame;
+        }
+      }
+    }
   }
 }

@@ -147,7 +147,7 @@ TEST(ParamsYaml, EveryFieldIsWrittenWithAComment) {
   // Field counts of the structs (layout counts as layout + min_range_m + zones, sensor_pose as
   // sensor_pose + its six fields): when a struct gains a field, add it to src/io/params_yaml.cpp
   // and here.
-  EXPECT_EQ(field_lines(plane_ground::io::to_yaml(PlaneFitParams{})), 3u + 7u + 33u);
+  EXPECT_EQ(field_lines(plane_ground::io::to_yaml(PlaneFitParams{})), 3u + 7u + 34u);
   EXPECT_EQ(field_lines(plane_ground::io::to_yaml(RansacParams{})), 5u);
   EXPECT_EQ(field_lines(plane_ground::io::to_yaml(GpfParams{})), 3u + 8u);
 }

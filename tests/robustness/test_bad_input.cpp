@@ -467,6 +467,9 @@ TEST(BadParams, PlaneFitParamsNameTheField) {
   expect_rejected<P>([](P& p) { p.column_cap_m = 0.f; }, "column_cap_m");
   expect_rejected<P>([](P& p) { p.sparse_foot_reach_m = -1.f; }, "sparse_foot_reach_m");
   expect_rejected<P>([](P& p) { p.sparse_foot_reach_m = kNaN; }, "sparse_foot_reach_m");
+  expect_rejected<P>([](P& p) { p.sparse_surface_m = -0.01f; }, "sparse_surface_m");
+  expect_rejected<P>([](P& p) { p.sparse_surface_m = 0.9f; }, "sparse_surface_m");
+  expect_rejected<P>([](P& p) { p.sparse_surface_m = kNaN; }, "sparse_surface_m");
   expect_rejected<P>([](P& p) { p.num_threads = -1; }, "num_threads");
   expect_rejected<P>([](P& p) { p.layout.zones.clear(); }, "layout.zones");
   expect_rejected<P>([](P& p) { p.layout.zones[1].rings = 0; }, "layout.zones[1].rings");
