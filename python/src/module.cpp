@@ -351,6 +351,9 @@ NB_MODULE(_plane_ground, m) {
       .def_rw("sparse_foot_reach_m", &PlaneFitParams::sparse_foot_reach_m,
               "sparse scans: a candidate with a return from column_gap_m to this far over it "
               "at its column's lowest level is a foot, not ground (m; 0 = off)")
+      .def_rw("sparse_surface_m", &PlaneFitParams::sparse_surface_m,
+              "sparse scans: a candidate within this horizontally of a surface over it (a return "
+              "above the threshold, or the line through the two nearest) is a foot (m; 0 = off)")
       .def_rw("enable_slope_following", &PlaneFitParams::enable_slope_following,
               "follow ground rising or falling away from its area's plane")
       .def_rw("max_slope_deg", &PlaneFitParams::max_slope_deg, "steepest slope followed (degrees)")

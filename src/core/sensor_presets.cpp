@@ -124,6 +124,13 @@ std::vector<SensorPreset> build_presets() {
   // eight, +0.03 to +0.40; urban_flat +0.10 to +0.51 (1 s: 98.00 -> 98.10, 97.99 -> 98.09, 98.00
   // -> 98.11). 0.12 m was worse than 0.2 at 0.1 s; 0.15 m for the other sensors, -0.02 to +0.08.
   mid360.params.column_radial_m = 0.15f;
+  // Feet by distance instead of by columns: a column as wide as a 0.1 s frame's returns lie apart
+  // (its window of three bins, 1.5 deg: 0.5 m at 20 m) holds the ground before a wall with its foot
+  // (docs/SENSORS.md, "Feet by distance"). urban_flat at 0.1 s, seeds 1, 2, 3, 7 and 11: 96.46 /
+  // 96.52 / 96.39 / 96.16 / 96.58 -> 98.52 / 98.50 / 98.25 / 98.21 / 98.32; means over the ten
+  // scenarios +0.36 to +1.07; on seeds 13, 17, 19 and 23, never looked at while choosing the
+  // radii, urban_flat 98.09 / 98.35 / 97.89 / 98.20 (from 95.99-96.71), means +0.68 to +0.89.
+  // 0.03 and 0.05 m gave within 0.2 of 0.04, 0.02 m 0.3-0.7 less. 1 s frames are not sparse.
   mid360.params.sparse_surface_m = 0.04f;
   presets.push_back(mid360);
 

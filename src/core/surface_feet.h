@@ -10,7 +10,8 @@
 
 namespace plane_ground::detail {
 
-/// The area's points sorted by x, into scratch.surface_order / surface_x, for the searches below.
+/// The area's points sorted by 1 m cell, into scratch.surface_order / surface_key, for the searches
+/// below.
 void sort_for_surfaces(const PointColumns& area, AreaScratch& scratch);
 
 /// A sparse scan's fitting points: the area's points less those with a return at least

@@ -45,8 +45,12 @@ struct AreaScratch {
   std::vector<std::uint8_t> point_foot;  ///< points_clear_of_feet(): per point of the area, 1 for
                                          ///< a foot within sparse_foot_reach_m
   std::vector<float> plane_height;       ///< the area's points' heights above its plane (m)
-  std::vector<std::uint32_t> surface_order;  ///< sort_for_surfaces(): the area's points by x
-  std::vector<float> surface_x;              ///< ... and their x in that order (m)
+  std::vector<std::uint32_t> surface_order;  ///< sort_for_surfaces(): the area's points by cell
+  std::vector<std::uint32_t> surface_key;    ///< ... and their cells in that order
+  std::vector<float> surface_z;              ///< ... and their z (m)
+  std::vector<std::uint32_t> surface_next;   ///< ... and where each one's cell ends
+  std::vector<std::uint8_t> surface_mark;    ///< ... and whether its cell holds a return over
+                                             ///< the distance threshold
   std::vector<std::uint8_t> plane_label;     ///< with sparse_surface_m: the labels before slope
                                              ///< following
   std::vector<float> column_floor;  ///< the area's column grid: lowest height above the threshold
