@@ -1074,6 +1074,16 @@ struct WallBy {
   const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
   PlaneFitParams params = surface_params();
 
+  detail::AreaContext context() const { return {params, up, 2.7f, 80.f, 1.7f, 0.5f, 1}; }
+  // A scratch with the points sorted for the searches, and the labels given (the rest 0).
+  detail::AreaScratch sorted(std::vector<std::uint8_t> labels = {}) const {
+    detail::AreaScratch scratch;
+    detail::sort_for_surfaces(area, scratch);
+    labels.resize(z.size(), 0);
+    scratch.point_label = labels;
+    return scratch;
+  }
+
  private:
   static PlaneFitParams surface_params() {
     PlaneFitParams p;
@@ -1091,24 +1101,16 @@ struct WallBy {
 // wide (0.35 m at 20 m) would have held 0, 1 and 2 with the wall's returns alike.
 TEST(SurfaceFeet, TheGroundBeforeAWallIsGroundAndItsFootIsNot) {
   WallBy wall;
-  const detail::AreaContext ctx{wall.params, wall.up, 2.7f, 80.f, 1.7f, 0.5f, 1};
-  detail::AreaScratch scratch;
-  detail::sort_for_surfaces(wall.area, scratch);
+  const std::vector<std::uint8_t> candidates{1, 1, 1, 1, 1, 1};
+  detail::AreaScratch scratch = wall.sorted(candidates);
   scratch.plane_height = wall.z;
-  scratch.point_label.assign(wall.z.size(), 0);
-  for (std::size_t k = 0; k < 6; ++k) scratch.point_label[k] = 1;
-  detail::unfoot_by_surfaces(ctx, wall.area, scratch);
-  const std::vector<std::uint8_t> expected{0, 0, 1, 1, 1, 1, 0, 0, 0, 0};
-  EXPECT_EQ(std::vector<std::uint8_t>(scratch.point_label.begin(),
-                                      scratch.point_label.begin() + wall.z.size()),
-            expected);
-  // A wider tolerance takes the ground before the wall too.
+  detail::unfoot_by_surfaces(wall.context(), wall.area, scratch);
+  EXPECT_EQ(scratch.point_label, (std::vector<std::uint8_t>{0, 0, 1, 1, 1, 1, 0, 0, 0, 0}));
+  // A wider tolerance takes the ground before the wall too, and 4, 0.05 m from its return.
   wall.params.sparse_surface_m = 0.15f;
-  scratch.point_label.assign(wall.z.size(), 0);
-  for (std::size_t k = 0; k < 6; ++k) scratch.point_label[k] = 1;
-  detail::unfoot_by_surfaces(ctx, wall.area, scratch);
-  EXPECT_EQ(scratch.point_label[2], 0);
-  EXPECT_EQ(scratch.point_label[3], 1);
+  scratch.point_label = wall.sorted(candidates).point_label;
+  detail::unfoot_by_surfaces(wall.context(), wall.area, scratch);
+  EXPECT_EQ(scratch.point_label, (std::vector<std::uint8_t>{0, 0, 0, 1, 0, 1, 0, 0, 0, 0}));
 }
 
 // The fits leave out every point with a return column_gap_m or more over it within 0.5 m: all of
@@ -1116,11 +1118,10 @@ TEST(SurfaceFeet, TheGroundBeforeAWallIsGroundAndItsFootIsNot) {
 // ground 3 m off and 1.5 m off are kept, in order.
 TEST(SurfaceFeet, TheFitsLeaveOutPointsWithAReturnOverThem) {
   const WallBy wall;
-  const detail::AreaContext ctx{wall.params, wall.up, 2.7f, 80.f, 1.7f, 0.5f, 1};
-  detail::AreaScratch scratch;
-  detail::sort_for_surfaces(wall.area, scratch);
+  detail::AreaScratch scratch = wall.sorted();
   detail::CoordinateColumns clear;
-  const std::uint32_t kept = detail::points_clear_of_surfaces(ctx, wall.area, scratch, clear);
+  const std::uint32_t kept =
+      detail::points_clear_of_surfaces(wall.context(), wall.area, scratch, clear);
   ASSERT_EQ(kept, 4u);
   const std::vector<float> kept_z(clear.z.begin(), clear.z.begin() + kept);
   EXPECT_EQ(kept_z, (std::vector<float>{0.0f, 0.1f, 1.4f, 0.5f}));
@@ -1133,12 +1134,9 @@ TEST(SurfaceFeet, TheFitsLeaveOutPointsWithAReturnOverThem) {
 // as it is, returns over it or not (1).
 TEST(SurfaceFeet, FollowedPointsUnderASurfaceAreNotGround) {
   const WallBy wall;
-  const detail::AreaContext ctx{wall.params, wall.up, 2.7f, 80.f, 1.7f, 0.5f, 1};
-  detail::AreaScratch scratch;
-  detail::sort_for_surfaces(wall.area, scratch);
   const std::vector<std::uint8_t> plane_label{0, 1, 0, 1, 0, 0, 0, 0, 0, 0};
-  scratch.point_label = {0, 1, 1, 1, 0, 1, 0, 0, 0, 0};  // following added 2 and 5
-  detail::unfollow_under_surfaces(ctx, wall.area, plane_label.data(), scratch);
+  detail::AreaScratch scratch = wall.sorted({0, 1, 1, 1, 0, 1});  // following added 2 and 5
+  detail::unfollow_under_surfaces(wall.context(), wall.area, plane_label.data(), scratch);
   EXPECT_EQ(scratch.point_label, (std::vector<std::uint8_t>{0, 1, 0, 1, 0, 1, 0, 0, 0, 0}));
 }
 
