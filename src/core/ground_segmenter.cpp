@@ -154,15 +154,15 @@ struct AreaPass {
     const bool by_surfaces = sparse && params.sparse_surface_m > 0.f;
     const bool clear_feet = params.enable_fitting_point_screening && sparse;
     if (by_surfaces) detail::sort_for_surfaces(points_of_area, scratch);
+    // The column feet need the area's box of cells, made here for the steps below too.
+    const bool box_made = clear_feet && !by_surfaces;
     CellBox box;
-    bool have_box = false;
     if (clear_feet) {
       std::uint32_t clear = 0;
       if (by_surfaces) {
         clear = detail::points_clear_of_surfaces(ctx, points_of_area, scratch, scratch.fit_points);
       } else {
         box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
-        have_box = true;
         clear = detail::points_clear_of_feet(ctx, points_of_area, box, scratch, scratch.fit_points);
       }
       result.planes[area] =
@@ -178,12 +178,11 @@ struct AreaPass {
     // Not in the first ring: its planes start from the scan's ground prior, and where vehicles
     // crowd the sensor they may lie on them (follow_slopes()).
     const bool follow_here = follow && ring > 0;
-    if ((check_columns || follow_here) && !have_box)
+    if ((check_columns || follow_here) && !box_made)
       box = detail::area_cells(ws.area_column.data() + begin, end - begin, scratch);
     detail::label_area(ctx, points_of_area, box, check_columns, gap_per_metre, scratch);
     if (by_surfaces && heights_above > 0) detail::unfoot_by_surfaces(ctx, points_of_area, scratch);
-    if (clear_feet && !by_surfaces && params.sparse_foot_reach_m > 0.f)
-      detail::unfooted_labels(end - begin, scratch);
+    if (box_made && params.sparse_foot_reach_m > 0.f) detail::unfooted_labels(end - begin, scratch);
     if (follow && !follow_here) pass_fronts_on(ring, area);
     if (follow_here) {
       const std::uint32_t n = end - begin;

@@ -179,14 +179,10 @@ void sort_for_surfaces(const PointColumns& area, AreaScratch& scratch) {
     return kMaxCells + static_cast<std::uint32_t>(std::min(from_least / kCell_m, kLastCell));
   };
   // Sorted as one 64-bit key per point, with its index: its cell's key over its z, highest
-  // first (the float's bits made to order as unsigned integers, then inverted); ties by index,
-  // so the order is the same whatever the sort does with equal keys.
-  struct Entry {
-    std::uint64_t key;
-    std::uint32_t index;
-  };
-  thread_local std::vector<Entry> entries;
-  entries.resize(n);
+  // first (the float's bits made to order as unsigned integers, then inverted); ties by index
+  // (the pairs' own order), so the order is the same whatever the sort does with equal keys.
+  auto& entries = scratch.surface_entries;
+  if (entries.size() < n) entries.resize(n);
   for (std::uint32_t k = 0; k < n; ++k) {
     std::uint32_t bits;
     std::memcpy(&bits, z + k, sizeof bits);
@@ -194,13 +190,11 @@ void sort_for_surfaces(const PointColumns& area, AreaScratch& scratch) {
     const std::uint32_t cell_key = key_of(cell(x[k] - least_x), cell(y[k] - least_y));
     entries[k] = {(static_cast<std::uint64_t>(cell_key) << 32) | ~bits, k};
   }
-  std::sort(entries.begin(), entries.begin() + n, [](const Entry& a, const Entry& b) {
-    return a.key < b.key || (a.key == b.key && a.index < b.index);
-  });
+  std::sort(entries.begin(), entries.begin() + n);
   for (std::uint32_t s = 0; s < n; ++s) {
-    const std::uint32_t k = entries[s].index;
+    const std::uint32_t k = entries[s].second;
     scratch.surface_order[s] = k;
-    scratch.surface_key[s] = static_cast<std::uint32_t>(entries[s].key >> 32);
+    scratch.surface_key[s] = static_cast<std::uint32_t>(entries[s].first >> 32);
     scratch.surface_z[s] = z[k];
   }
   // Where each cell's run ends.

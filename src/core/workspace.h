@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <plane_ground/area_grid.h>
@@ -43,9 +44,13 @@ struct AreaScratch {
   std::vector<float> cell_lowest;        ///< points_clear_of_feet(): per cell, its lowest z (m)
   std::vector<float> cell_next_up;       ///< ... and its lowest z column_gap_m over that (m)
   std::vector<std::uint8_t> point_foot;  ///< points_clear_of_feet(): per point of the area, 1 for
-                                         ///< a foot within sparse_foot_reach_m
+                                         ///< a foot within sparse_foot_reach_m; with
+                                         ///< sparse_surface_m, points_clear_of_surfaces(): 1 for
+                                         ///< a point left out of the fit
   std::vector<float> plane_height;       ///< the area's points' heights above its plane (m)
-  std::vector<std::uint32_t> surface_order;  ///< sort_for_surfaces(): the area's points by cell
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> surface_entries;  ///< sort_for_surfaces():
+                                                                         ///< (cell and z, index)
+  std::vector<std::uint32_t> surface_order;  ///< ... then the area's points by cell
   std::vector<std::uint32_t> surface_key;    ///< ... and their cells in that order
   std::vector<float> surface_z;              ///< ... and their z (m)
   std::vector<std::uint32_t> surface_next;   ///< ... and where each one's cell ends
